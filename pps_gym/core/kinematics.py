@@ -1,0 +1,313 @@
+"""Position and velocity kinematics of the 3-PPS for delta in (0, pi/2] (paper Section 3).
+
+Independent coordinates q = (z, psi, theta); the parasitic x, y, phi follow from the three
+limb-plane constraints (a_i - b_i) . n_i = 0 (eqs. 16-18). Everything uses the case-free general
+form a_i = b_i + l_i f_i + d_i g_i (eq. 34), so l_i = (a_i - b_i) . f_i and d_i = (a_i - b_i) . g_i.
+Poses are ``[x, y, z, psi, theta, phi]`` in metres and radians, R = Rz(phi) Ry(theta) Rx(psi).
+"""
+
+from __future__ import annotations
+
+from typing import overload
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from .design import Design, InfeasiblePoseError, check_finite
+from .geometry import constraint_normals, limb_axes, triangle_points
+from .linalg3 import solve3
+from .rotations import euler_rate_matrix, euler_zyx
+
+__all__ = [
+    "complete_pose",
+    "inverse_position",
+    "passive_displacement",
+    "forward_position",
+    "jacobian",
+    "twist_jacobian",
+    "limb_points",
+    "pose_feasibility",
+]
+
+Array = NDArray[np.float64]
+_SQ3 = np.sqrt(3.0)
+_ANGLE_LIMIT = np.pi / 2
+
+
+def _coords(z: ArrayLike, psi: ArrayLike, theta: ArrayLike) -> tuple[Array, Array, Array]:
+    for name, v in (("z", z), ("psi", psi), ("theta", theta)):
+        check_finite(name, v)
+    z, psi, theta = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (z, psi, theta)))
+    for name, v in (("psi", psi), ("theta", theta)):
+        if np.any(np.abs(v) >= _ANGLE_LIMIT):
+            raise ValueError(f"{name} must be in (-pi/2, pi/2) rad, got {v!r}")
+    return z, psi, theta
+
+
+def parasitic_motion(
+    a: ArrayLike, b: ArrayLike, delta: ArrayLike, psi: Array, theta: Array
+) -> tuple[Array, Array, Array]:
+    """Parasitic (x, y, phi) from the limb-plane constraints, eqs. (20)-(27) in sin/cos form.
+
+    Written without tan(delta), so delta = pi/2 is exact; delta = 0 gives x = +-inf or NaN
+    (no solution in these coordinates, see :mod:`pps_gym.core.singular_shape`).
+    """
+    a, b, delta = (np.asarray(v, dtype=float) for v in (a, b, delta))
+    sd, cd = np.sin(delta), np.cos(delta)
+    cps, sps, cth, sth = np.cos(psi), np.sin(psi), np.cos(theta), np.sin(theta)
+    phi = np.arctan2(sd * sth * sps, sd * cps + _SQ3 * cd * cth)
+    cph, sph = np.cos(phi), np.sin(phi)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        x = _SQ3 / 6.0 * (b - a * cph * cth) - cd * (b - a * (sph * sth * sps + cph * cps)) / (2.0 * sd)
+    y = _SQ3 / 3.0 * a * cth * sph
+    return x, y, phi
+
+
+def _unchecked_pose(design: Design, z: Array, psi: Array, theta: Array) -> Array:
+    x, y, phi = parasitic_motion(design.a, design.b, design.delta, psi, theta)
+    return np.stack(np.broadcast_arrays(x, y, z, psi, theta, phi), axis=-1)
+
+
+def limb_points(design: Design, pose: ArrayLike) -> Array:
+    """World positions a_i of the MP joints for ``pose`` (..., 6), returned as (..., 3, 3)."""
+    pose = np.asarray(pose, dtype=float)
+    rot = euler_zyx(pose[..., 3], pose[..., 4], pose[..., 5])
+    return pose[..., None, :3] + np.einsum("...jk,ik->...ij", rot, triangle_points(design.a))
+
+
+def _limb_offsets(design: Design, pose: ArrayLike) -> Array:
+    return limb_points(design, pose) - triangle_points(design.b)
+
+
+def pose_feasibility(design: Design, pose: ArrayLike) -> tuple[Array, list[str]]:
+    """Mask of assemblable poses (..., ) and the reasons for the first infeasible ones.
+
+    Checks that the pose is finite (delta = 0 has no solution in (z, psi, theta)), that every
+    limb-plane constraint holds, and that the passive strokes satisfy |d_i| <= passive_stroke.
+    """
+    pose = np.asarray(pose, dtype=float)
+    finite = np.all(np.isfinite(pose), axis=-1)
+    with np.errstate(invalid="ignore"):
+        _, g, n = limb_axes(design.delta, design.gamma)
+        off = _limb_offsets(design, np.where(finite[..., None], pose, 0.0))
+        d = np.einsum("...ij,ij->...i", off, g)
+        plane = np.einsum("...ij,ij->...i", off, n)
+    stroke_ok = np.all(np.abs(d) <= design.passive_stroke, axis=-1)
+    plane_ok = np.all(np.abs(plane) <= 1e-9 * max(design.a, design.b), axis=-1)
+    ok = finite & stroke_ok & plane_ok
+    reasons: list[str] = []
+    if not np.all(finite):
+        reasons.append(
+            "delta = 0: the limb planes of limbs 2 and 3 are parallel and (z, psi, theta) are not "
+            "coordinates there; use pps_gym.core.singular_shape (x, z, theta)"
+        )
+    elif not np.all(stroke_ok):
+        worst = float(np.max(np.abs(d)))
+        reasons.append(
+            f"passive prismatic displacement |d_i| = {worst:.4g} m exceeds passive_stroke = "
+            f"{design.passive_stroke:.4g} m (design a={design.a:g} m, b={design.b:g} m, "
+            f"delta={np.degrees(design.delta):.4g} deg: with a != b the parasitic x grows like 1/sin(delta))"
+        )
+    elif not np.all(plane_ok):
+        reasons.append("limb-plane constraints (eqs. 16-18) are violated: the pose is not assemblable")
+    return ok, reasons
+
+
+def _finish(values: Array, ok: Array, reasons: list[str], return_mask: bool) -> Array | tuple[Array, Array]:
+    """Scalar call: raise on infeasible. Batch call: NaN where infeasible, plus the mask on request."""
+    if ok.ndim == 0:
+        if not bool(ok):
+            raise InfeasiblePoseError(reasons[0])
+    else:
+        values = np.where(ok.reshape(ok.shape + (1,) * (values.ndim - ok.ndim)), values, np.nan)
+    return (values, ok) if return_mask else values
+
+
+@overload
+def complete_pose(design: Design, z: ArrayLike, psi: ArrayLike, theta: ArrayLike) -> Array: ...
+@overload
+def complete_pose(
+    design: Design, z: ArrayLike, psi: ArrayLike, theta: ArrayLike, *, return_mask: bool
+) -> Array | tuple[Array, Array]: ...
+def complete_pose(
+    design: Design, z: ArrayLike, psi: ArrayLike, theta: ArrayLike, *, return_mask: bool = False
+) -> Array | tuple[Array, Array]:
+    """Full pose [x, y, z, psi, theta, phi] (..., 6) from the independent coordinates.
+
+    ``z`` in metres, ``psi`` and ``theta`` in radians (|.| < pi/2), broadcast together.
+    Scalar calls raise :class:`InfeasiblePoseError` for an infeasible pose; batch calls put NaN
+    there and, with ``return_mask=True``, also return the boolean mask of feasible entries.
+    """
+    z, psi, theta = _coords(z, psi, theta)
+    pose = _unchecked_pose(design, z, psi, theta)
+    ok, reasons = pose_feasibility(design, pose)
+    return _finish(pose, ok, reasons, return_mask)
+
+
+def _project(design: Design, z: ArrayLike, psi: ArrayLike, theta: ArrayLike, axis: str, return_mask: bool):
+    z, psi, theta = _coords(z, psi, theta)
+    pose = _unchecked_pose(design, z, psi, theta)
+    ok, reasons = pose_feasibility(design, pose)
+    f, g, _ = limb_axes(design.delta, design.gamma)
+    with np.errstate(invalid="ignore"):
+        values = np.einsum("...ij,ij->...i", _limb_offsets(design, pose), f if axis == "f" else g)
+    return _finish(values, ok, reasons, return_mask)
+
+
+def inverse_position(
+    design: Design, z: ArrayLike, psi: ArrayLike, theta: ArrayLike, *, return_mask: bool = False
+) -> Array | tuple[Array, Array]:
+    """Actuator inputs l_i = (a_i - b_i) . f_i in metres, (..., 3): distance of the joint along f_i from B_i."""
+    return _project(design, z, psi, theta, "f", return_mask)
+
+
+def passive_displacement(
+    design: Design, z: ArrayLike, psi: ArrayLike, theta: ArrayLike, *, return_mask: bool = False
+) -> Array | tuple[Array, Array]:
+    """Passive prismatic displacements d_i = (a_i - b_i) . g_i in metres, (..., 3)."""
+    return _project(design, z, psi, theta, "g", return_mask)
+
+
+def _pose_rates(a: ArrayLike, delta: ArrayLike, psi: Array, theta: Array, phi: Array) -> tuple[Array, Array, Array]:
+    """d(pose)/dq (..., 6, 3), MP-frame-to-world offsets r_i (..., 3, 3) and joint velocities (..., 3, 3, 3).
+
+    Joint velocities are d a_i / d q with axes (limb, xyz, q). Implicit differentiation of the
+    constraints n_i . (dp + omega x r_i) = 0 (r_i = R a'_i): they do not depend on gamma, b or z.
+    """
+    n = constraint_normals(delta)
+    rot = euler_zyx(psi, theta, phi)
+    r = np.einsum("...jk,...ik->...ij", rot, triangle_points(a))
+    e = euler_rate_matrix(psi, theta, phi)
+    m = np.cross(r, n)
+    n = np.broadcast_to(n, m.shape)
+    me = np.einsum("...ij,...jk->...ik", m, e)  # (limb, [psi, theta, phi])
+    # unknowns u = (x, y, phi), knowns q = (z, psi, theta); n has no z component
+    a_u = np.concatenate([n[..., :2], me[..., 2:3]], axis=-1)
+    a_q = np.concatenate([np.zeros_like(n[..., :1]), me[..., :2]], axis=-1)
+    du = -solve3(a_u, a_q)  # rows x, y, phi
+    shape = du.shape[:-2]
+    eye = np.broadcast_to(np.eye(3), (*shape, 3, 3))
+    t = np.stack([du[..., 0, :], du[..., 1, :], eye[..., 0, :], eye[..., 1, :], eye[..., 2, :], du[..., 2, :]], axis=-2)
+    omega = np.einsum("...ij,...jk->...ik", e, t[..., 3:, :])  # (xyz, q)
+    lin = t[..., :3, :]
+    vel = lin[..., None, :, :] + np.cross(omega[..., None, :, :], r[..., :, :, None], axisa=-2, axisb=-2, axisc=-2)
+    return t, r, vel
+
+
+def actuator_jacobian_from(vel: Array, f: Array) -> Array:
+    """J[..., i, k] = f_i . d a_i / d q_k from joint velocities (..., 3, 3, 3) and axes (..., 3, 3)."""
+    return (
+        f[..., :, 0, None] * vel[..., :, 0, :]
+        + f[..., :, 1, None] * vel[..., :, 1, :]
+        + f[..., :, 2, None] * vel[..., :, 2, :]
+    )
+
+
+def jacobian(
+    design: Design, z: ArrayLike, psi: ArrayLike, theta: ArrayLike, *, return_mask: bool = False
+) -> Array | tuple[Array, Array]:
+    """Actuated Jacobian J = dl / d(z, psi, theta), (..., 3, 3), analytic.
+
+    Column 0 is dimensionless (m/m), columns 1 and 2 are in m/rad. Infeasible poses behave as in
+    :func:`complete_pose`.
+    """
+    z, psi, theta = _coords(z, psi, theta)
+    pose = _unchecked_pose(design, z, psi, theta)
+    ok, reasons = pose_feasibility(design, pose)
+    f = limb_axes(design.delta, design.gamma)[0]
+    with np.errstate(invalid="ignore", divide="ignore"):
+        _, _, vel = _pose_rates(design.a, design.delta, psi, theta, pose[..., 5])
+        jac = actuator_jacobian_from(vel, f)
+    return _finish(jac, ok, reasons, return_mask)
+
+
+def twist_jacobian(
+    design: Design, z: ArrayLike, psi: ArrayLike, theta: ArrayLike, *, return_mask: bool = False
+) -> Array | tuple[Array, Array]:
+    """Twist of the MP per unit dq, (..., 6, 3): rows (velocity of the MP centre; angular velocity)."""
+    z, psi, theta = _coords(z, psi, theta)
+    pose = _unchecked_pose(design, z, psi, theta)
+    ok, reasons = pose_feasibility(design, pose)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        t, _, _ = _pose_rates(design.a, design.delta, psi, theta, pose[..., 5])
+        e = euler_rate_matrix(psi, theta, pose[..., 5])
+        twist = np.concatenate([t[..., :3, :], e @ t[..., 3:, :]], axis=-2)
+    return _finish(twist, ok, reasons, return_mask)
+
+
+def forward_position(
+    design: Design, l: ArrayLike, guess: ArrayLike | None = None, *, tol: float = 1e-12, max_iter: int = 60
+) -> Array:
+    """Pose [x, y, z, psi, theta, phi] (6,) that produces actuator inputs ``l`` (3,), metres.
+
+    Damped Newton iteration on (z, psi, theta) with the analytic Jacobian, from ``guess`` (a full
+    pose (6,) or (z, psi, theta)) or, by default, from the level pose that matches the mean input.
+    Raises :class:`InfeasiblePoseError` at singular shapes (delta = 0 or gamma = 0), when no
+    assembly exists near the guess, or when the iteration does not converge to ``tol`` metres.
+    """
+    l = np.asarray(l, dtype=float)
+    if l.shape != (3,):
+        raise ValueError(f"l must have shape (3,) (one input per actuator, metres), got shape {l.shape}")
+    check_finite("l", l)
+    if design.delta == 0.0 or design.gamma == 0.0:
+        raise InfeasiblePoseError(
+            f"forward position is not unique at the singular shape delta={design.delta:g}, gamma={design.gamma:g} rad"
+        )
+    if guess is None:
+        level = _project(design, 0.0, 0.0, 0.0, "f", False) if _level_ok(design) else None
+        z0 = float(np.mean(l - level)) / np.sin(design.gamma) if level is not None else 0.0
+        q = np.array([z0, 0.0, 0.0])
+    else:
+        g = np.asarray(guess, dtype=float)
+        if g.shape == (6,):
+            q = g[2:5].copy()
+        elif g.shape == (3,):
+            q = g.copy()
+        else:
+            raise ValueError(f"guess must have shape (6,) (a pose) or (3,) (z, psi, theta), got {g.shape}")
+        check_finite("guess", q)
+
+    def residual(q: Array) -> tuple[Array, Array] | None:
+        if np.any(np.abs(q[1:]) >= 1.2):
+            return None
+        pose = _unchecked_pose(design, np.asarray(q[0]), np.asarray(q[1]), np.asarray(q[2]))
+        ok, _ = pose_feasibility(design, pose)
+        if not bool(ok):
+            return None
+        f = limb_axes(design.delta, design.gamma)[0]
+        return np.einsum("ij,ij->i", _limb_offsets(design, pose), f) - l, pose
+
+    res = residual(q)
+    if res is None:
+        raise InfeasiblePoseError(f"the initial guess {q} is not an assemblable pose")
+    err, pose = res
+    scale = max(design.a, design.b, float(np.max(np.abs(l))), 1e-3)
+    for _ in range(max_iter):
+        if np.max(np.abs(err)) <= tol * scale:
+            return pose
+        jac = jacobian(design, q[0], q[1], q[2])
+        try:
+            step = np.linalg.solve(jac, -err)
+        except np.linalg.LinAlgError as exc:
+            raise InfeasiblePoseError(f"singular Jacobian at q={q}: no unique forward solution") from exc
+        lam, accepted = 1.0, False
+        for _ in range(30):
+            trial = q + lam * step
+            res = residual(trial)
+            if res is not None and np.linalg.norm(res[0]) < np.linalg.norm(err):
+                q, (err, pose), accepted = trial, res, True
+                break
+            lam *= 0.5
+        if not accepted:
+            break
+    if np.max(np.abs(err)) <= tol * scale:
+        return pose
+    raise InfeasiblePoseError(
+        f"forward position did not converge for l={l} (residual {np.max(np.abs(err)):.3g} m): "
+        "no assembly near the guess, or inputs out of reach"
+    )
+
+
+def _level_ok(design: Design) -> bool:
+    pose = _unchecked_pose(design, np.asarray(0.0), np.asarray(0.0), np.asarray(0.0))
+    return bool(pose_feasibility(design, pose)[0])
