@@ -240,8 +240,12 @@ def forward_position(
 ) -> Array:
     """Pose [x, y, z, psi, theta, phi] (6,) that produces actuator inputs ``l`` (3,), metres.
 
-    Damped Newton iteration on (z, psi, theta) with the analytic Jacobian, from ``guess`` (a full
-    pose (6,) or (z, psi, theta)) or, by default, from the level pose that matches the mean input.
+    Damped Newton iteration on (z, psi, theta) with the analytic Jacobian. With ``guess`` (a full
+    pose (6,) or (z, psi, theta)) it returns the assembly reached from the guess (use the previous
+    pose when tracking). Without one it starts from the level pose at the height matching the mean
+    input; if that fails, from a 3 x 3 grid of tilts, returning the least tilted assembly found.
+    A stalled iteration retries along the straight path of inputs from its start to ``l``
+    (continuation). Several assemblies can exist for large tilts: pass a guess to pick one.
     Raises :class:`InfeasiblePoseError` at singular shapes (delta = 0 or gamma = 0), when no
     assembly exists near the guess, or when the iteration does not converge to ``tol`` metres.
     """
@@ -254,58 +258,85 @@ def forward_position(
             f"forward position is not unique at the singular shape delta={design.delta:g}, gamma={design.gamma:g} rad"
         )
     if guess is None:
-        level = _project(design, 0.0, 0.0, 0.0, "f", False) if _level_ok(design) else None
+        level = np.asarray(_project(design, 0.0, 0.0, 0.0, "f", False)) if _level_ok(design) else None
         z0 = float(np.mean(l - level)) / np.sin(design.gamma) if level is not None else 0.0
-        q = np.array([z0, 0.0, 0.0])
+        starts = [np.array([z0, p, t]) for p in (0.0, -0.2, 0.2) for t in (0.0, -0.2, 0.2)]
     else:
         g = np.asarray(guess, dtype=float)
         if g.shape == (6,):
-            q = g[2:5].copy()
+            starts = [g[2:5].copy()]
         elif g.shape == (3,):
-            q = g.copy()
+            starts = [g.copy()]
         else:
             raise ValueError(f"guess must have shape (6,) (a pose) or (3,) (z, psi, theta), got {g.shape}")
-        check_finite("guess", q)
-
-    def residual(q: Array) -> tuple[Array, Array] | None:
-        if np.any(np.abs(q[1:]) >= 1.2):
-            return None
-        pose = _unchecked_pose(design, np.asarray(q[0]), np.asarray(q[1]), np.asarray(q[2]))
-        ok, _ = pose_feasibility(design, pose)
-        if not bool(ok):
-            return None
-        f = limb_axes(design.delta, design.gamma)[0]
-        return np.einsum("ij,ij->i", _limb_offsets(design, pose), f) - l, pose
-
-    res = residual(q)
-    if res is None:
-        raise InfeasiblePoseError(f"the initial guess {q} is not an assemblable pose")
-    err, pose = res
+        check_finite("guess", starts[0])
+        if _inputs_at(design, starts[0]) is None:
+            raise InfeasiblePoseError(f"the guess {starts[0]} is not an assemblable pose")
     scale = max(design.a, design.b, float(np.max(np.abs(l))), 1e-3)
+    found = [q for q in [_solve_from(design, l, starts[0], tol * scale, max_iter)] if q is not None]
+    if not found:
+        found = [q for q in (_solve_from(design, l, q0, tol * scale, max_iter) for q0 in starts[1:]) if q is not None]
+    if found:
+        best = min(found, key=lambda q: float(np.hypot(q[1], q[2])))
+        return _unchecked_pose(design, np.asarray(best[0]), np.asarray(best[1]), np.asarray(best[2]))
+    raise InfeasiblePoseError(
+        f"forward position did not converge for l={l}: no assembly near the guess, or inputs out of reach"
+    )
+
+
+def _solve_from(design: Design, l: Array, q: Array, tol: float, max_iter: int) -> Array | None:
+    """Newton from q, then continuation in 8 and 64 steps from the inputs at q; None on failure."""
+    start = _inputs_at(design, q)
+    if start is None:
+        return None
+    for n_steps in (1, 8, 64):
+        qk: Array | None = q
+        for t in np.linspace(0.0, 1.0, n_steps + 1)[1:]:
+            assert qk is not None
+            qk = _newton(design, start[0] + t * (l - start[0]), qk, tol if t == 1.0 else 1e3 * tol, max_iter)
+            if qk is None:
+                break
+        if qk is not None:
+            return qk
+    return None
+
+
+def _inputs_at(design: Design, q: Array) -> tuple[Array, Array] | None:
+    """Actuator inputs and pose at q = (z, psi, theta), or None if q is not assemblable."""
+    if np.any(np.abs(q[1:]) >= 1.2):
+        return None
+    pose = _unchecked_pose(design, np.asarray(q[0]), np.asarray(q[1]), np.asarray(q[2]))
+    if not bool(pose_feasibility(design, pose)[0]):
+        return None
+    f = limb_axes(design.delta, design.gamma)[0]
+    return np.einsum("ij,ij->i", _limb_offsets(design, pose), f), pose
+
+
+def _newton(design: Design, target: Array, q: Array, tol: float, max_iter: int) -> Array | None:
+    """Damped Newton on (z, psi, theta) to inputs ``target``; None when it stalls."""
+    res = _inputs_at(design, q)
+    if res is None:
+        return None
+    err = res[0] - target
     for _ in range(max_iter):
-        if np.max(np.abs(err)) <= tol * scale:
-            return pose
+        if np.max(np.abs(err)) <= tol:
+            return q
         jac = jacobian(design, q[0], q[1], q[2])
         try:
             step = np.linalg.solve(jac, -err)
-        except np.linalg.LinAlgError as exc:
-            raise InfeasiblePoseError(f"singular Jacobian at q={q}: no unique forward solution") from exc
-        lam, accepted = 1.0, False
+        except np.linalg.LinAlgError:
+            return None
+        lam = 1.0
         for _ in range(30):
             trial = q + lam * step
-            res = residual(trial)
-            if res is not None and np.linalg.norm(res[0]) < np.linalg.norm(err):
-                q, (err, pose), accepted = trial, res, True
+            res = _inputs_at(design, trial)
+            if res is not None and np.linalg.norm(res[0] - target) < np.linalg.norm(err):
+                q, err = trial, res[0] - target
                 break
             lam *= 0.5
-        if not accepted:
-            break
-    if np.max(np.abs(err)) <= tol * scale:
-        return pose
-    raise InfeasiblePoseError(
-        f"forward position did not converge for l={l} (residual {np.max(np.abs(err)):.3g} m): "
-        "no assembly near the guess, or inputs out of reach"
-    )
+        else:
+            return None
+    return q if np.max(np.abs(err)) <= tol else None
 
 
 def _level_ok(design: Design) -> bool:

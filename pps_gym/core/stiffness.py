@@ -25,10 +25,10 @@ class SingularStiffnessError(InfeasiblePoseError):
 
 
 def _springs(name: str, k: ArrayLike) -> Array:
-    arr = np.broadcast_to(np.asarray(k, dtype=float), (3,)) if np.ndim(k) <= 1 else None
-    if arr is None or not np.all(np.isfinite(arr)) or np.any(arr <= 0):
+    arr = np.asarray(k, dtype=float)
+    if arr.shape not in ((), (3,)) or not np.all(np.isfinite(arr)) or np.any(arr <= 0):
         raise ValueError(f"{name} must be a positive finite stiffness in N/m (scalar or one per limb), got {k!r}")
-    return arr
+    return np.broadcast_to(arr, (3,))
 
 
 def stiffness_matrix(design: Design, pose: ArrayLike, k_actuator: ArrayLike, k_constraint: ArrayLike) -> Array:
