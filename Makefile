@@ -1,0 +1,39 @@
+# Set-up is part of every target: a fresh machine needs only Python 3.11 and make.
+PYTHON ?= python3.11
+VENV   := .venv
+PY     := $(VENV)/bin/python
+STAMP  := $(VENV)/.installed
+
+.PHONY: demo test lint bench reproduce install clean
+
+$(STAMP): pyproject.toml
+	test -x $(PY) || $(PYTHON) -m venv $(VENV)
+	$(PY) -m pip install --quiet -e ".[sim,dev]"
+	touch $(STAMP)
+
+install: $(STAMP)
+
+## demo: the main job on defaults (for now the paper reproduction, into out/demo)
+demo: $(STAMP)
+	$(PY) -m pps_gym.maps --out out/demo
+
+## test: lint, type-check the core, run the test suite
+test: $(STAMP)
+	$(VENV)/bin/ruff check pps_gym tests benchmarks
+	$(VENV)/bin/mypy
+	$(PY) -m pytest -q
+
+lint: $(STAMP)
+	$(VENV)/bin/ruff check pps_gym tests benchmarks
+	$(VENV)/bin/ruff format --check pps_gym tests benchmarks
+
+## bench: speed figures (ratios measured in the same run)
+bench: $(STAMP)
+	$(PY) -m benchmarks.run
+
+## reproduce: regenerate docs/reproduction.md, docs/figures and docs/data
+reproduce: $(STAMP)
+	$(PY) -m pps_gym.maps --out docs
+
+clean:
+	rm -rf out runs .pytest_cache .ruff_cache .mypy_cache

@@ -1,0 +1,13 @@
+"""Run every benchmark and print its figures: ``make bench`` or ``python -m benchmarks.run``."""
+
+from __future__ import annotations
+
+from benchmarks import bench_core
+
+
+def main() -> None:
+    bench_core.run()
+
+
+if __name__ == "__main__":
+    main()
