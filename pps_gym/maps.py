@@ -51,8 +51,7 @@ def _heatmap(path: Path, maps: IndexMaps, values: np.ndarray, title: str, log: b
     fig, ax = plt.subplots(figsize=(5.6, 4.4), dpi=110)
     shown = np.ma.masked_invalid(np.where(np.isinf(values), np.nan, values))
     norm = LogNorm(vmin=float(shown.min()), vmax=float(shown.max())) if log else None
-    cmap = matplotlib.colormaps["viridis"].copy()
-    cmap.set_bad("0.75")
+    cmap = matplotlib.colormaps["viridis"].with_extremes(bad="0.75")
     d, g = np.degrees(maps.deltas), np.degrees(maps.gammas)
     im = ax.pcolormesh(d, g, shown.T, shading="nearest", cmap=cmap, norm=norm)
     fig.colorbar(im, ax=ax)
