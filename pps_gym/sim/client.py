@@ -1,0 +1,64 @@
+"""The one object that owns a PyBullet client: connection, bodies by name, saved state, close."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import pybullet
+from pybullet_utils import bullet_client
+
+__all__ = ["PyBullet"]
+
+
+class PyBullet:
+    """A private PyBullet client (DIRECT by default, GUI on request), never the global one.
+
+    Holds the time step, the bodies by name and one saved state to restore on reset. ``close()``
+    is idempotent.
+    """
+
+    def __init__(self, dt: float, gui: bool = False, solver_iterations: int = 100, erp: float = 0.8) -> None:
+        mode = pybullet.GUI if gui else pybullet.DIRECT
+        self.client: Any = bullet_client.BulletClient(connection_mode=mode)
+        self.dt = dt
+        self.gui = gui
+        self.bodies: dict[str, int] = {}
+        self._state: int | None = None
+        c = self.client
+        c.resetSimulation()
+        c.setPhysicsEngineParameter(
+            fixedTimeStep=dt,
+            numSubSteps=0,
+            numSolverIterations=solver_iterations,
+            erp=erp,
+            deterministicOverlappingPairs=1,
+            enableConeFriction=1,
+        )
+        if gui:
+            c.configureDebugVisualizer(pybullet.COV_ENABLE_GUI, 0)
+
+    @property
+    def connected(self) -> bool:
+        return self.client is not None
+
+    def save(self) -> None:
+        """Save the current world as the state that :meth:`restore` returns to."""
+        if self._state is not None:
+            self.client.removeState(self._state)
+        self._state = self.client.saveState()
+
+    def restore(self) -> None:
+        """Restore the saved state (motor commands are not part of it: resend them)."""
+        if self._state is None:
+            raise RuntimeError("no state saved: call save() after building the world")
+        self.client.restoreState(stateId=self._state)
+
+    def close(self) -> None:
+        """Disconnect; calling it again does nothing."""
+        if self.client is not None:
+            try:
+                self.client.disconnect()
+            finally:
+                self.client = None
+                self.bodies.clear()
+                self._state = None

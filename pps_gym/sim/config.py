@@ -1,0 +1,93 @@
+"""Simulation settings of the 3-PPS PyBullet model (units: kg, m, s, N)."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, fields
+
+from ..core.design import check_range
+
+__all__ = ["SimConfig"]
+
+
+@dataclass(frozen=True)
+class SimConfig:
+    """Physical and numerical parameters of :class:`~pps_gym.sim.PPSSim`.
+
+    Springs are explicit PD forces (``PD_CONTROL``, evaluated inside every physics step), so they must
+    satisfy k dt^2 / m << 1 and c dt / m << 1 for the lightest link they act on; the defaults
+    (dt = 1 ms, 0.5 kg links, k_a = 2e4 N/m, k_c = 1e5 N/m) give 0.04 and 0.2. The constructor
+    enforces k dt^2 / m <= 0.5 and c dt / m <= 0.5.
+
+    Attributes
+    ----------
+    dt : physics time step, s.
+    gravity : acceleration along world Z, m/s^2 (0 disables gravity).
+    k_actuator, actuator_damping : actuator spring along f_i (the paper's K_p), N/m and N s/m.
+    k_constraint, constraint_damping : limb-plane spring along n_i that models the constraint
+        compliance k_c, N/m and N s/m.
+    passive_damping : viscous damping of the passive prismatic joints along g_i, N s/m.
+    mp_mass : moving platform mass, kg; its COM is the MP centre.
+    carriage_mass, constraint_link_mass, slider_mass, arm_mass : limb link masses, kg
+        (carriage after the active joint, constraint link after the n_i spring, slider after the
+        passive joint, arm: the link of the shape actuator R of limbs 2 and 3).
+    actuator_range : (min, max) stroke of the active joints, m.
+    shape_speed_limit : speed limit of the shape actuator R, rad/s.
+    shape_max_torque : torque limit of R, N m (far above the loop torques).
+    solver_iterations, erp : constraint solver iterations and the global error reduction used by
+        the loop-closure constraints.
+    max_closure_error, max_constraint_force, max_spring_force, max_joint_speed : guard thresholds
+        (m, N, N, m/s or rad/s) above which :meth:`PPSSim.health` reports a failure.
+    limit_margin : a joint closer than this to a hard stop (actuator range, passive stroke) counts as
+        jammed, m.
+    """
+
+    dt: float = 1e-3
+    gravity: float = -9.81
+    k_actuator: float = 2e4
+    actuator_damping: float = 150.0
+    k_constraint: float = 1e5
+    constraint_damping: float = 150.0
+    passive_damping: float = 5.0
+    mp_mass: float = 1.0
+    carriage_mass: float = 0.5
+    constraint_link_mass: float = 0.5
+    slider_mass: float = 0.1
+    arm_mass: float = 1.0
+    actuator_range: tuple[float, float] = (0.0, 0.8)
+    shape_speed_limit: float = 0.5
+    shape_max_torque: float = 1e5
+    solver_iterations: int = 100
+    erp: float = 0.8
+    max_closure_error: float = 5e-4
+    max_constraint_force: float = 1e4
+    max_spring_force: float = 3e3
+    max_joint_speed: float = 10.0
+    limit_margin: float = 5e-4
+
+    def __post_init__(self) -> None:
+        positive = {f.name for f in fields(self)} - {"gravity", "actuator_range", "solver_iterations", "erp"}
+        for name in sorted(positive):
+            check_range(name, getattr(self, name), 0.0, math.inf, low_open=True)
+        check_range("gravity", self.gravity, -math.inf, math.inf, low_open=True)
+        check_range("erp", self.erp, 0.0, 1.0, low_open=True)
+        if not isinstance(self.solver_iterations, int) or not 1 <= self.solver_iterations <= 10_000:
+            raise ValueError(f"solver_iterations must be an integer in [1, 10000], got {self.solver_iterations!r}")
+        lo, hi = (float(v) for v in self.actuator_range)
+        if not (math.isfinite(lo) and math.isfinite(hi) and lo < hi):
+            raise ValueError(f"actuator_range must be (min, max) with min < max in metres, got {self.actuator_range!r}")
+        object.__setattr__(self, "actuator_range", (lo, hi))
+        for k_name, c_name, mass in (
+            ("k_actuator", "actuator_damping", self.carriage_mass),
+            ("k_constraint", "constraint_damping", self.constraint_link_mass),
+        ):
+            k, c = getattr(self, k_name), getattr(self, c_name)
+            if k * self.dt**2 / mass > 0.5:
+                raise ValueError(
+                    f"{k_name} * dt^2 / mass = {k * self.dt**2 / mass:.3g} must be <= 0.5 for a stable explicit "
+                    f"spring: lower {k_name} or dt, or raise the link mass"
+                )
+            if c * self.dt / mass > 0.5:
+                raise ValueError(
+                    f"{c_name} * dt / mass = {c * self.dt / mass:.3g} must be <= 0.5 for stable explicit damping"
+                )

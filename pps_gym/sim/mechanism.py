@@ -1,0 +1,175 @@
+"""Build the 3-PPS multibody from a core Design, so the simulated geometry cannot drift from the model.
+
+Tree (one multibody, fixed base at the base centroid):
+  limb 1: base -P(f_1)-> carriage_1 -P(n_1)-> constraint_1 -P(g_1)-> slider_1 -S-> platform
+  limb k in {2, 3}: base -R(z at B_k)-> arm_k -P(f)-> carriage_k -P(n)-> constraint_k -P(g)-> slider_k
+and the loops of limbs 2 and 3 are closed by point-to-point constraints slider_k <-> platform at A_k
+(spherical joints). The shape actuator R turns arm_2 to -delta and arm_3 to +delta; the axes of limbs
+2 and 3 are those of delta = 0 in the arm frame, which R rotates into f_k, n_k, g_k of the current delta.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+import pybullet
+
+from ..core import Design, limb_axes, triangle_points
+from .config import SimConfig
+
+__all__ = ["Mechanism", "build_mechanism"]
+
+LIMBS = (1, 2, 3)
+
+
+@dataclass
+class Mechanism:
+    """Handles of the built multibody: link indices by name and the loop-closure constraint ids."""
+
+    body: int
+    links: dict[str, int]
+    loop_constraints: dict[int, int]
+    platform_offset: np.ndarray  # A_1 to the MP centre, in the MP frame (m)
+    platform_points: np.ndarray  # a'_i (3, 3), MP frame (m)
+    active: list[int] = field(default_factory=list)
+    constraint: list[int] = field(default_factory=list)
+    passive: list[int] = field(default_factory=list)
+    shape: list[int] = field(default_factory=list)
+
+
+def build_mechanism(client: Any, design: Design, config: SimConfig) -> Mechanism:
+    """Create the multibody in ``client`` (a BulletClient) and return its handles."""
+    c = client
+    a_pts, b_pts = triangle_points(design.a), triangle_points(design.b)
+    f1, g1, n1 = (v[0] for v in limb_axes(design.delta, design.gamma))
+    f0, g0, n0 = (v[1] for v in limb_axes(0.0, design.gamma))  # limbs 2 and 3 in their arm frames
+    r_mp = design.a / np.sqrt(3.0)
+
+    def vis(shape: int, **kw: Any) -> int:
+        return int(c.createVisualShape(shape, **kw))
+
+    v_car = vis(pybullet.GEOM_BOX, halfExtents=[0.015, 0.015, 0.015], rgbaColor=[0.2, 0.4, 0.8, 1])
+    v_con = vis(pybullet.GEOM_BOX, halfExtents=[0.01, 0.01, 0.01], rgbaColor=[0.8, 0.5, 0.2, 1])
+    v_sli = vis(pybullet.GEOM_SPHERE, radius=0.01, rgbaColor=[0.3, 0.3, 0.3, 1])
+    v_arm = vis(pybullet.GEOM_BOX, halfExtents=[0.03, 0.01, 0.005], rgbaColor=[0.5, 0.5, 0.5, 1])
+    v_mp = vis(
+        pybullet.GEOM_CYLINDER,
+        radius=r_mp,
+        length=0.01,
+        rgbaColor=[0.7, 0.7, 0.75, 1],
+        visualFramePosition=list(-a_pts[0]),
+    )
+    v_base = vis(
+        pybullet.GEOM_CYLINDER,
+        radius=design.b / np.sqrt(3.0) * 1.2,
+        length=0.01,
+        rgbaColor=[0.35, 0.35, 0.4, 1],
+        visualFramePosition=[0, 0, -0.01],
+    )
+
+    # Collision shapes give each link its inertia; collisions of the mechanism's links are filtered out.
+    s_small = int(c.createCollisionShape(pybullet.GEOM_SPHERE, radius=0.02))
+    s_arm = int(c.createCollisionShape(pybullet.GEOM_BOX, halfExtents=[0.03, 0.03, 0.01]))
+    s_mp = int(
+        c.createCollisionShape(pybullet.GEOM_CYLINDER, radius=r_mp, height=0.01, collisionFramePosition=list(-a_pts[0]))
+    )
+    names: list[str] = []
+    masses, visuals, shapes, positions, parents, types, axes = [], [], [], [], [], [], []
+
+    def add(
+        name: str,
+        parent: str | None,
+        mass: float,
+        visual: int,
+        pos: np.ndarray,
+        jtype: int,
+        axis: np.ndarray,
+        shape: int,
+    ) -> None:
+        names.append(name)
+        masses.append(mass)
+        visuals.append(visual)
+        shapes.append(shape)
+        positions.append([float(v) for v in pos])
+        parents.append(0 if parent is None else names.index(parent) + 1)
+        types.append(jtype)
+        axes.append([float(v) for v in axis])
+
+    zero3, z_axis = np.zeros(3), np.array([0.0, 0.0, 1.0])
+    add("carriage_1", None, config.carriage_mass, v_car, b_pts[0], pybullet.JOINT_PRISMATIC, f1, s_small)
+    add("constraint_1", "carriage_1", config.constraint_link_mass, v_con, zero3, pybullet.JOINT_PRISMATIC, n1, s_small)
+    add("slider_1", "constraint_1", config.slider_mass, v_sli, zero3, pybullet.JOINT_PRISMATIC, g1, s_small)
+    add("platform", "slider_1", config.mp_mass, v_mp, zero3, pybullet.JOINT_SPHERICAL, z_axis, s_mp)
+    for k in (2, 3):
+        add(f"arm_{k}", None, config.arm_mass, v_arm, b_pts[k - 1], pybullet.JOINT_REVOLUTE, z_axis, s_arm)
+        add(f"carriage_{k}", f"arm_{k}", config.carriage_mass, v_car, zero3, pybullet.JOINT_PRISMATIC, f0, s_small)
+        add(
+            f"constraint_{k}",
+            f"carriage_{k}",
+            config.constraint_link_mass,
+            v_con,
+            zero3,
+            pybullet.JOINT_PRISMATIC,
+            n0,
+            s_small,
+        )
+        add(f"slider_{k}", f"constraint_{k}", config.slider_mass, v_sli, zero3, pybullet.JOINT_PRISMATIC, g0, s_small)
+
+    n = len(names)
+    inertial_pos = [[0.0, 0.0, 0.0]] * n
+    inertial_pos[names.index("platform")] = [float(v) for v in -a_pts[0]]  # COM at the MP centre
+    body = c.createMultiBody(
+        baseMass=0.0,
+        baseCollisionShapeIndex=-1,
+        baseVisualShapeIndex=v_base,
+        basePosition=[0.0, 0.0, 0.0],
+        linkMasses=masses,
+        linkCollisionShapeIndices=shapes,
+        linkVisualShapeIndices=visuals,
+        linkPositions=positions,
+        linkOrientations=[[0.0, 0.0, 0.0, 1.0]] * n,
+        linkInertialFramePositions=inertial_pos,
+        linkInertialFrameOrientations=[[0.0, 0.0, 0.0, 1.0]] * n,
+        linkParentIndices=parents,
+        linkJointTypes=types,
+        linkJointAxis=axes,
+    )
+    links = {name: i for i, name in enumerate(names)}
+    for j in range(-1, n):
+        c.changeDynamics(body, j, linearDamping=0.0, angularDamping=0.0)
+        c.setCollisionFilterGroupMask(body, j, 0, 0)
+
+    loops = {}
+    for k in (2, 3):
+        cid = c.createConstraint(
+            body,
+            links[f"slider_{k}"],
+            body,
+            links["platform"],
+            pybullet.JOINT_POINT2POINT,
+            [0.0, 0.0, 0.0],
+            [0.0, 0.0, 0.0],
+            [float(v) for v in a_pts[k - 1]],
+        )
+        loops[k] = int(cid)
+
+    mech = Mechanism(
+        body=int(body),
+        links=links,
+        loop_constraints=loops,
+        platform_offset=-a_pts[0],
+        platform_points=a_pts,
+        active=[links[f"carriage_{k}"] for k in LIMBS],
+        constraint=[links[f"constraint_{k}"] for k in LIMBS],
+        passive=[links[f"slider_{k}"] for k in LIMBS],
+        shape=[links["arm_2"], links["arm_3"]],
+    )
+    lo, hi = config.actuator_range
+    for j in mech.active:
+        c.changeDynamics(body, j, jointLowerLimit=lo, jointUpperLimit=hi)
+    if np.isfinite(design.passive_stroke):
+        for j in mech.passive:
+            c.changeDynamics(body, j, jointLowerLimit=-design.passive_stroke, jointUpperLimit=design.passive_stroke)
+    return mech

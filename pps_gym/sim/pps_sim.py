@@ -1,0 +1,311 @@
+"""PPSSim: the PyBullet model of the reconfigurable 3-PPS, driven in the core's conventions."""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+import pybullet
+from numpy.typing import ArrayLike, NDArray
+
+from ..core import Design, complete_pose, limb_axes, limb_points, pose_delta0, triangle_points
+from ..core.design import check_finite, check_range
+from ..core.rotations import euler_from_matrix
+from .client import PyBullet
+from .config import SimConfig
+from .mechanism import Mechanism, build_mechanism
+
+__all__ = ["PPSSim"]
+
+Array = NDArray[np.float64]
+
+
+class PPSSim:
+    """The 3-PPS in its own PyBullet client.
+
+    Parameters
+    ----------
+    design : the core :class:`~pps_gym.core.Design`; the geometry is generated from it.
+    config : physical and numerical settings.
+    gui : open the PyBullet GUI instead of the headless DIRECT client.
+    home : (z, psi, theta) of the initial pose in metres and radians (at delta = 0: (x, z, theta)).
+
+    The actuators are explicit PD springs (stiffness ``config.k_actuator``) towards the targets given
+    by :meth:`set_actuator_targets`; the limb-plane constraint compliance is a spring of stiffness
+    ``config.k_constraint`` along each n_i. The shape actuator R is position controlled, moving at
+    most ``config.shape_speed_limit`` rad/s towards the target of :meth:`set_shape`.
+    """
+
+    def __init__(
+        self,
+        design: Design,
+        config: SimConfig | None = None,
+        gui: bool = False,
+        home: tuple[float, float, float] = (0.3, 0.0, 0.0),
+    ) -> None:
+        self.design = design
+        self.config = config or SimConfig()
+        self._pb = PyBullet(self.config.dt, gui, self.config.solver_iterations, self.config.erp)
+        c = self._pb.client
+        c.setGravity(0.0, 0.0, self.config.gravity)
+        self.mech: Mechanism = build_mechanism(c, design, self.config)
+        self._pb.bodies["pps"] = self.mech.body
+        if design.delta == 0.0:
+            self.home_pose = np.asarray(pose_delta0(design, *home), dtype=float)
+        else:
+            self.home_pose = np.asarray(complete_pose(design, *home), dtype=float)
+        self.home_inputs = self._inputs_of(self.home_pose)
+        self._write_joint_state(self.home_pose, design.delta)
+        self._joints = self.mech.active + self.mech.constraint + self.mech.passive + self.mech.shape
+        self._pb.save()
+        self._l_target = self.home_inputs.copy()
+        self._delta_target = design.delta
+        self._wrench: tuple[Array, Array, Array] | None = None
+        self.reset()
+
+    # ----------------------------------------------------------------- set-up
+    def _inputs_of(self, pose: Array) -> Array:
+        f = limb_axes(self.design.delta, self.design.gamma)[0]
+        return np.einsum("ij,ij->i", limb_points(self.design, pose) - triangle_points(self.design.b), f)
+
+    def _write_joint_state(self, pose: Array, delta: float) -> None:
+        c, m = self._pb.client, self.mech
+        f, g, _ = limb_axes(delta, self.design.gamma)
+        off = limb_points(self.design, pose) - triangle_points(self.design.b)
+        l, d = np.einsum("ij,ij->i", off, f), np.einsum("ij,ij->i", off, g)
+        for i in range(3):
+            c.resetJointState(m.body, m.active[i], float(l[i]))
+            c.resetJointState(m.body, m.constraint[i], 0.0)
+            c.resetJointState(m.body, m.passive[i], float(d[i]))
+        c.resetJointState(m.body, m.shape[0], -delta)
+        c.resetJointState(m.body, m.shape[1], delta)
+        quat = c.getQuaternionFromEuler([float(pose[3]), float(pose[4]), float(pose[5])])
+        c.resetJointStateMultiDof(m.body, m.links["platform"], targetValue=list(quat))
+
+    def _send_commands(self) -> None:
+        """(Re)send every motor command: they are not part of a saved state."""
+        c, m, cfg = self._pb.client, self.mech, self.config
+        body = m.body
+        c.setJointMotorControlArray(body, self._joints, pybullet.VELOCITY_CONTROL, forces=[0.0] * len(self._joints))
+        c.setJointMotorControlMultiDof(
+            body,
+            m.links["platform"],
+            pybullet.POSITION_CONTROL,
+            targetPosition=[0, 0, 0, 1],
+            positionGain=0.0,
+            velocityGain=0.0,
+            force=[0.0, 0.0, 0.0],
+        )
+        big = 1e7
+        c.setJointMotorControlArray(
+            body,
+            m.constraint,
+            pybullet.PD_CONTROL,
+            targetPositions=[0.0] * 3,
+            targetVelocities=[0.0] * 3,
+            positionGains=[cfg.k_constraint] * 3,
+            velocityGains=[cfg.constraint_damping] * 3,
+            forces=[big] * 3,
+        )
+        c.setJointMotorControlArray(
+            body,
+            m.passive,
+            pybullet.PD_CONTROL,
+            targetPositions=[0.0] * 3,
+            targetVelocities=[0.0] * 3,
+            positionGains=[0.0] * 3,
+            velocityGains=[cfg.passive_damping] * 3,
+            forces=[big] * 3,
+        )
+        self._send_actuators()
+        self._send_shape()
+
+    def _send_actuators(self) -> None:
+        cfg = self.config
+        self._pb.client.setJointMotorControlArray(
+            self.mech.body,
+            self.mech.active,
+            pybullet.PD_CONTROL,
+            targetPositions=[float(v) for v in self._l_target],
+            targetVelocities=[0.0] * 3,
+            positionGains=[cfg.k_actuator] * 3,
+            velocityGains=[cfg.actuator_damping] * 3,
+            forces=[1e7] * 3,
+        )
+
+    def _send_shape(self) -> None:
+        c, m, cfg = self._pb.client, self.mech, self.config
+        for joint, target in zip(m.shape, (-self._delta_target, self._delta_target), strict=True):
+            c.setJointMotorControl2(
+                m.body,
+                joint,
+                pybullet.POSITION_CONTROL,
+                targetPosition=target,
+                targetVelocity=0.0,
+                positionGain=1.0,
+                velocityGain=1.0,
+                maxVelocity=cfg.shape_speed_limit,
+                force=cfg.shape_max_torque,
+            )
+
+    # ------------------------------------------------------------- commands
+    def reset(self) -> None:
+        """Return to the home pose and shape (restores the saved state, resends the commands)."""
+        self._pb.restore()
+        self._l_target = self.home_inputs.copy()
+        self._delta_target = self.design.delta
+        self._wrench = None
+        self._send_commands()
+
+    def set_actuator_targets(self, l: ArrayLike) -> None:
+        """Targets of the three actuators in metres, along f_i from B_i (the core's ``inverse_position``)."""
+        target = np.asarray(l, dtype=float)
+        if target.shape != (3,):
+            raise ValueError(f"l must have shape (3,) (metres, one per actuator), got shape {target.shape}")
+        check_finite("l", target)
+        lo, hi = self.config.actuator_range
+        if np.any(target < lo) or np.any(target > hi):
+            raise ValueError(f"l must be within actuator_range [{lo:g}, {hi:g}] m, got {target}")
+        self._l_target = target.copy()
+        self._send_actuators()
+
+    def set_shape(self, delta: float) -> None:
+        """Target of the shape actuator R: limbs 2 and 3 turn to -delta and +delta (radians, [0, pi/2])."""
+        self._delta_target = check_range("delta", delta, 0.0, math.pi / 2)
+        self._send_shape()
+
+    def apply_external_wrench(
+        self, force: ArrayLike, torque: ArrayLike = (0.0, 0.0, 0.0), point: ArrayLike | None = None
+    ) -> None:
+        """Hold a world-frame force (N) at ``point`` (world, m; default the MP centre) and a torque (N m)
+        on the MP until :meth:`clear_external_wrench`. The point is fixed to the MP."""
+        f, t = np.asarray(force, dtype=float), np.asarray(torque, dtype=float)
+        for name, v in (("force", f), ("torque", t)):
+            if v.shape != (3,):
+                raise ValueError(f"{name} must have shape (3,), got {v.shape}")
+            check_finite(name, v)
+        centre, rot = self._platform_frame()
+        local = np.zeros(3)
+        if point is not None:
+            p = np.asarray(point, dtype=float)
+            if p.shape != (3,):
+                raise ValueError(f"point must have shape (3,) (world frame, m), got {p.shape}")
+            check_finite("point", p)
+            local = rot.T @ (p - centre)
+        self._wrench = (f, t, local)
+
+    def clear_external_wrench(self) -> None:
+        """Stop applying the external wrench."""
+        self._wrench = None
+
+    def step(self, n: int = 1) -> None:
+        """Advance ``n`` physics steps of ``config.dt`` seconds."""
+        if not isinstance(n, int | np.integer) or n < 0:
+            raise ValueError(f"n must be a non-negative integer number of physics steps, got {n!r}")
+        c, body, mp = self._pb.client, self.mech.body, self.mech.links["platform"]
+        if self._wrench is None:
+            for _ in range(n):
+                c.stepSimulation()
+            return
+        f, t, local = self._wrench
+        flist, tlist = f.tolist(), t.tolist()
+        for _ in range(n):
+            centre, rot = self._platform_frame()
+            c.applyExternalForce(body, mp, flist, (centre + rot @ local).tolist(), pybullet.WORLD_FRAME)
+            if np.any(t):
+                c.applyExternalTorque(body, mp, tlist, pybullet.WORLD_FRAME)
+            c.stepSimulation()
+
+    # ------------------------------------------------------------ sensing
+    def _platform_frame(self) -> tuple[Array, Array]:
+        state = self._pb.client.getLinkState(self.mech.body, self.mech.links["platform"], computeForwardKinematics=1)
+        rot = np.array(self._pb.client.getMatrixFromQuaternion(state[1])).reshape(3, 3)
+        return np.array(state[0]), rot
+
+    def platform_pose(self) -> Array:
+        """Ground-truth MP pose [x, y, z, psi, theta, phi] (m, rad) in the core's convention."""
+        centre, rot = self._platform_frame()
+        return np.concatenate([centre, euler_from_matrix(rot)])
+
+    def actuator_positions(self) -> Array:
+        """Measured actuator inputs l_i (3,), metres."""
+        states = self._pb.client.getJointStates(self.mech.body, self.mech.active)
+        return np.array([s[0] for s in states])
+
+    def actuator_velocities(self) -> Array:
+        """Measured actuator speeds dl_i/dt (3,), m/s."""
+        states = self._pb.client.getJointStates(self.mech.body, self.mech.active)
+        return np.array([s[1] for s in states])
+
+    def shape_angle(self) -> float:
+        """Current base shape delta (rad): the mean of the two mirrored R joint angles."""
+        s2, s3 = self._pb.client.getJointStates(self.mech.body, self.mech.shape)
+        return 0.5 * (s3[0] - s2[0])
+
+    def health(self) -> dict[str, Any]:
+        """Guard for the latest step: loop closure, forces, speeds, limits, finiteness.
+
+        Keys: ``ok`` (bool), ``reason`` ('' when ok), ``finite``, ``closure_error`` (m),
+        ``max_constraint_force`` (N, loop-closure constraints), ``max_spring_force`` (N, actuator and
+        constraint springs), ``max_joint_speed`` (m/s or rad/s), ``at_limit`` (bool).
+        """
+        c, m, cfg = self._pb.client, self.mech, self.config
+        states = c.getJointStates(m.body, self._joints)
+        q = np.array([s[0] for s in states])
+        qd = np.array([s[1] for s in states])
+        centre, rot = self._platform_frame()
+        closure = 0.0
+        for k in (2, 3):
+            slider = np.array(c.getLinkState(m.body, m.passive[k - 1], computeForwardKinematics=1)[0])
+            closure = max(closure, float(np.linalg.norm(slider - (centre + rot @ m.platform_points[k - 1]))))
+        loop_force = max(float(np.linalg.norm(c.getConstraintState(cid))) for cid in m.loop_constraints.values())
+        l, cdef = q[:3], q[3:6]
+        spring = float(
+            max(np.max(np.abs(self._l_target - l)) * cfg.k_actuator, np.max(np.abs(cdef)) * cfg.k_constraint)
+        )
+        lo, hi = cfg.actuator_range
+        margin = cfg.limit_margin
+        at_limit = bool(np.any(l <= lo + margin) or np.any(l >= hi - margin))
+        if math.isfinite(self.design.passive_stroke):
+            at_limit |= bool(np.any(np.abs(q[6:9]) >= self.design.passive_stroke - margin))
+        finite = bool(np.all(np.isfinite(q)) and np.all(np.isfinite(qd)) and np.all(np.isfinite(centre)))
+        speed = float(np.max(np.abs(qd))) if finite else math.inf
+        checks = [
+            (not finite, "non-finite state"),
+            (closure > cfg.max_closure_error, f"loop-closure error {closure:.3g} m > {cfg.max_closure_error:g} m"),
+            (
+                loop_force > cfg.max_constraint_force,
+                f"loop constraint force {loop_force:.3g} N > {cfg.max_constraint_force:g} N",
+            ),
+            (spring > cfg.max_spring_force, f"spring force {spring:.3g} N > {cfg.max_spring_force:g} N"),
+            (speed > cfg.max_joint_speed, f"joint speed {speed:.3g} > {cfg.max_joint_speed:g}"),
+            (at_limit, f"a joint is within {margin:g} m of a hard stop (jammed)"),
+        ]
+        reason = next((msg for bad, msg in checks if bad), "")
+        return {
+            "ok": reason == "",
+            "reason": reason,
+            "finite": finite,
+            "closure_error": closure,
+            "max_constraint_force": loop_force,
+            "max_spring_force": spring,
+            "max_joint_speed": speed,
+            "at_limit": at_limit,
+        }
+
+    def close(self) -> None:
+        """Disconnect the client; idempotent."""
+        self._pb.close()
+
+    def __enter__(self) -> PPSSim:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+    def __del__(self) -> None:
+        try:
+            self.close()
+        except Exception:
+            pass

@@ -1,0 +1,79 @@
+"""The issue's validation experiments, at the issue's sizes (about 30 s in all)."""
+
+import math
+
+import numpy as np
+import pytest
+
+from pps_gym.sim.validate import (
+    check_compliance,
+    check_determinism,
+    check_guard,
+    check_pose,
+    check_shape_sweep,
+    compared_terms,
+)
+
+
+def test_pose_without_and_with_gravity():
+    out = check_pose(50, seed=0)
+    assert max(out["pos_err"]) < 1e-4
+    assert max(out["ang_err"]) < 0.01
+    assert max(out["grav_disp"]) > 1e-4  # gravity really moved the MP
+    assert max(out["grav_err"]) < 2e-4
+    assert np.ptp(out["deltas"]) > math.radians(60)
+
+
+def test_pose_at_gamma_60():
+    out = check_pose(10, seed=1, gamma=math.radians(60))
+    assert max(out["pos_err"]) < 1e-4 and max(out["ang_err"]) < 0.01 and max(out["grav_err"]) < 2e-4
+
+
+def test_compliance_matches_the_6x6_model():
+    rows = check_compliance()
+    assert len(rows) == 2 * 4 * 2
+    for row in rows:
+        mask = compared_terms(row)
+        assert mask.sum() >= 5
+        ratio = row["sim"][mask] / row["model"][mask]
+        assert np.all(np.abs(ratio - 1) < 0.05), (row["gamma"], row["delta"], row["point"], ratio)
+    # and the near-singular growth is real in the simulation
+    lateral = {r["delta"]: r["sim"][0] for r in rows if r["gamma"] == 90 and r["point"] == "centre"}
+    assert lateral[5] > 50 * lateral[60]
+
+
+def test_shape_sweep_holds_the_loops_and_the_pose():
+    out = check_shape_sweep()
+    assert out["finite"]
+    assert min(out["delta"]) < math.radians(2.5) and max(out["delta"]) > math.radians(59)
+    assert max(out["closure"]) < 5e-4
+    assert max(out["pose_err"]) < 5e-4
+
+
+def test_guard_flags_jams_quickly_and_reset_recovers():
+    out = check_guard()
+    assert out["conflict"]["step"] is not None and out["conflict"]["step"] <= 2 and out["conflict"]["finite"]
+    lim = out["limit"]
+    assert lim["reached_step"] is not None and lim["flagged_step"] is not None
+    assert lim["flagged_step"] - lim["reached_step"] <= 2 and lim["finite"]
+    jam = out["shape_jam"]
+    assert jam["model_infeasible_step"] is not None and jam["flagged_step"] is not None
+    assert jam["flagged_step"] - jam["model_infeasible_step"] <= 2 and jam["finite"]
+    assert out["conflict_recovered"] and out["limit_recovered"] and out["shape_jam_recovered"]
+
+
+def test_determinism():
+    out = check_determinism()
+    assert out == {k: True for k in out}
+    assert set(out) == {"two_instances_identical", "reset_replay_identical", "interleaved_identical", "moved"}
+
+
+@pytest.mark.parametrize("seed", [5])
+def test_validation_report(tmp_path, seed):
+    from pps_gym.sim.validate import main
+
+    assert main(["--out", str(tmp_path), "--cases", "3"]) == 0
+    text = (tmp_path / "validation.md").read_text()
+    assert "## 2. Compliance" in text and "interleaved identical: True" in text
+    assert (tmp_path / "compliance.png").stat().st_size > 10_000
+    assert (tmp_path / "shape_sweep.png").stat().st_size > 10_000
