@@ -4,7 +4,7 @@ VENV   := .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
 
-.PHONY: demo test lint bench reproduce install clean
+.PHONY: demo test lint bench reproduce validate install clean
 
 $(STAMP): pyproject.toml
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
@@ -34,6 +34,10 @@ bench: $(STAMP)
 ## reproduce: regenerate docs/reproduction.md, docs/figures and docs/data
 reproduce: $(STAMP)
 	$(PY) -m pps_gym.maps --out docs
+
+## validate: PyBullet model against the analytic core, into docs/validation (about 1 min)
+validate: $(STAMP)
+	$(PY) -m pps_gym.sim.validate --out docs/validation
 
 clean:
 	rm -rf out runs .pytest_cache .ruff_cache .mypy_cache

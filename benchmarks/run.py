@@ -2,11 +2,12 @@
 
 from __future__ import annotations
 
-from benchmarks import bench_core
+from benchmarks import bench_core, bench_sim
 
 
 def main() -> None:
     bench_core.run()
+    bench_sim.run()
 
 
 if __name__ == "__main__":

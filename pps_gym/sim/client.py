@@ -13,14 +13,17 @@ __all__ = ["PyBullet"]
 class PyBullet:
     """A private PyBullet client (DIRECT by default, GUI on request), never the global one.
 
-    Holds the time step, the bodies by name and one saved state to restore on reset. ``close()``
-    is idempotent.
+    Holds the physics time step ``dt`` (s), the physics steps per control step ``substeps``, the
+    bodies by name and one saved state to restore on reset. ``close()`` is idempotent.
     """
 
-    def __init__(self, dt: float, gui: bool = False, solver_iterations: int = 100, erp: float = 0.8) -> None:
+    def __init__(
+        self, dt: float, substeps: int = 1, gui: bool = False, solver_iterations: int = 100, erp: float = 0.8
+    ) -> None:
         mode = pybullet.GUI if gui else pybullet.DIRECT
         self.client: Any = bullet_client.BulletClient(connection_mode=mode)
         self.dt = dt
+        self.substeps = substeps
         self.gui = gui
         self.bodies: dict[str, int] = {}
         self._state: int | None = None

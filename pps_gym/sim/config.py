@@ -23,7 +23,10 @@ class SimConfig:
     ----------
     dt : physics time step, s.
     gravity : acceleration along world Z, m/s^2 (0 disables gravity).
-    k_actuator, actuator_damping : actuator spring along f_i (the paper's K_p), N/m and N s/m.
+    k_actuator, actuator_damping : actuator spring along f_i (the paper's K_p), N/m and N s/m, in
+        series with a stiff position servo (a series-elastic actuator).
+    actuator_speed_limit : speed limit of the servos, m/s.
+    actuator_max_force : force limit of the servos, N (far above the spring forces).
     k_constraint, constraint_damping : limb-plane spring along n_i that models the constraint
         compliance k_c, N/m and N s/m.
     passive_damping : viscous damping of the passive prismatic joints along g_i, N s/m.
@@ -32,14 +35,19 @@ class SimConfig:
         (carriage after the active joint, constraint link after the n_i spring, slider after the
         passive joint, arm: the link of the shape actuator R of limbs 2 and 3).
     actuator_range : (min, max) stroke of the active joints, m.
+    substeps : physics steps per control step (:meth:`PPSSim.control_step`).
     shape_speed_limit : speed limit of the shape actuator R, rad/s.
     shape_max_torque : torque limit of R, N m (far above the loop torques).
+    shape_position_gain, shape_velocity_gain : gains of R's position-control motor (PyBullet's
+        dimensionless motor gains in (0, 1]; 1 holds the shape rigidly).
     solver_iterations, erp : constraint solver iterations and the global error reduction used by
         the loop-closure constraints.
     max_closure_error, max_constraint_force, max_spring_force, max_joint_speed : guard thresholds
         (m, N, N, m/s or rad/s) above which :meth:`PPSSim.health` reports a failure.
     limit_margin : a joint closer than this to a hard stop (actuator range, passive stroke) counts as
         jammed, m.
+    spherical_range : largest tilt of the MP that the spherical joints allow, rad; beyond it the
+        mechanism counts as jammed.
     """
 
     dt: float = 1e-3
@@ -55,22 +63,40 @@ class SimConfig:
     slider_mass: float = 0.1
     arm_mass: float = 1.0
     actuator_range: tuple[float, float] = (0.0, 0.8)
+    actuator_speed_limit: float = 0.5
+    actuator_max_force: float = 1e5
+    substeps: int = 10
     shape_speed_limit: float = 0.5
     shape_max_torque: float = 1e5
-    solver_iterations: int = 100
+    shape_position_gain: float = 1.0
+    shape_velocity_gain: float = 1.0
+    solver_iterations: int = 30
     erp: float = 0.8
     max_closure_error: float = 5e-4
     max_constraint_force: float = 1e4
     max_spring_force: float = 3e3
     max_joint_speed: float = 10.0
     limit_margin: float = 5e-4
+    spherical_range: float = math.radians(30.0)
 
     def __post_init__(self) -> None:
-        positive = {f.name for f in fields(self)} - {"gravity", "actuator_range", "solver_iterations", "erp"}
+        special = {
+            "gravity",
+            "actuator_range",
+            "solver_iterations",
+            "substeps",
+            "erp",
+            "shape_position_gain",
+            "shape_velocity_gain",
+        }
+        positive = {f.name for f in fields(self)} - special
         for name in sorted(positive):
             check_range(name, getattr(self, name), 0.0, math.inf, low_open=True)
         check_range("gravity", self.gravity, -math.inf, math.inf, low_open=True)
-        check_range("erp", self.erp, 0.0, 1.0, low_open=True)
+        for name in ("erp", "shape_position_gain", "shape_velocity_gain"):
+            check_range(name, getattr(self, name), 0.0, 1.0, low_open=True)
+        if not isinstance(self.substeps, int) or not 1 <= self.substeps <= 10_000:
+            raise ValueError(f"substeps must be an integer in [1, 10000], got {self.substeps!r}")
         if not isinstance(self.solver_iterations, int) or not 1 <= self.solver_iterations <= 10_000:
             raise ValueError(f"solver_iterations must be an integer in [1, 10000], got {self.solver_iterations!r}")
         lo, hi = (float(v) for v in self.actuator_range)

@@ -1,8 +1,11 @@
 """Build the 3-PPS multibody from a core Design, so the simulated geometry cannot drift from the model.
 
 Tree (one multibody, fixed base at the base centroid):
-  limb 1: base -P(f_1)-> carriage_1 -P(n_1)-> constraint_1 -P(g_1)-> slider_1 -S-> platform
-  limb k in {2, 3}: base -R(z at B_k)-> arm_k -P(f)-> carriage_k -P(n)-> constraint_k -P(g)-> slider_k
+  limb 1: base -P(f_1)-> driver_1 -P(f_1)-> carriage_1 -P(n_1)-> constraint_1 -P(g_1)-> slider_1 -S-> platform
+  limb k in {2, 3}: base -R(z at B_k)-> arm_k -P(f)-> driver_k -P(f)-> carriage_k -P(n)-> constraint_k
+                    -P(g)-> slider_k
+Each actuator is a stiff position servo (driver) in series with the actuator spring k_a (driver to
+carriage): a series-elastic actuator whose input is l_i = driver + spring joint positions.
 and the loops of limbs 2 and 3 are closed by point-to-point constraints slider_k <-> platform at A_k
 (spherical joints). The shape actuator R turns arm_2 to -delta and arm_3 to +delta; the axes of limbs
 2 and 3 are those of delta = 0 in the arm frame, which R rotates into f_k, n_k, g_k of the current delta.
@@ -33,6 +36,7 @@ class Mechanism:
     loop_constraints: dict[int, int]
     platform_offset: np.ndarray  # A_1 to the MP centre, in the MP frame (m)
     platform_points: np.ndarray  # a'_i (3, 3), MP frame (m)
+    driver: list[int] = field(default_factory=list)
     active: list[int] = field(default_factory=list)
     constraint: list[int] = field(default_factory=list)
     passive: list[int] = field(default_factory=list)
@@ -98,13 +102,15 @@ def build_mechanism(client: Any, design: Design, config: SimConfig) -> Mechanism
         axes.append([float(v) for v in axis])
 
     zero3, z_axis = np.zeros(3), np.array([0.0, 0.0, 1.0])
-    add("carriage_1", None, config.carriage_mass, v_car, b_pts[0], pybullet.JOINT_PRISMATIC, f1, s_small)
+    add("driver_1", None, config.carriage_mass, -1, b_pts[0], pybullet.JOINT_PRISMATIC, f1, s_small)
+    add("carriage_1", "driver_1", config.carriage_mass, v_car, zero3, pybullet.JOINT_PRISMATIC, f1, s_small)
     add("constraint_1", "carriage_1", config.constraint_link_mass, v_con, zero3, pybullet.JOINT_PRISMATIC, n1, s_small)
     add("slider_1", "constraint_1", config.slider_mass, v_sli, zero3, pybullet.JOINT_PRISMATIC, g1, s_small)
     add("platform", "slider_1", config.mp_mass, v_mp, zero3, pybullet.JOINT_SPHERICAL, z_axis, s_mp)
     for k in (2, 3):
         add(f"arm_{k}", None, config.arm_mass, v_arm, b_pts[k - 1], pybullet.JOINT_REVOLUTE, z_axis, s_arm)
-        add(f"carriage_{k}", f"arm_{k}", config.carriage_mass, v_car, zero3, pybullet.JOINT_PRISMATIC, f0, s_small)
+        add(f"driver_{k}", f"arm_{k}", config.carriage_mass, -1, zero3, pybullet.JOINT_PRISMATIC, f0, s_small)
+        add(f"carriage_{k}", f"driver_{k}", config.carriage_mass, v_car, zero3, pybullet.JOINT_PRISMATIC, f0, s_small)
         add(
             f"constraint_{k}",
             f"carriage_{k}",
@@ -137,6 +143,7 @@ def build_mechanism(client: Any, design: Design, config: SimConfig) -> Mechanism
         linkJointAxis=axes,
     )
     links = {name: i for i, name in enumerate(names)}
+    c.changeDynamics(body, -1, activationState=pybullet.ACTIVATION_STATE_DISABLE_SLEEPING)
     for j in range(-1, n):
         c.changeDynamics(body, j, linearDamping=0.0, angularDamping=0.0)
         c.setCollisionFilterGroupMask(body, j, 0, 0)
@@ -161,13 +168,14 @@ def build_mechanism(client: Any, design: Design, config: SimConfig) -> Mechanism
         loop_constraints=loops,
         platform_offset=-a_pts[0],
         platform_points=a_pts,
+        driver=[links[f"driver_{k}"] for k in LIMBS],
         active=[links[f"carriage_{k}"] for k in LIMBS],
         constraint=[links[f"constraint_{k}"] for k in LIMBS],
         passive=[links[f"slider_{k}"] for k in LIMBS],
         shape=[links["arm_2"], links["arm_3"]],
     )
     lo, hi = config.actuator_range
-    for j in mech.active:
+    for j in mech.driver:
         c.changeDynamics(body, j, jointLowerLimit=lo, jointUpperLimit=hi)
     if np.isfinite(design.passive_stroke):
         for j in mech.passive:

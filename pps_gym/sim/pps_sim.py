@@ -31,9 +31,12 @@ class PPSSim:
     gui : open the PyBullet GUI instead of the headless DIRECT client.
     home : (z, psi, theta) of the initial pose in metres and radians (at delta = 0: (x, z, theta)).
 
-    The actuators are explicit PD springs (stiffness ``config.k_actuator``) towards the targets given
-    by :meth:`set_actuator_targets`; the limb-plane constraint compliance is a spring of stiffness
-    ``config.k_constraint`` along each n_i. The shape actuator R is position controlled, moving at
+    Each actuator is a position servo (speed limit ``config.actuator_speed_limit``) driving the
+    target of :meth:`set_actuator_targets`, in series with the actuator spring ``config.k_actuator``;
+    the limb-plane constraint compliance is a spring ``config.k_constraint`` along each n_i. The
+    springs are explicit PD forces: PyBullet's ``PD_CONTROL`` computes k (q* - q) + c (dq* - dq) from
+    the state at the start of every physics step and applies it as the joint force, so they are set
+    once per reset and cost nothing per step. The shape actuator R is position controlled, moving at
     most ``config.shape_speed_limit`` rad/s towards the target of :meth:`set_shape`.
     """
 
@@ -46,7 +49,7 @@ class PPSSim:
     ) -> None:
         self.design = design
         self.config = config or SimConfig()
-        self._pb = PyBullet(self.config.dt, gui, self.config.solver_iterations, self.config.erp)
+        self._pb = PyBullet(self.config.dt, self.config.substeps, gui, self.config.solver_iterations, self.config.erp)
         c = self._pb.client
         c.setGravity(0.0, 0.0, self.config.gravity)
         self.mech: Mechanism = build_mechanism(c, design, self.config)
@@ -57,7 +60,7 @@ class PPSSim:
             self.home_pose = np.asarray(complete_pose(design, *home), dtype=float)
         self.home_inputs = self._inputs_of(self.home_pose)
         self._write_joint_state(self.home_pose, design.delta)
-        self._joints = self.mech.active + self.mech.constraint + self.mech.passive + self.mech.shape
+        self._joints = self.mech.active + self.mech.constraint + self.mech.passive + self.mech.shape + self.mech.driver
         self._pb.save()
         self._l_target = self.home_inputs.copy()
         self._delta_target = design.delta
@@ -75,7 +78,8 @@ class PPSSim:
         off = limb_points(self.design, pose) - triangle_points(self.design.b)
         l, d = np.einsum("ij,ij->i", off, f), np.einsum("ij,ij->i", off, g)
         for i in range(3):
-            c.resetJointState(m.body, m.active[i], float(l[i]))
+            c.resetJointState(m.body, m.driver[i], float(l[i]))
+            c.resetJointState(m.body, m.active[i], 0.0)
             c.resetJointState(m.body, m.constraint[i], 0.0)
             c.resetJointState(m.body, m.passive[i], float(d[i]))
         c.resetJointState(m.body, m.shape[0], -delta)
@@ -98,41 +102,34 @@ class PPSSim:
             force=[0.0, 0.0, 0.0],
         )
         big = 1e7
+        springs = m.active + m.constraint + m.passive
         c.setJointMotorControlArray(
             body,
-            m.constraint,
+            springs,
             pybullet.PD_CONTROL,
-            targetPositions=[0.0] * 3,
-            targetVelocities=[0.0] * 3,
-            positionGains=[cfg.k_constraint] * 3,
-            velocityGains=[cfg.constraint_damping] * 3,
-            forces=[big] * 3,
-        )
-        c.setJointMotorControlArray(
-            body,
-            m.passive,
-            pybullet.PD_CONTROL,
-            targetPositions=[0.0] * 3,
-            targetVelocities=[0.0] * 3,
-            positionGains=[0.0] * 3,
-            velocityGains=[cfg.passive_damping] * 3,
-            forces=[big] * 3,
+            targetPositions=[0.0] * 9,
+            targetVelocities=[0.0] * 9,
+            positionGains=[cfg.k_actuator] * 3 + [cfg.k_constraint] * 3 + [0.0] * 3,
+            velocityGains=[cfg.actuator_damping] * 3 + [cfg.constraint_damping] * 3 + [cfg.passive_damping] * 3,
+            forces=[big] * 9,
         )
         self._send_actuators()
         self._send_shape()
 
     def _send_actuators(self) -> None:
-        cfg = self.config
-        self._pb.client.setJointMotorControlArray(
-            self.mech.body,
-            self.mech.active,
-            pybullet.PD_CONTROL,
-            targetPositions=[float(v) for v in self._l_target],
-            targetVelocities=[0.0] * 3,
-            positionGains=[cfg.k_actuator] * 3,
-            velocityGains=[cfg.actuator_damping] * 3,
-            forces=[1e7] * 3,
-        )
+        c, m, cfg = self._pb.client, self.mech, self.config
+        for joint, target in zip(m.driver, self._l_target.tolist(), strict=True):
+            c.setJointMotorControl2(
+                m.body,
+                joint,
+                pybullet.POSITION_CONTROL,
+                targetPosition=target,
+                targetVelocity=0.0,
+                positionGain=1.0,
+                velocityGain=1.0,
+                maxVelocity=cfg.actuator_speed_limit,
+                force=cfg.actuator_max_force,
+            )
 
     def _send_shape(self) -> None:
         c, m, cfg = self._pb.client, self.mech, self.config
@@ -217,6 +214,15 @@ class PPSSim:
                 c.applyExternalTorque(body, mp, tlist, pybullet.WORLD_FRAME)
             c.stepSimulation()
 
+    @property
+    def control_dt(self) -> float:
+        """Duration of one :meth:`control_step`, s (``dt * substeps``)."""
+        return self.config.dt * self.config.substeps
+
+    def control_step(self) -> None:
+        """Advance one control period: ``config.substeps`` physics steps."""
+        self.step(self._pb.substeps)
+
     # ------------------------------------------------------------ sensing
     def _platform_frame(self) -> tuple[Array, Array]:
         state = self._pb.client.getLinkState(self.mech.body, self.mech.links["platform"], computeForwardKinematics=1)
@@ -229,14 +235,18 @@ class PPSSim:
         return np.concatenate([centre, euler_from_matrix(rot)])
 
     def actuator_positions(self) -> Array:
-        """Measured actuator inputs l_i (3,), metres."""
-        states = self._pb.client.getJointStates(self.mech.body, self.mech.active)
-        return np.array([s[0] for s in states])
+        """Measured actuator inputs l_i (3,), metres: servo position plus spring deflection."""
+        states = self._pb.client.getJointStates(self.mech.body, self.mech.driver + self.mech.active)
+        return np.array([states[i][0] + states[i + 3][0] for i in range(3)])
+
+    def servo_positions(self) -> Array:
+        """Positions of the three position servos (3,), m: the actuator inputs with unloaded springs."""
+        return np.array([s[0] for s in self._pb.client.getJointStates(self.mech.body, self.mech.driver)])
 
     def actuator_velocities(self) -> Array:
         """Measured actuator speeds dl_i/dt (3,), m/s."""
-        states = self._pb.client.getJointStates(self.mech.body, self.mech.active)
-        return np.array([s[1] for s in states])
+        states = self._pb.client.getJointStates(self.mech.body, self.mech.driver + self.mech.active)
+        return np.array([states[i][1] + states[i + 3][1] for i in range(3)])
 
     def shape_angle(self) -> float:
         """Current base shape delta (rad): the mean of the two mirrored R joint angles."""
@@ -248,7 +258,8 @@ class PPSSim:
 
         Keys: ``ok`` (bool), ``reason`` ('' when ok), ``finite``, ``closure_error`` (m),
         ``max_constraint_force`` (N, loop-closure constraints), ``max_spring_force`` (N, actuator and
-        constraint springs), ``max_joint_speed`` (m/s or rad/s), ``at_limit`` (bool).
+        constraint springs), ``max_joint_speed`` (m/s or rad/s), ``at_limit`` (bool), ``tilt`` (rad, MP
+        tilt against the spherical joints' range).
         """
         c, m, cfg = self._pb.client, self.mech, self.config
         states = c.getJointStates(m.body, self._joints)
@@ -260,15 +271,14 @@ class PPSSim:
             slider = np.array(c.getLinkState(m.body, m.passive[k - 1], computeForwardKinematics=1)[0])
             closure = max(closure, float(np.linalg.norm(slider - (centre + rot @ m.platform_points[k - 1]))))
         loop_force = max(float(np.linalg.norm(c.getConstraintState(cid))) for cid in m.loop_constraints.values())
-        l, cdef = q[:3], q[3:6]
-        spring = float(
-            max(np.max(np.abs(self._l_target - l)) * cfg.k_actuator, np.max(np.abs(cdef)) * cfg.k_constraint)
-        )
+        spring_a, spring_c, servo = q[:3], q[3:6], q[11:14]
+        spring = float(max(np.max(np.abs(spring_a)) * cfg.k_actuator, np.max(np.abs(spring_c)) * cfg.k_constraint))
         lo, hi = cfg.actuator_range
         margin = cfg.limit_margin
-        at_limit = bool(np.any(l <= lo + margin) or np.any(l >= hi - margin))
+        at_limit = bool(np.any(servo <= lo + margin) or np.any(servo >= hi - margin))
         if math.isfinite(self.design.passive_stroke):
             at_limit |= bool(np.any(np.abs(q[6:9]) >= self.design.passive_stroke - margin))
+        tilt = math.acos(min(1.0, max(-1.0, float(rot[2, 2]))))
         finite = bool(np.all(np.isfinite(q)) and np.all(np.isfinite(qd)) and np.all(np.isfinite(centre)))
         speed = float(np.max(np.abs(qd))) if finite else math.inf
         checks = [
@@ -281,6 +291,11 @@ class PPSSim:
             (spring > cfg.max_spring_force, f"spring force {spring:.3g} N > {cfg.max_spring_force:g} N"),
             (speed > cfg.max_joint_speed, f"joint speed {speed:.3g} > {cfg.max_joint_speed:g}"),
             (at_limit, f"a joint is within {margin:g} m of a hard stop (jammed)"),
+            (
+                tilt > cfg.spherical_range,
+                f"MP tilt {math.degrees(tilt):.1f} deg beyond the spherical joint range "
+                f"{math.degrees(cfg.spherical_range):.1f} deg (jammed)",
+            ),
         ]
         reason = next((msg for bad, msg in checks if bad), "")
         return {
@@ -292,6 +307,7 @@ class PPSSim:
             "max_spring_force": spring,
             "max_joint_speed": speed,
             "at_limit": at_limit,
+            "tilt": tilt,
         }
 
     def close(self) -> None:

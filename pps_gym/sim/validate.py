@@ -171,11 +171,31 @@ def check_shape_sweep(low_deg: float = 2.0, gamma: float = math.pi / 2, sample_e
 def check_guard() -> dict[str, Any]:
     """Experiment 4: jams are flagged within a step or two, the state stays finite, reset recovers."""
     out: dict[str, Any] = {}
-    # (a) conflicting targets: no assembly reaches them
+    # (a) conflicting targets: the servos drive (at their speed limit) towards inputs that need a tilt
+    # beyond the spherical joints' range; the model says when that happens
     design = Design.from_degrees(0.125, 0.125, 60, 90)
     with PPSSim(design) as sim:
-        sim.set_actuator_targets([0.10, 0.55, 0.55])
-        out["conflict"] = _first_failure(sim, 2000)
+        sim.set_actuator_targets([0.20, 0.40, 0.40])
+        onset, flagged, guess = None, None, sim.home_pose
+        for k in range(1, 3000):
+            sim.step(1)
+            if onset is None:
+                try:
+                    guess = forward_position(design, sim.servo_positions(), guess=guess)
+                    tilt = math.acos(min(1.0, float(euler_zyx(*guess[3:])[2, 2])))
+                    if tilt > sim.config.spherical_range:
+                        onset = k
+                except Exception:
+                    onset = k
+            if not sim.health()["ok"]:
+                flagged = k
+                break
+        out["conflict"] = {
+            "model_step": onset,
+            "flagged_step": flagged,
+            "reason": sim.health()["reason"],
+            "finite": sim.health()["finite"],
+        }
         sim.reset()
         sim.step(5)
         out["conflict_recovered"] = sim.health()["ok"]
@@ -188,7 +208,7 @@ def check_guard() -> dict[str, Any]:
             target = np.minimum(target + 1e-3, hi)
             sim.set_actuator_targets(target)
             sim.step(1)
-            if reached is None and np.max(sim.actuator_positions()) >= hi - sim.config.limit_margin:
+            if reached is None and np.max(sim.servo_positions()) >= hi - sim.config.limit_margin:
                 reached = k
             if not sim.health()["ok"]:
                 flagged = k
@@ -399,8 +419,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         "![sweep](shape_sweep.png)",
         "",
         "## 4. Guard",
-        f"- conflicting targets: flagged at step {guard['conflict']['step']} ({guard['conflict']['reason']}),"
-        f" finite {guard['conflict']['finite']}, recovered after reset: {guard['conflict_recovered']};",
+        f"- conflicting targets: the model passes the spherical range at step {guard['conflict']['model_step']},"
+        f" the guard flags step {guard['conflict']['flagged_step']} ({guard['conflict']['reason']}), finite"
+        f" {guard['conflict']['finite']}, recovered after reset: {guard['conflict_recovered']};",
         f"- actuators ramped into their limit: within the margin at step {guard['limit']['reached_step']}, flagged at"
         f" step {guard['limit']['flagged_step']} ({guard['limit']['reason']}), recovered: {guard['limit_recovered']};",
         f"- delta -> 0 with a = 0.12 m != b = 0.125 m: the model loses the assembly at step"

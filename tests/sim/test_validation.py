@@ -52,7 +52,9 @@ def test_shape_sweep_holds_the_loops_and_the_pose():
 
 def test_guard_flags_jams_quickly_and_reset_recovers():
     out = check_guard()
-    assert out["conflict"]["step"] is not None and out["conflict"]["step"] <= 2 and out["conflict"]["finite"]
+    con = out["conflict"]
+    assert con["model_step"] is not None and con["flagged_step"] is not None
+    assert abs(con["flagged_step"] - con["model_step"]) <= 2 and con["finite"]
     lim = out["limit"]
     assert lim["reached_step"] is not None and lim["flagged_step"] is not None
     assert lim["flagged_step"] - lim["reached_step"] <= 2 and lim["finite"]
