@@ -14,6 +14,8 @@ from .kinematics import (
     limb_points,
     passive_displacement,
     pose_feasibility,
+    tool_inverse,
+    tool_point,
     twist_jacobian,
 )
 from .screws import ScrewAxis, free_twists, screw_axis, wrench_matrix, wrench_rank
@@ -50,6 +52,8 @@ __all__ = [
     "pose_feasibility",
     "screw_axis",
     "stiffness_matrix",
+    "tool_inverse",
+    "tool_point",
     "triangle_points",
     "twist_jacobian",
     "wrench_matrix",

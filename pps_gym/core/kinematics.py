@@ -27,6 +27,8 @@ __all__ = [
     "twist_jacobian",
     "limb_points",
     "pose_feasibility",
+    "tool_inverse",
+    "tool_point",
 ]
 
 Array = NDArray[np.float64]
@@ -342,3 +344,40 @@ def _newton(design: Design, target: Array, q: Array, tol: float, max_iter: int) 
 def _level_ok(design: Design) -> bool:
     pose = _unchecked_pose(design, np.asarray(0.0), np.asarray(0.0), np.asarray(0.0))
     return bool(pose_feasibility(design, pose)[0])
+
+
+def tool_point(design: Design, q: ArrayLike, tool: ArrayLike) -> Array:
+    """World position (3,) of the point ``tool`` (MP frame, m) at q = (z, psi, theta)."""
+    q = np.asarray(q, dtype=float)
+    pose = np.asarray(complete_pose(design, q[0], q[1], q[2]))
+    return pose[:3] + euler_zyx(pose[3], pose[4], pose[5]) @ np.asarray(tool, dtype=float)
+
+
+def tool_inverse(
+    design: Design, tool: ArrayLike, target: ArrayLike, guess: ArrayLike | None = None, *, tol: float = 1e-10
+) -> Array:
+    """q = (z, psi, theta) that puts the MP-frame point ``tool`` (m) at the world ``target`` (m).
+
+    The 3-PPS controls three coordinates, so a tool point such as a peg tip can be placed anywhere
+    in reach: its lateral position is reached by tilting. Newton iteration from ``guess`` (default
+    level at the target height); raises :class:`InfeasiblePoseError` when it does not converge.
+    """
+    tool, target = np.asarray(tool, dtype=float), np.asarray(target, dtype=float)
+    for name, v in (("tool", tool), ("target", target)):
+        if v.shape != (3,):
+            raise ValueError(f"{name} must have shape (3,) (metres), got {v.shape}")
+        check_finite(name, v)
+    q = np.array([target[2] - tool[2], 0.0, 0.0]) if guess is None else np.asarray(guess, dtype=float).copy()
+    for _ in range(50):
+        pose = np.asarray(complete_pose(design, q[0], q[1], q[2]))
+        rot = euler_zyx(pose[3], pose[4], pose[5])
+        err = pose[:3] + rot @ tool - target
+        if np.max(np.abs(err)) <= tol:
+            return q
+        t = np.asarray(twist_jacobian(design, q[0], q[1], q[2]))
+        arm = rot @ tool
+        jac = t[:3] + np.cross(t[3:].T, arm).T
+        step = np.linalg.solve(jac, -err)
+        scale = min(1.0, 0.2 / max(float(np.max(np.abs(step[1:]))), 1e-12))
+        q = q + scale * step
+    raise InfeasiblePoseError(f"no pose puts the tool point {tool} at {target}")

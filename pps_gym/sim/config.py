@@ -7,7 +7,7 @@ from dataclasses import dataclass, fields
 
 from ..core.design import check_range
 
-__all__ = ["SimConfig"]
+__all__ = ["PegSpec", "SimConfig"]
 
 
 @dataclass(frozen=True)
@@ -117,3 +117,24 @@ class SimConfig:
                 raise ValueError(
                     f"{c_name} * dt / mass = {c * self.dt / mass:.3g} must be <= 0.5 for stable explicit damping"
                 )
+
+
+@dataclass(frozen=True)
+class PegSpec:
+    """A square peg fixed under the MP through a joint that carries a force/torque sensor.
+
+    ``length`` is from the MP centre to the tip, ``width`` the side of the square section (m),
+    ``mass`` in kg, ``friction`` the lateral friction coefficient of its surface.
+    """
+
+    length: float = 0.094
+    width: float = 0.010
+    mass: float = 0.05
+    friction: float = 0.3
+
+    def __post_init__(self) -> None:
+        for name in ("length", "width", "mass"):
+            check_range(name, getattr(self, name), 0.0, math.inf, low_open=True)
+        check_range("friction", self.friction, 0.0, 10.0)
+        if self.width >= self.length:
+            raise ValueError(f"width must be below length ({self.length:g} m), got {self.width!r}")

@@ -20,7 +20,7 @@ import numpy as np
 import pybullet
 
 from ..core import Design, limb_axes, triangle_points
-from .config import SimConfig
+from .config import PegSpec, SimConfig
 
 __all__ = ["Mechanism", "build_mechanism"]
 
@@ -43,8 +43,12 @@ class Mechanism:
     shape: list[int] = field(default_factory=list)
 
 
-def build_mechanism(client: Any, design: Design, config: SimConfig) -> Mechanism:
-    """Create the multibody in ``client`` (a BulletClient) and return its handles."""
+def build_mechanism(client: Any, design: Design, config: SimConfig, peg: PegSpec | None = None) -> Mechanism:
+    """Create the multibody in ``client`` (a BulletClient) and return its handles.
+
+    With ``peg``, a link ``peg`` is fixed under the MP (joint frame at the MP centre, MP axes) with a
+    force/torque sensor on its joint; its collision box is the only collidable part of the mechanism.
+    """
     c = client
     a_pts, b_pts = triangle_points(design.a), triangle_points(design.b)
     f1, g1, n1 = (v[0] for v in limb_axes(design.delta, design.gamma))
@@ -107,6 +111,18 @@ def build_mechanism(client: Any, design: Design, config: SimConfig) -> Mechanism
     add("constraint_1", "carriage_1", config.constraint_link_mass, v_con, zero3, pybullet.JOINT_PRISMATIC, n1, s_small)
     add("slider_1", "constraint_1", config.slider_mass, v_sli, zero3, pybullet.JOINT_PRISMATIC, g1, s_small)
     add("platform", "slider_1", config.mp_mass, v_mp, zero3, pybullet.JOINT_SPHERICAL, z_axis, s_mp)
+    if peg is not None:  # listed right after its parent: PyBullet stores links depth first
+        half = [peg.width / 2, peg.width / 2, peg.length / 2]
+        s_peg = int(
+            c.createCollisionShape(pybullet.GEOM_BOX, halfExtents=half, collisionFramePosition=[0, 0, -peg.length / 2])
+        )
+        v_peg = vis(
+            pybullet.GEOM_BOX,
+            halfExtents=half,
+            rgbaColor=[0.85, 0.7, 0.2, 1],
+            visualFramePosition=[0, 0, -peg.length / 2],
+        )
+        add("peg", "platform", peg.mass, v_peg, -a_pts[0], pybullet.JOINT_FIXED, z_axis, s_peg)
     for k in (2, 3):
         add(f"arm_{k}", None, config.arm_mass, v_arm, b_pts[k - 1], pybullet.JOINT_REVOLUTE, z_axis, s_arm)
         add(f"driver_{k}", f"arm_{k}", config.carriage_mass, -1, zero3, pybullet.JOINT_PRISMATIC, f0, s_small)
@@ -126,6 +142,8 @@ def build_mechanism(client: Any, design: Design, config: SimConfig) -> Mechanism
     n = len(names)
     inertial_pos = [[0.0, 0.0, 0.0]] * n
     inertial_pos[names.index("platform")] = [float(v) for v in -a_pts[0]]  # COM at the MP centre
+    if peg is not None:
+        inertial_pos[names.index("peg")] = [0.0, 0.0, -peg.length / 2]
     body = c.createMultiBody(
         baseMass=0.0,
         baseCollisionShapeIndex=-1,
@@ -143,10 +161,17 @@ def build_mechanism(client: Any, design: Design, config: SimConfig) -> Mechanism
         linkJointAxis=axes,
     )
     links = {name: i for i, name in enumerate(names)}
+    for i in range(n):  # the indices above are PyBullet's only if the list is in depth-first order
+        if c.getJointInfo(body, i)[16] != parents[i] - 1:
+            raise RuntimeError("PyBullet reordered the links: list them depth first")
     c.changeDynamics(body, -1, activationState=pybullet.ACTIVATION_STATE_DISABLE_SLEEPING)
     for j in range(-1, n):
         c.changeDynamics(body, j, linearDamping=0.0, angularDamping=0.0)
-        c.setCollisionFilterGroupMask(body, j, 0, 0)
+        if names[j] != "peg" or j < 0:
+            c.setCollisionFilterGroupMask(body, j, 0, 0)
+    if peg is not None:
+        c.enableJointForceTorqueSensor(body, links["peg"], True)
+        c.changeDynamics(body, links["peg"], lateralFriction=peg.friction)
 
     loops = {}
     for k in (2, 3):

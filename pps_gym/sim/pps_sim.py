@@ -13,7 +13,7 @@ from ..core import Design, complete_pose, limb_axes, limb_points, pose_delta0, t
 from ..core.design import check_finite, check_range
 from ..core.rotations import euler_from_matrix
 from .client import PyBullet
-from .config import SimConfig
+from .config import PegSpec, SimConfig
 from .mechanism import Mechanism, build_mechanism
 
 __all__ = ["PPSSim"]
@@ -30,6 +30,9 @@ class PPSSim:
     config : physical and numerical settings.
     gui : open the PyBullet GUI instead of the headless DIRECT client.
     home : (z, psi, theta) of the initial pose in metres and radians (at delta = 0: (x, z, theta)).
+    peg : optional peg fixed under the MP (see :class:`~pps_gym.sim.InsertionSim`).
+    settle_steps : physics steps run at the home targets before the initial state is saved (0: the
+        saved state is the exact model pose with unloaded springs).
 
     Each actuator is a position servo (speed limit ``config.actuator_speed_limit``) driving the
     target of :meth:`set_actuator_targets`, in series with the actuator spring ``config.k_actuator``;
@@ -46,13 +49,16 @@ class PPSSim:
         config: SimConfig | None = None,
         gui: bool = False,
         home: tuple[float, float, float] = (0.3, 0.0, 0.0),
+        peg: PegSpec | None = None,
+        settle_steps: int = 0,
     ) -> None:
         self.design = design
         self.config = config or SimConfig()
+        self.peg = peg
         self._pb = PyBullet(self.config.dt, self.config.substeps, gui, self.config.solver_iterations, self.config.erp)
         c = self._pb.client
         c.setGravity(0.0, 0.0, self.config.gravity)
-        self.mech: Mechanism = build_mechanism(c, design, self.config)
+        self.mech: Mechanism = build_mechanism(c, design, self.config, peg)
         self._pb.bodies["pps"] = self.mech.body
         if design.delta == 0.0:
             self.home_pose = np.asarray(pose_delta0(design, *home), dtype=float)
@@ -61,13 +67,19 @@ class PPSSim:
         self.home_inputs = self._inputs_of(self.home_pose)
         self._write_joint_state(self.home_pose, design.delta)
         self._joints = self.mech.active + self.mech.constraint + self.mech.passive + self.mech.shape + self.mech.driver
-        self._pb.save()
+        self._build_extras()
         self._l_target = self.home_inputs.copy()
         self._delta_target = design.delta
         self._wrench: tuple[Array, Array, Array] | None = None
+        self._send_commands()
+        self.step(settle_steps)
+        self._pb.save()
         self.reset()
 
     # ----------------------------------------------------------------- set-up
+    def _build_extras(self) -> None:
+        """Hook for subclasses: add bodies before the initial state is saved."""
+
     def _inputs_of(self, pose: Array) -> Array:
         f = limb_axes(self.design.delta, self.design.gamma)[0]
         return np.einsum("ij,ij->i", limb_points(self.design, pose) - triangle_points(self.design.b), f)
@@ -176,7 +188,8 @@ class PPSSim:
         self, force: ArrayLike, torque: ArrayLike = (0.0, 0.0, 0.0), point: ArrayLike | None = None
     ) -> None:
         """Hold a world-frame force (N) at ``point`` (world, m; default the MP centre) and a torque (N m)
-        on the MP until :meth:`clear_external_wrench`. The point is fixed to the MP."""
+        until :meth:`clear_external_wrench`. The point is fixed to the MP. The wrench acts on the peg
+        link when there is a peg (so that the F/T sensor feels it), else on the MP."""
         f, t = np.asarray(force, dtype=float), np.asarray(torque, dtype=float)
         for name, v in (("force", f), ("torque", t)):
             if v.shape != (3,):
@@ -200,7 +213,8 @@ class PPSSim:
         """Advance ``n`` physics steps of ``config.dt`` seconds."""
         if not isinstance(n, int | np.integer) or n < 0:
             raise ValueError(f"n must be a non-negative integer number of physics steps, got {n!r}")
-        c, body, mp = self._pb.client, self.mech.body, self.mech.links["platform"]
+        c, body = self._pb.client, self.mech.body
+        mp = self.mech.links["peg" if self.peg is not None else "platform"]
         if self._wrench is None:
             for _ in range(n):
                 c.stepSimulation()

@@ -11,6 +11,8 @@ from pps_gym.core import (
     limb_axes,
     limb_points,
     passive_displacement,
+    tool_inverse,
+    tool_point,
     triangle_points,
     twist_jacobian,
 )
@@ -208,3 +210,15 @@ def test_delta_zero_is_not_a_coordinate_chart():
 def test_bad_coordinates_name_the_parameter(name, args):
     with pytest.raises(ValueError, match=f"^{name} must be"):
         complete_pose(Design(0.125, 0.125, 1.0, 1.0), *args)
+
+
+def test_tool_inverse_places_a_tip_by_tilting(rng):
+    design = Design.from_degrees(0.125, 0.125, 60, 60)
+    tool = np.array([0.0, 0.0, -0.094])
+    for _ in range(20):
+        target = np.array([*rng.uniform(-0.005, 0.005, 2), rng.uniform(0.18, 0.22)])
+        q = tool_inverse(design, tool, target)
+        np.testing.assert_allclose(tool_point(design, q, tool), target, atol=1e-9)
+        assert abs(q[2]) > 0 or abs(target[0]) < 1e-4  # lateral x needs a tilt about y
+    with pytest.raises(ValueError, match=r"target must have shape \(3,\)"):
+        tool_inverse(design, tool, [0.0, 0.0])

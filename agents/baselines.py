@@ -1,0 +1,188 @@
+"""Scripted shape policies for PPS-Insert-v0, built on the analytic core.
+
+All three position the peg tip with the core's inverse kinematics (the tip is reached by tilting),
+insert along the estimated hole axis with a force-limited descent and a lateral admittance (the tip
+target moves along the measured lateral contact force), and differ only in the base shape:
+
+- ``stiff``: delta held at 60 deg (star shape) throughout;
+- ``compliant``: delta held near the singular shape (5 deg) throughout;
+- ``switch``: 60 deg in free space, 5 deg from the first contact (F/T force along the hole axis
+  above 1.5 N) on.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from pps_gym.core import InfeasiblePoseError, inverse_position, tool_inverse
+from pps_gym.core.rotations import euler_zyx
+from pps_gym.envs import OBS_LAYOUT
+from pps_gym.envs.robot import ACTUATOR_SPEED, SHAPE_SPEED
+
+__all__ = ["POLICIES", "ScriptedPolicy"]
+
+Array = NDArray[np.float64]
+STIFF, COMPLIANT = math.radians(60.0), math.radians(5.0)
+POLICIES = ("stiff", "compliant", "switch")
+APPROACH_HEIGHT = 0.004  # m above the hole top before descending
+DESCENT_SPEED = 0.008  # m/s along the hole axis
+FINAL_DEPTH = 0.022  # m
+CONTACT_FORCE = 1.5  # N along the hole axis on the F/T sensor: contact
+PUSH_FORCE = 20.0  # N: descend only below it
+RETREAT_FORCE = 35.0  # N: back off above it
+ADMITTANCE = 6e-5  # m per N per control step, lateral
+SETTLE = 8  # control steps to wait above the hole for the lateral error to settle
+
+
+def _get(obs: Array, name: str) -> Array:
+    return np.asarray(obs[OBS_LAYOUT[name][0]], dtype=float)
+
+
+class ScriptedPolicy:
+    """Callable ``policy(obs) -> action`` with state; call :meth:`reset` with the first observation."""
+
+    def __init__(self, kind: str, env: Any) -> None:
+        if kind not in POLICIES:
+            raise ValueError(f"kind must be one of {POLICIES}, got {kind!r}")
+        base = env.unwrapped
+        if base.robot.control_mode != "actuator":
+            raise ValueError("scripted policies need control_mode='actuator'")
+        self.kind = kind
+        self.design = base.design
+        self.tool = base.robot.tool.copy()
+        self.home_inputs = base.robot.sim.home_inputs.copy()
+        self.dt = base.robot.dt
+        self.fixed_shape = base.fixed_shape
+
+    def reset(self, obs: Array) -> None:
+        self.l_cmd = self.home_inputs.copy()
+        self.delta_cmd = float(_get(obs, "delta")[0])
+        self.q = np.array([float(_get(obs, "mp_position_estimate")[2]), 0.0, 0.0])
+        self.h: float | None = None  # height of the tip target above the hole top along the axis
+        self.shift = np.zeros(3)  # lateral admittance offset of the tip target, m
+        self.contact = False
+        self.waited = 0
+
+    def shape_target(self) -> float:
+        if self.kind == "stiff":
+            return STIFF
+        if self.kind == "compliant":
+            return COMPLIANT
+        return COMPLIANT if self.contact else STIFF
+
+    def __call__(self, obs: Array) -> NDArray[np.float32]:
+        pose = _get(obs, "mp_position_estimate"), _get(obs, "mp_orientation_estimate")
+        f_ext = -(euler_zyx(*pose[1]) @ _get(obs, "force"))  # the F/T reads the reaction
+        force = float(np.linalg.norm(f_ext))
+        hole = _get(obs, "hole_position_estimate")
+        tilt = _get(obs, "hole_tilt_estimate")
+        axis = euler_zyx(tilt[0], tilt[1], 0.0)[:, 2]
+        touching = float(f_ext @ axis) > CONTACT_FORCE  # the hole pushes back along its axis; disturbances are lateral
+        self.contact |= touching
+        rel = _get(obs, "tip_to_hole_estimate") - self.shift  # target axis minus estimated tip
+        if self.h is None:
+            self.h = float(-(rel @ axis))  # start where the tip is
+        lateral = float(np.linalg.norm(rel - (rel @ axis) * axis))
+        if touching:
+            self.shift += ADMITTANCE * (f_ext - (f_ext @ axis) * axis)
+        if self.h > APPROACH_HEIGHT:
+            self.h = max(APPROACH_HEIGHT, self.h - 2 * DESCENT_SPEED * self.dt)
+        elif force > RETREAT_FORCE:
+            self.h += 0.5 * DESCENT_SPEED * self.dt
+        elif force < PUSH_FORCE and (lateral < 5e-4 or self.h < APPROACH_HEIGHT or self.waited >= SETTLE):
+            self.h = max(-FINAL_DEPTH, self.h - DESCENT_SPEED * self.dt)
+        else:
+            self.waited += 1
+        target = hole + self.shift + self.h * axis
+        delta = float(_get(obs, "delta")[0])
+        design = self.design.with_shape(delta=max(delta, 1e-3))
+        try:
+            self.q = tool_inverse(design, self.tool, target, guess=self.q)
+            l_des = np.asarray(inverse_position(design, *self.q))
+        except InfeasiblePoseError:
+            l_des = self.l_cmd
+        step = ACTUATOR_SPEED * self.dt
+        a = np.clip((l_des - self.l_cmd) / step, -1.0, 1.0)
+        self.l_cmd = self.l_cmd + a * step
+        shape_step = SHAPE_SPEED * self.dt
+        a_shape = 0.0
+        if self.fixed_shape is None:
+            a_shape = float(np.clip((self.shape_target() - self.delta_cmd) / shape_step, -1.0, 1.0))
+            self.delta_cmd += a_shape * shape_step
+        return np.array([*a, a_shape], dtype=np.float32)
+
+
+def run_episodes(
+    kind: str, episodes: int, seed: int = 10_000, env_kwargs: dict[str, Any] | None = None
+) -> list[dict[str, float]]:
+    """Run ``episodes`` seeded episodes (seeds seed, seed + 1, ...) of a scripted policy."""
+    import gymnasium as gym
+
+    import pps_gym  # noqa: F401  (registers the environments)
+
+    env = gym.make("PPS-Insert-v0", **(env_kwargs or {}))
+    policy = ScriptedPolicy(kind, env)
+    rows = []
+    try:
+        for ep in range(episodes):
+            obs, info = env.reset(seed=seed + ep)
+            policy.reset(obs)
+            steps = 0
+            while True:
+                obs, _, terminated, truncated, info = env.step(policy(obs))
+                steps += 1
+                if terminated or truncated:
+                    break
+            rows.append(
+                {
+                    "success": float(info["is_success"]),
+                    "peak_force": info["peak_contact_force"],
+                    "positioning_error": info["positioning_error"],
+                    "steps": float(steps),
+                    "damaged": float(info["contact_force"] > env.unwrapped.damage_force),
+                }
+            )
+    finally:
+        env.close()
+    return rows
+
+
+def summary_table(results: dict[str, list[dict[str, float]]]) -> str:
+    """Markdown table of success rate, forces and free-space positioning error per policy."""
+    lines = [
+        "| policy | episodes | success | mean peak force (N) | max peak force (N) | free-space positioning error (mm) "
+        "| damaged |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    for kind, rows in results.items():
+        col = {k: np.array([r[k] for r in rows]) for k in rows[0]}
+        lines.append(
+            f"| {kind} | {len(rows)} | {col['success'].mean():.1%} | {col['peak_force'].mean():.1f} | "
+            f"{col['peak_force'].max():.1f} | {col['positioning_error'].mean() * 1e3:.2f} | "
+            f"{col['damaged'].mean():.1%} |"
+        )
+    return "\n".join(lines)
+
+
+def main(argv: list[str] | None = None) -> int:
+    """``python -m agents.baselines --episodes 200``: evaluate the three scripted policies."""
+    import argparse
+
+    parser = argparse.ArgumentParser(prog="python -m agents.baselines", description="scripted shape policies")
+    parser.add_argument("--episodes", type=int, default=200)
+    parser.add_argument("--seed", type=int, default=10_000)
+    parser.add_argument("--policies", nargs="+", default=list(POLICIES), choices=POLICIES)
+    args = parser.parse_args(argv)
+    if args.episodes < 1:
+        parser.error(f"--episodes must be >= 1, got {args.episodes}")
+    results = {kind: run_episodes(kind, args.episodes, args.seed) for kind in args.policies}
+    print(summary_table(results))
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,104 @@
+"""Settings of PPS-Insert-v0: scene randomisation and reward weights (SI units)."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, fields
+from typing import Any, TypeVar
+
+from ..core.design import check_range
+
+__all__ = ["Randomisation", "RewardWeights", "from_mapping"]
+
+T = TypeVar("T")
+
+
+def from_mapping(cls: type[T], value: T | dict[str, Any] | None, name: str) -> T:
+    """Build ``cls`` from an instance, a mapping of its fields (unknown keys are an error) or None."""
+    if value is None:
+        return cls()
+    if isinstance(value, cls):
+        return value
+    if not isinstance(value, dict):
+        raise ValueError(f"{name} must be a {cls.__name__} or a mapping of its fields, got {type(value).__name__}")
+    allowed = {f.name for f in fields(cls)}  # type: ignore[arg-type]
+    unknown = sorted(set(value) - allowed)
+    if unknown:
+        raise ValueError(f"{name} has unknown keys {unknown}; allowed: {sorted(allowed)}")
+    return cls(**{k: (tuple(v) if isinstance(v, list) else v) for k, v in value.items()})
+
+
+def _pair(name: str, value: tuple[float, float], low: float, high: float) -> None:
+    if len(value) != 2:
+        raise ValueError(f"{name} must be a (min, max) pair, got {value!r}")
+    lo, hi = (check_range(name, v, low, high) for v in value)
+    if lo > hi:
+        raise ValueError(f"{name} must have min <= max, got {value!r}")
+
+
+@dataclass(frozen=True)
+class Randomisation:
+    """Per-episode randomisation, drawn from the environment's ``np_random`` only.
+
+    hole_offset_x, hole_offset_y : half range of the hole's lateral offset from the tip's start, m.
+        x is the compliant direction (the peg reaches it by tilting about y, the axis of the free
+        rotation at the near-singular shape).
+    hole_tilt : half range of the hole axis tilt about y, rad (about x: a fifth of it).
+    start_height : (min, max) height of the tip above the hole top at the start, m.
+    friction : (min, max) friction coefficient of peg and hole.
+    hole_noise_position, hole_noise_angle : standard deviation of the hole pose estimate, m and rad
+        (one estimate per episode, clipped at 3 sigma).
+    ft_noise_force, ft_noise_torque : white noise of the F/T sensor, N and N m.
+    disturbance_force : largest lateral force on the peg (at its middle) in free space, N; its
+        direction and size are redrawn every ``disturbance_period`` s.
+    """
+
+    hole_offset_x: float = 0.004
+    hole_offset_y: float = 0.0005
+    hole_tilt: float = math.radians(1.5)
+    start_height: tuple[float, float] = (0.010, 0.016)
+    friction: tuple[float, float] = (0.2, 0.4)
+    hole_noise_position: float = 1e-3
+    hole_noise_angle: float = math.radians(0.5)
+    ft_noise_force: float = 0.2
+    ft_noise_torque: float = 0.01
+    disturbance_force: float = 3.0
+    disturbance_period: float = 0.4
+
+    def __post_init__(self) -> None:
+        check_range("hole_offset_x", self.hole_offset_x, 0.0, 0.02)
+        check_range("hole_offset_y", self.hole_offset_y, 0.0, 0.02)
+        check_range("hole_tilt", self.hole_tilt, 0.0, math.radians(10))
+        _pair("start_height", self.start_height, 0.0, 0.1)
+        _pair("friction", self.friction, 0.0, 2.0)
+        check_range("hole_noise_position", self.hole_noise_position, 0.0, 0.01)
+        check_range("hole_noise_angle", self.hole_noise_angle, 0.0, math.radians(5))
+        check_range("ft_noise_force", self.ft_noise_force, 0.0, 10.0)
+        check_range("ft_noise_torque", self.ft_noise_torque, 0.0, 1.0)
+        check_range("disturbance_force", self.disturbance_force, 0.0, 50.0)
+        check_range("disturbance_period", self.disturbance_period, 0.01, 100.0)
+
+
+@dataclass(frozen=True)
+class RewardWeights:
+    """Weights of the reward terms (each term is reported in ``info["reward_terms"]``).
+
+    positioning : per step, exp(-(e / 2 mm)^2) of the tip's lateral error to the hole axis, in free
+        space, credited in proportion to how stiff the shape is (0 at delta <= 20 deg, 1 at >= 60 deg).
+    force : per step, minus (contact force - force_free) / 10 N when above ``force_free`` N.
+    insertion : per step, the depth gained divided by the success depth (a potential difference).
+    success : once, on success. failure : once, subtracted on damage or a physics fault.
+    action : per step, minus the squared norm of the action.
+    """
+
+    positioning: float = 0.05
+    force: float = 0.2
+    force_free: float = 5.0
+    insertion: float = 1.0
+    success: float = 10.0
+    failure: float = 5.0
+    action: float = 0.01
+
+    def __post_init__(self) -> None:
+        for f in fields(self):
+            check_range(f.name, getattr(self, f.name), 0.0, 1e6)

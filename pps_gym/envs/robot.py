@@ -1,0 +1,127 @@
+"""The robot side of PPS-Insert-v0: actuation (actions to targets) and sensing (what a real cell measures).
+
+The observation's MP pose comes from the core's forward kinematics of the measured actuator positions
+and shape, and the stiffness measure from the core's 6x6 compliance: never from simulator ground truth.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..core import Design, InfeasiblePoseError, cartesian_compliance, forward_position, inverse_position
+from ..core.rotations import euler_zyx
+from ..sim import HoleSpec, InsertionSim, PegSpec, SimConfig
+
+__all__ = ["PPSRobot", "ACTUATOR_SPEED", "SHAPE_SPEED", "SHAPE_RANGE", "POSE_STEP"]
+
+Array = NDArray[np.float64]
+ACTUATOR_SPEED = 0.02  # m/s at action +-1 (actuator mode)
+SHAPE_SPEED = 2.0  # rad/s at action +-1, also the shape actuator's speed limit
+SHAPE_RANGE = (math.radians(2.0), math.radians(90.0))  # rad, reachable by the shape action
+POSE_STEP = np.array([0.02, 0.1, 0.1])  # m/s, rad/s, rad/s at action +-1 (pose mode)
+FT_FILTER = 0.5  # first-order low-pass weight of the newest F/T sample per control step
+FT_CLIP = np.array([100.0, 100.0, 100.0, 10.0, 10.0, 10.0])  # N, N m
+
+
+class PPSRobot:
+    """Turns actions into actuator and shape targets and measurements into observations' raw parts."""
+
+    def __init__(
+        self, design: Design, clearance: float, control_mode: str, fixed_shape: float | None, gui: bool = False
+    ) -> None:
+        self.design = design
+        self.control_mode = control_mode
+        self.fixed_shape = fixed_shape
+        self.peg = PegSpec()
+        start = design if fixed_shape is None else design.with_shape(delta=fixed_shape)
+        self.config = SimConfig(substeps=40, shape_speed_limit=SHAPE_SPEED)
+        self.sim = InsertionSim(start, self.config, gui, peg=self.peg, hole=HoleSpec(clearance=clearance))
+        self.tool = np.array([0.0, 0.0, -self.peg.length])
+        self.dt = self.sim.control_dt
+        # The saved state is the settled home state, whose sensor reading is the bias; read it now:
+        # after restoreState the sensor keeps the last computed value until the next step.
+        self.ft_bias = self.sim.ft_raw()
+        self._reset_state()
+
+    def _reset_state(self) -> None:
+        self.l_cmd = self.sim.home_inputs.copy()
+        self.q_cmd = self.sim.home_pose[2:5].copy()
+        self.delta_cmd = self.sim.design.delta
+        self.pose_est = self.sim.home_pose.copy()
+        self.ft = np.zeros(6)
+
+    def reset(self) -> None:
+        """Back to the settled home state (the F/T bias is that of the home state)."""
+        self.sim.reset()
+        self._reset_state()
+
+    def shape_design(self, delta: float) -> Design:
+        return self.sim.design.with_shape(delta=min(max(delta, 1e-6), math.pi / 2))
+
+    def apply(self, action: Array) -> None:
+        """Set targets from an action in [-1, 1]^4 (already validated and clipped)."""
+        delta_now = self.sim.shape_angle()
+        if self.control_mode == "pose":
+            q = self.q_cmd + action[:3] * POSE_STEP * self.dt
+            try:
+                l = np.asarray(inverse_position(self.shape_design(delta_now), *q))
+                self.q_cmd, self.l_cmd = q, l
+            except InfeasiblePoseError:
+                pass  # out of reach: hold
+        else:
+            self.l_cmd = self.l_cmd + action[:3] * ACTUATOR_SPEED * self.dt
+        lo, hi = self.config.actuator_range
+        self.l_cmd = np.clip(self.l_cmd, lo + 0.01, hi - 0.01)
+        self.sim.set_actuator_targets(self.l_cmd)
+        if self.fixed_shape is None:
+            self.delta_cmd = float(np.clip(self.delta_cmd + action[3] * SHAPE_SPEED * self.dt, *SHAPE_RANGE))
+            self.sim.set_shape(self.delta_cmd)
+
+    def sense(
+        self, rng: np.random.Generator, ft_noise: tuple[float, float], stepped: bool = True
+    ) -> dict[str, Array | float]:
+        """Measurements after a control step (the F/T filter advances by one sample).
+
+        ``stepped=False`` right after a reset: the sensor still holds the value of the last step before
+        the state was restored, so the tared reading of the home state (zero) is used instead.
+        """
+        sim = self.sim
+        l = sim.actuator_positions()
+        delta = sim.shape_angle()
+        design = self.shape_design(delta)
+        try:
+            self.pose_est = forward_position(design, l, guess=self.pose_est)
+        except InfeasiblePoseError:
+            pass  # keep the last estimate; the guard reports the fault
+        noise = np.concatenate([rng.normal(0, ft_noise[0], 3), rng.normal(0, ft_noise[1], 3)])
+        raw = sim.ft_raw() if stepped else self.ft_bias
+        self.ft = (1 - FT_FILTER) * self.ft + FT_FILTER * (raw - self.ft_bias + noise)
+        self.ft = np.clip(self.ft, -FT_CLIP, FT_CLIP)
+        rot = euler_zyx(*self.pose_est[3:])
+        tip_est = self.pose_est[:3] + rot @ self.tool
+        comp = cartesian_compliance(design, self.pose_est, self.config.k_actuator, self.config.k_constraint, tip_est)
+        return {
+            "l": l,
+            "l_dot": sim.actuator_velocities(),
+            "delta": delta,
+            "ft": self.ft.copy(),
+            "pose_est": self.pose_est.copy(),
+            "tip_est": tip_est,
+            "compliance_x": float(comp[0, 0]),
+            "compliance_ry": float(comp[4, 4]),
+        }
+
+    def commanded_peg_points(self) -> tuple[Array, Array]:
+        """Tip and top of the peg where the rigid model puts them for the commanded inputs."""
+        try:
+            pose = forward_position(self.shape_design(self.sim.shape_angle()), self.l_cmd, guess=self.pose_est)
+        except InfeasiblePoseError:
+            pose = self.pose_est
+        rot = euler_zyx(*pose[3:])
+        return pose[:3] + rot @ self.tool, pose[:3]
+
+    def close(self) -> None:
+        self.sim.close()

@@ -1,0 +1,182 @@
+"""The peg-in-hole scene: PPSSim with a peg on an F/T sensor and a chamfered hole of compound boxes."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+import pybullet
+from numpy.typing import NDArray
+
+from ..core import Design
+from ..core.design import check_range
+from .config import PegSpec, SimConfig
+from .pps_sim import PPSSim
+
+__all__ = ["HoleSpec", "InsertionSim"]
+
+Array = NDArray[np.float64]
+
+
+@dataclass(frozen=True)
+class HoleSpec:
+    """Square hole in a block, with a 45 deg funnel chamfer above its rim (m).
+
+    ``clearance`` is diametral (hole side = peg side + clearance), ``depth`` the hole depth,
+    ``chamfer`` the funnel height (and its widening per side), ``outer`` the block side.
+    """
+
+    clearance: float = 5e-4
+    depth: float = 0.025
+    chamfer: float = 0.003
+    outer: float = 0.06
+    friction: float = 0.3
+
+    def __post_init__(self) -> None:
+        check_range("clearance", self.clearance, 1e-4, 5e-3)
+        check_range("depth", self.depth, 0.02, 0.2)
+        check_range("chamfer", self.chamfer, 0.0, 0.02, low_open=True)
+        check_range("outer", self.outer, 0.02, 1.0)
+        check_range("friction", self.friction, 0.0, 10.0)
+
+
+def _hole_shapes(peg_width: float, spec: HoleSpec) -> tuple[list[Any], ...]:
+    """Boxes (half extents, positions, orientations) of the fixture in its frame: top at z = 0."""
+    w = peg_width + spec.clearance
+    o, d, c, t = spec.outer, spec.depth, spec.chamfer, 0.002
+    wall = (o - w) / 2
+    half, pos, orn = [], [], []
+    for sx in (1, -1):  # walls at +-x span the whole block in y
+        half.append([wall / 2, o / 2, d / 2])
+        pos.append([sx * (w / 2 + wall / 2), 0.0, -d / 2])
+        orn.append([0.0, 0.0, 0.0, 1.0])
+    for sy in (1, -1):
+        half.append([w / 2, wall / 2, d / 2])
+        pos.append([0.0, sy * (w / 2 + wall / 2), -d / 2])
+        orn.append([0.0, 0.0, 0.0, 1.0])
+    half.append([o / 2, o / 2, 0.0025])  # floor
+    pos.append([0.0, 0.0, -d - 0.0025])
+    orn.append([0.0, 0.0, 0.0, 1.0])
+    s2 = math.sqrt(0.5)
+    for k in range(4):  # funnel plates: inner faces from the rim (z = 0) up and out at 45 deg
+        yaw = k * math.pi / 2
+        mid = np.array([w / 2 + c / 2, 0.0, c / 2]) + t / 2 * np.array([s2, 0.0, -s2])
+        rz = np.array([[math.cos(yaw), -math.sin(yaw), 0], [math.sin(yaw), math.cos(yaw), 0], [0, 0, 1]])
+        half.append([c * s2, w / 2 + c, t / 2])
+        pos.append(list(rz @ mid))
+        orn.append(list(pybullet.getQuaternionFromEuler([0.0, -math.pi / 4, yaw])))
+    return half, pos, orn
+
+
+class InsertionSim(PPSSim):
+    """PPSSim plus a peg on a six-axis F/T sensor and a hole fixture placed per episode.
+
+    All quantities are in the world frame, metres, newtons and radians.
+    """
+
+    def __init__(
+        self,
+        design: Design,
+        config: SimConfig | None = None,
+        gui: bool = False,
+        home: tuple[float, float, float] = (0.3, 0.0, 0.0),
+        peg: PegSpec | None = None,
+        hole: HoleSpec | None = None,
+        settle_steps: int = 1000,
+    ) -> None:
+        self.hole_spec = hole or HoleSpec()
+        super().__init__(design, config, gui, home, peg or PegSpec(), settle_steps)
+
+    def _build_extras(self) -> None:
+        c = self._pb.client
+        assert self.peg is not None
+        half, pos, orn = _hole_shapes(self.peg.width, self.hole_spec)
+        col = c.createCollisionShapeArray(
+            [pybullet.GEOM_BOX] * len(half),
+            halfExtents=half,
+            collisionFramePositions=pos,
+            collisionFrameOrientations=orn,
+        )
+        vis = c.createVisualShapeArray(
+            [pybullet.GEOM_BOX] * len(half),
+            halfExtents=half,
+            visualFramePositions=pos,
+            visualFrameOrientations=orn,
+            rgbaColors=[[0.45, 0.55, 0.6, 1.0]] * len(half),
+        )
+        body = c.createMultiBody(
+            baseMass=0.0, baseCollisionShapeIndex=col, baseVisualShapeIndex=vis, basePosition=[0.0, 0.0, -1.0]
+        )
+        c.changeDynamics(body, -1, lateralFriction=self.hole_spec.friction)
+        self._pb.bodies["hole"] = int(body)
+
+    @property
+    def hole_body(self) -> int:
+        return self._pb.bodies["hole"]
+
+    def place_hole(self, position: Array, tilt: tuple[float, float] = (0.0, 0.0)) -> None:
+        """Put the hole's top centre at ``position`` with its axis tilted by (about x, about y) rad."""
+        quat = self._pb.client.getQuaternionFromEuler([float(tilt[0]), float(tilt[1]), 0.0])
+        self._pb.client.resetBasePositionAndOrientation(self.hole_body, [float(v) for v in position], quat)
+
+    def refresh_contacts(self) -> None:
+        """Recompute contacts for the current poses (after a reset or a moved fixture)."""
+        self._pb.client.performCollisionDetection()
+
+    def hole_frame(self) -> tuple[Array, Array]:
+        """World position of the hole's top centre and its rotation matrix (axis = third column)."""
+        pos, quat = self._pb.client.getBasePositionAndOrientation(self.hole_body)
+        return np.array(pos), np.array(self._pb.client.getMatrixFromQuaternion(quat)).reshape(3, 3)
+
+    def set_friction(self, mu: float) -> None:
+        """Lateral friction coefficient of the peg and the hole."""
+        c = self._pb.client
+        c.changeDynamics(self.mech.body, self.mech.links["peg"], lateralFriction=float(mu))
+        c.changeDynamics(self.hole_body, -1, lateralFriction=float(mu))
+
+    def peg_tip(self) -> tuple[Array, Array]:
+        """World position of the peg tip and the unit peg axis (pointing from the tip up)."""
+        centre, rot = self._platform_frame()
+        assert self.peg is not None
+        axis = rot[:, 2]
+        return centre - self.peg.length * axis, axis
+
+    def peg_point(self, height: float) -> Array:
+        """World position of the point on the peg axis ``height`` metres above the tip."""
+        tip, axis = self.peg_tip()
+        return tip + height * axis
+
+    def ft_raw(self) -> Array:
+        """Raw reaction of the peg joint (Fx, Fy, Fz, Mx, My, Mz), N and N m, in the MP frame.
+
+        It includes the peg's weight and inertia; the environment removes the bias.
+        """
+        return np.array(self._pb.client.getJointState(self.mech.body, self.mech.links["peg"])[2])
+
+    def contact_wrench(self) -> Array:
+        """Total contact force on the peg from the hole (3,), N (normal plus friction)."""
+        total = np.zeros(3)
+        for pt in self._pb.client.getContactPoints(bodyA=self.mech.body, bodyB=self.hole_body):
+            # normal on B points from B to A: the force on the peg (A) is +normal
+            total += pt[9] * np.array(pt[7]) + pt[10] * np.array(pt[11]) + pt[12] * np.array(pt[13])
+        return total
+
+    def render(self, width: int = 320, height: int = 240) -> NDArray[np.uint8]:
+        """RGB image (height, width, 3) of the peg and hole, headless TinyRenderer."""
+        c = self._pb.client
+        target, _ = self.hole_frame()
+        view = c.computeViewMatrixFromYawPitchRoll(
+            cameraTargetPosition=(target + np.array([0.0, 0.0, 0.04])).tolist(),
+            distance=0.35,
+            yaw=30.0,
+            pitch=-20.0,
+            roll=0.0,
+            upAxisIndex=2,
+        )
+        proj = c.computeProjectionMatrixFOV(fov=45.0, aspect=width / height, nearVal=0.01, farVal=2.0)
+        renderer = pybullet.ER_BULLET_HARDWARE_OPENGL if self._pb.gui else pybullet.ER_TINY_RENDERER
+        img = c.getCameraImage(width, height, view, proj, renderer=renderer)
+        rgba = np.reshape(np.asarray(img[2], dtype=np.uint8), (height, width, 4))
+        return rgba[..., :3].copy()

@@ -1,0 +1,169 @@
+import pathlib
+import pickle
+import warnings
+
+import gymnasium as gym
+import numpy as np
+import pytest
+from gymnasium.utils.env_checker import check_env
+
+import pps_gym
+from pps_gym.envs import OBS_LAYOUT, PPSInsertEnv, load_env_config
+
+ENV_IDS = sorted(pps_gym.ENVIRONMENTS)
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+
+
+@pytest.fixture(scope="module")
+def env():
+    e = gym.make("PPS-Insert-v0")
+    yield e
+    e.close()
+
+
+@pytest.mark.parametrize("env_id", ENV_IDS)
+def test_check_env_passes_without_warnings(env_id):
+    e = gym.make(env_id)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        check_env(e.unwrapped, skip_render_check=True)
+    e.close()
+
+
+@pytest.mark.parametrize("env_id", ENV_IDS)
+def test_registered_with_time_limit_and_namespaced_id(env_id):
+    e = gym.make(f"pps_gym:{env_id}")
+    assert e.spec.max_episode_steps == 200
+    assert isinstance(e.unwrapped, PPSInsertEnv)
+    e.close()
+
+
+def test_observation_layout_covers_the_space(env):
+    covered = np.zeros(env.observation_space.shape[0], dtype=int)
+    for sl, lo, hi, _ in OBS_LAYOUT.values():
+        covered[sl] += 1
+        assert np.all(env.observation_space.low[sl] == lo) and np.all(env.observation_space.high[sl] == hi)
+    assert np.all(covered == 1)
+    assert np.all(np.isfinite(env.observation_space.low)) and np.all(np.isfinite(env.observation_space.high))
+
+
+def _rollout(e, seed, n=25):
+    obs, _ = e.reset(seed=seed)
+    rng = np.random.default_rng(seed)
+    out = [obs]
+    for _ in range(n):
+        obs, reward, term, trunc, info = e.step(rng.uniform(-1, 1, 4).astype(np.float32))
+        out.append(np.concatenate([obs, [reward, info["contact_force"]]]))
+        if term or trunc:
+            break
+    return out
+
+
+def test_two_envs_are_exactly_deterministic_and_reset_replays():
+    a, b = gym.make("PPS-Insert-v0"), gym.make("PPS-Insert-v0")
+    ra, rb = _rollout(a, 7), _rollout(b, 7)
+    assert len(ra) == len(rb) and all(np.array_equal(x, y) for x, y in zip(ra, rb, strict=True))
+    _rollout(a, 8)  # another episode in between must not leak into the next
+    ra2 = _rollout(a, 7)
+    assert all(np.array_equal(x, y) for x, y in zip(ra, ra2, strict=True))
+    assert not np.array_equal(_rollout(b, 9)[0], ra[0])
+    a.close()
+    b.close()
+
+
+def test_info_carries_the_reward_terms_and_metrics(env):
+    env.reset(seed=1)
+    _, reward, _, _, info = env.step(np.zeros(4, np.float32))
+    for key in (
+        "reward_terms",
+        "is_success",
+        "contact_force",
+        "peak_contact_force",
+        "positioning_error",
+        "delta",
+        "stiffness",
+        "physics_ok",
+    ):
+        assert key in info
+    assert reward == pytest.approx(sum(info["reward_terms"].values()))
+    assert set(info["reward_terms"]) == {"positioning", "force", "insertion", "success", "failure", "action"}
+
+
+@pytest.mark.parametrize("bad", [np.zeros(3), np.array([0.0, np.nan, 0.0, 0.0]), np.array([np.inf, 0, 0, 0])])
+def test_bad_actions_raise(env, bad):
+    env.reset(seed=2)
+    with pytest.raises(ValueError, match="action must"):
+        env.step(bad)
+
+
+def test_out_of_range_actions_are_clipped(env):
+    env.reset(seed=3)
+    obs_big, *_ = env.step(np.array([5.0, 5.0, 5.0, -5.0], np.float32))
+    env.reset(seed=3)
+    obs_one, *_ = env.step(np.array([1.0, 1.0, 1.0, -1.0], np.float32))
+    np.testing.assert_array_equal(obs_big, obs_one)
+    np.testing.assert_array_equal(obs_one[OBS_LAYOUT["previous_action"][0]], [1, 1, 1, -1])
+
+
+def test_explicit_scenario_and_fixed_shape():
+    e = gym.make("PPS-Insert-v0", fixed_shape=0.2)
+    scenario = {"hole_offset": [0.002, 0.0], "start_height": 0.012, "hole_tilt": [0.0, 0.01], "friction": 0.3}
+    obs, info = e.reset(seed=0, options={"scenario": scenario})
+    np.testing.assert_allclose(info["scenario"].hole_offset, [0.002, 0.0])
+    for _ in range(5):
+        obs, *_ = e.step(np.array([0, 0, 0, 1.0], np.float32))
+    assert obs[OBS_LAYOUT["delta"][0]][0] == pytest.approx(0.2, abs=1e-3)  # the shape action is ignored
+    with pytest.raises(ValueError, match="scenario has unknown keys"):
+        e.reset(options={"scenario": {"hole": 1}})
+    e.close()
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "match"),
+    [
+        ({"clearance": 0.01}, r"clearance must be in \[0.0001, 0.002\]"),
+        ({"control_mode": "torque"}, "control_mode must be"),
+        ({"fixed_shape": 0.0}, "fixed_shape must be in"),
+        ({"damage_force": -1.0}, "damage_force must be in"),
+        ({"randomisation": {"hole_offset": 1}}, "randomisation has unknown keys"),
+        ({"randomisation": {"friction": (0.5, 0.1)}}, "friction must have min <= max"),
+        ({"reward_weights": {"success": -1.0}}, "success must be in"),
+        ({"render_mode": "ansi"}, "render_mode must be"),
+        ({"render_width": 8}, "render_width must be an integer"),
+    ],
+)
+def test_bad_kwargs_name_the_argument(kwargs, match):
+    with pytest.raises(ValueError, match=match):
+        PPSInsertEnv(**kwargs)
+
+
+def test_pickling_and_double_close(env):
+    clone = pickle.loads(pickle.dumps(env.unwrapped))
+    a, _ = clone.reset(seed=4)
+    b, _ = env.unwrapped.reset(seed=4)
+    np.testing.assert_array_equal(a, b)
+    clone.close()
+    clone.close()
+
+
+def test_rgb_array_rendering_and_video(tmp_path):
+    e = gym.make("PPS-Insert-v0", render_mode="rgb_array", render_width=64, render_height=48)
+    e.reset(seed=0)
+    frame = e.render()
+    assert frame.shape == (48, 64, 3) and frame.dtype == np.uint8 and frame.std() > 1.0
+    e.close()
+
+
+def test_config_file_builds_the_env():
+    env_id, kwargs = load_env_config(ROOT / "configs" / "task_insert.yaml")
+    e = gym.make(env_id, **kwargs)
+    obs, _ = e.reset(seed=0)
+    assert e.observation_space.contains(obs)
+    e.close()
+
+
+def test_config_loader_rejects_unknown_keys(tmp_path):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("env_id: PPS-Insert-v0\nenv_kwargs:\n  clearence: 0.001\n")
+    with pytest.raises(ValueError, match=r"unknown env_kwargs \['clearence'\]"):
+        load_env_config(bad)
