@@ -5,8 +5,8 @@ insert along the estimated hole axis with a force-limited descent and a lateral 
 target moves along the measured lateral contact force), and differ only in the base shape:
 
 - ``stiff``: delta held at 60 deg (star shape) throughout;
-- ``compliant``: delta held near the singular shape (5 deg) throughout;
-- ``switch``: 60 deg in free space, 5 deg from the first contact (F/T force along the hole axis
+- ``compliant``: delta held near the singular shape (3 deg) throughout;
+- ``switch``: 60 deg in free space, 3 deg from the first contact (F/T force along the hole axis
   above 1.5 N) on.
 """
 
@@ -26,7 +26,7 @@ from pps_gym.envs.robot import ACTUATOR_SPEED, SHAPE_SPEED
 __all__ = ["POLICIES", "ScriptedPolicy"]
 
 Array = NDArray[np.float64]
-STIFF, COMPLIANT = math.radians(60.0), math.radians(5.0)
+STIFF, COMPLIANT = math.radians(60.0), math.radians(3.0)
 POLICIES = ("stiff", "compliant", "switch")
 APPROACH_HEIGHT = 0.004  # m above the hole top before descending
 DESCENT_SPEED = 0.008  # m/s along the hole axis

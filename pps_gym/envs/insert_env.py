@@ -22,7 +22,7 @@ Array = NDArray[np.float64]
 
 #: a = b = 125 mm, star shape, gamma = 60 deg: G = sqrt(3)/4 a tan(gamma) = 93.75 mm below the MP
 #: centre, where the default 94 mm peg has its tip (the remote centre of compliance at the tip).
-DEFAULT_DESIGN = Design(0.125, 0.125, math.radians(60.0), math.radians(45.0))
+DEFAULT_DESIGN = Design(0.125, 0.125, math.radians(60.0), math.radians(60.0))
 
 #: name -> (slice, low, high, unit); the observation is their concatenation, in this order.
 OBS_LAYOUT: dict[str, tuple[slice, float, float, str]] = {
