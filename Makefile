@@ -4,11 +4,13 @@ VENV   := .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
 
-.PHONY: demo test lint bench reproduce validate install clean
+.PHONY: demo test lint bench reproduce validate baselines install clean
 
+# torch first, pinned to the CPU build on disk: a bare `torch` requirement would fetch a CUDA build.
 $(STAMP): pyproject.toml
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
-	$(PY) -m pip install --quiet -e ".[sim,dev]"
+	$(PY) -m pip install --quiet torch==2.13.0
+	$(PY) -m pip install --quiet -e ".[sim,train,dev]"
 	touch $(STAMP)
 
 install: $(STAMP)
@@ -19,13 +21,13 @@ demo: $(STAMP)
 
 ## test: lint, type-check the core, run the test suite
 test: $(STAMP)
-	$(VENV)/bin/ruff check pps_gym tests benchmarks
+	$(VENV)/bin/ruff check pps_gym agents tests benchmarks
 	$(VENV)/bin/mypy
 	$(PY) -m pytest -q
 
 lint: $(STAMP)
-	$(VENV)/bin/ruff check pps_gym tests benchmarks
-	$(VENV)/bin/ruff format --check pps_gym tests benchmarks
+	$(VENV)/bin/ruff check pps_gym agents tests benchmarks
+	$(VENV)/bin/ruff format --check pps_gym agents tests benchmarks
 
 ## bench: speed figures (ratios measured in the same run)
 bench: $(STAMP)
@@ -38,6 +40,10 @@ reproduce: $(STAMP)
 ## validate: PyBullet model against the analytic core, into docs/validation (about 1 min)
 validate: $(STAMP)
 	$(PY) -m pps_gym.sim.validate --out docs/validation
+
+## baselines: the three scripted shape policies on 200 seeded episodes (about 10 min)
+baselines: $(STAMP)
+	$(PY) -m agents.baselines --episodes 200
 
 clean:
 	rm -rf out runs .pytest_cache .ruff_cache .mypy_cache

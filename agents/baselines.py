@@ -32,8 +32,8 @@ APPROACH_HEIGHT = 0.004  # m above the hole top before descending
 DESCENT_SPEED = 0.008  # m/s along the hole axis
 FINAL_DEPTH = 0.022  # m
 CONTACT_FORCE = 1.5  # N along the hole axis on the F/T sensor: contact
-PUSH_FORCE = 20.0  # N: descend only below it
-RETREAT_FORCE = 35.0  # N: back off above it
+PUSH_FORCE = 30.0  # N: descend only below it
+RETREAT_FORCE = 40.0  # N: back off above it
 ADMITTANCE = 6e-5  # m per N per control step, lateral
 SETTLE = 8  # control steps to wait above the hole for the lateral error to settle
 

@@ -2,12 +2,13 @@
 
 from __future__ import annotations
 
-from benchmarks import bench_core, bench_sim
+from benchmarks import bench_core, bench_env, bench_sim
 
 
 def main() -> None:
     bench_core.run()
     bench_sim.run()
+    bench_env.run()
 
 
 if __name__ == "__main__":

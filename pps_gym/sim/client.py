@@ -2,12 +2,35 @@
 
 from __future__ import annotations
 
+import contextlib
+import os
+import sys
+from collections.abc import Iterator
 from typing import Any
 
 import pybullet
 from pybullet_utils import bullet_client
 
 __all__ = ["PyBullet"]
+
+
+@contextlib.contextmanager
+def _quiet_stdout() -> Iterator[None]:
+    """Silence the C library's banner ("argv[0]=") that connecting prints to file descriptor 1."""
+    try:
+        fd = sys.stdout.fileno()
+    except (AttributeError, OSError, ValueError):  # no real stdout (e.g. captured): nothing to protect
+        yield
+        return
+    sys.stdout.flush()
+    saved = os.dup(fd)
+    try:
+        with open(os.devnull, "w") as devnull:
+            os.dup2(devnull.fileno(), fd)
+            yield
+    finally:
+        os.dup2(saved, fd)
+        os.close(saved)
 
 
 class PyBullet:
@@ -21,7 +44,8 @@ class PyBullet:
         self, dt: float, substeps: int = 1, gui: bool = False, solver_iterations: int = 100, erp: float = 0.8
     ) -> None:
         mode = pybullet.GUI if gui else pybullet.DIRECT
-        self.client: Any = bullet_client.BulletClient(connection_mode=mode)
+        with _quiet_stdout():
+            self.client: Any = bullet_client.BulletClient(connection_mode=mode)
         self.dt = dt
         self.substeps = substeps
         self.gui = gui

@@ -128,35 +128,38 @@ class PPSSim:
         self._send_actuators()
         self._send_shape()
 
-    def _send_actuators(self) -> None:
-        c, m, cfg = self._pb.client, self.mech, self.config
-        for joint, target in zip(m.driver, self._l_target.tolist(), strict=True):
+    def _servo(self, joints: list[int], targets: list[float], speed: float, force: float, kp: float, kd: float) -> None:
+        """Position-controlled joints (PyBullet motor constraints) with a speed and force limit."""
+        c, body = self._pb.client, self.mech.body
+        for joint, target in zip(joints, targets, strict=True):
             c.setJointMotorControl2(
-                m.body,
+                body,
                 joint,
                 pybullet.POSITION_CONTROL,
                 targetPosition=target,
                 targetVelocity=0.0,
-                positionGain=1.0,
-                velocityGain=1.0,
-                maxVelocity=cfg.actuator_speed_limit,
-                force=cfg.actuator_max_force,
+                positionGain=kp,
+                velocityGain=kd,
+                maxVelocity=speed,
+                force=force,
             )
 
+    def _send_actuators(self) -> None:
+        cfg = self.config
+        self._servo(
+            self.mech.driver, self._l_target.tolist(), cfg.actuator_speed_limit, cfg.actuator_max_force, 1.0, 1.0
+        )
+
     def _send_shape(self) -> None:
-        c, m, cfg = self._pb.client, self.mech, self.config
-        for joint, target in zip(m.shape, (-self._delta_target, self._delta_target), strict=True):
-            c.setJointMotorControl2(
-                m.body,
-                joint,
-                pybullet.POSITION_CONTROL,
-                targetPosition=target,
-                targetVelocity=0.0,
-                positionGain=1.0,
-                velocityGain=1.0,
-                maxVelocity=cfg.shape_speed_limit,
-                force=cfg.shape_max_torque,
-            )
+        cfg = self.config
+        self._servo(
+            self.mech.shape,
+            [-self._delta_target, self._delta_target],
+            cfg.shape_speed_limit,
+            cfg.shape_max_torque,
+            cfg.shape_position_gain,
+            cfg.shape_velocity_gain,
+        )
 
     # ------------------------------------------------------------- commands
     def reset(self) -> None:

@@ -152,6 +152,16 @@ def test_rgb_array_rendering_and_video(tmp_path):
     frame = e.render()
     assert frame.shape == (48, 64, 3) and frame.dtype == np.uint8 and frame.std() > 1.0
     e.close()
+    video = gym.wrappers.RecordVideo(
+        gym.make("PPS-Insert-v0", render_mode="rgb_array", render_width=64, render_height=48),
+        str(tmp_path / "video"), episode_trigger=lambda ep: True, disable_logger=True,
+    )
+    video.reset(seed=0)
+    for _ in range(10):
+        video.step(np.zeros(4, np.float32))
+    video.close()
+    files = list((tmp_path / "video").glob("*.mp4"))
+    assert files and files[0].stat().st_size > 1000
 
 
 def test_config_file_builds_the_env():
@@ -167,3 +177,14 @@ def test_config_loader_rejects_unknown_keys(tmp_path):
     bad.write_text("env_id: PPS-Insert-v0\nenv_kwargs:\n  clearence: 0.001\n")
     with pytest.raises(ValueError, match=r"unknown env_kwargs \['clearence'\]"):
         load_env_config(bad)
+
+
+@pytest.mark.parametrize("env_id", ENV_IDS)
+def test_stable_baselines3_check_env(env_id):
+    from stable_baselines3.common import env_checker as sb3_checker  # the train extra is part of `make test`
+
+    e = gym.make(env_id)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        sb3_checker.check_env(e.unwrapped, warn=True)
+    e.close()

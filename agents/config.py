@@ -1,0 +1,105 @@
+"""Training configuration: rl-zoo3 style YAML keyed by env id, validated strictly."""
+
+from __future__ import annotations
+
+import copy
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+__all__ = ["DEFAULT_CONFIG", "load_train_config", "apply_overrides", "validate_train_config"]
+
+DEFAULT_CONFIG = Path(__file__).resolve().parents[1] / "configs" / "ppo_insert.yaml"
+
+_SCHEMA: dict[str, Any] = {
+    "n_envs": (int, 1, 64),
+    "n_timesteps": (int, 1, 10**9),
+    "policy": (str,),
+    "policy_kwargs": (dict,),
+    "normalize": (dict,),
+    "hyperparameters": (dict,),
+    "env_kwargs": (dict,),
+    "vec_env": (str, ("subproc", "dummy")),
+    "eval_freq": (int, 1, 10**9),
+    "eval_episodes": (int, 1, 10**5),
+    "eval_seed": (int, 0, 2**31 - 1),
+    "checkpoint_freq": (int, 1, 10**9),
+}
+_HYPER = {
+    "learning_rate",
+    "n_steps",
+    "batch_size",
+    "n_epochs",
+    "gamma",
+    "gae_lambda",
+    "clip_range",
+    "ent_coef",
+    "vf_coef",
+    "max_grad_norm",
+    "target_kl",
+    "normalize_advantage",
+}
+_NORMALIZE = {"norm_obs", "norm_reward", "clip_obs", "clip_reward", "gamma"}
+_POLICY_KWARGS = {"net_arch", "log_std_init", "ortho_init", "activation_fn"}
+
+
+def validate_train_config(cfg: dict[str, Any]) -> dict[str, Any]:
+    """Check every key and value; raise ``ValueError`` naming the key and the allowed values."""
+    unknown = sorted(set(cfg) - set(_SCHEMA))
+    if unknown:
+        raise ValueError(f"unknown config keys {unknown}; allowed: {sorted(_SCHEMA)}")
+    missing = sorted(set(_SCHEMA) - set(cfg))
+    if missing:
+        raise ValueError(f"missing config keys {missing}")
+    for key, spec in _SCHEMA.items():
+        value = cfg[key]
+        kind = spec[0]
+        if kind is int and (isinstance(value, bool) or not isinstance(value, int)):
+            raise ValueError(f"{key} must be an integer, got {value!r}")
+        if not isinstance(value, kind):
+            raise ValueError(f"{key} must be a {kind.__name__}, got {value!r}")
+        if kind is int and not spec[1] <= value <= spec[2]:
+            raise ValueError(f"{key} must be in [{spec[1]}, {spec[2]}], got {value!r}")
+        if kind is str and len(spec) > 1 and value not in spec[1]:
+            raise ValueError(f"{key} must be one of {list(spec[1])}, got {value!r}")
+    for key, allowed in (("hyperparameters", _HYPER), ("normalize", _NORMALIZE), ("policy_kwargs", _POLICY_KWARGS)):
+        bad = sorted(set(cfg[key]) - allowed)
+        if bad:
+            raise ValueError(f"unknown {key} keys {bad}; allowed: {sorted(allowed)}")
+    hp = cfg["hyperparameters"]
+    for name in ("learning_rate", "gamma", "gae_lambda", "clip_range"):
+        if name in hp and not (isinstance(hp[name], int | float) and 0 < hp[name] <= 1):
+            raise ValueError(f"hyperparameters.{name} must be a number in (0, 1], got {hp[name]!r}")
+    for name in ("n_steps", "batch_size", "n_epochs"):
+        if name in hp and (not isinstance(hp[name], int) or hp[name] < 1):
+            raise ValueError(f"hyperparameters.{name} must be a positive integer, got {hp[name]!r}")
+    return cfg
+
+
+def load_train_config(path: str | Path = DEFAULT_CONFIG, env_id: str = "PPS-Insert-v0") -> dict[str, Any]:
+    """The validated section ``env_id`` of a YAML training config."""
+    data = yaml.safe_load(Path(path).read_text())
+    if not isinstance(data, dict) or env_id not in data:
+        raise ValueError(f"{path}: expected a mapping with the env id {env_id!r} as its top-level key")
+    unknown = sorted(set(data) - {env_id})
+    if unknown:
+        raise ValueError(f"{path}: unknown top-level keys {unknown}; only {env_id!r} is trained here")
+    return validate_train_config(copy.deepcopy(data[env_id]))
+
+
+def apply_overrides(cfg: dict[str, Any], overrides: list[str]) -> dict[str, Any]:
+    """Apply ``key.sub=value`` overrides (values parsed as YAML) and validate the result."""
+    out = copy.deepcopy(cfg)
+    for item in overrides:
+        if "=" not in item:
+            raise ValueError(f"override {item!r} must look like key=value or key.sub=value")
+        path, raw = item.split("=", 1)
+        keys = path.split(".")
+        node = out
+        for k in keys[:-1]:
+            if not isinstance(node.get(k), dict):
+                raise ValueError(f"override {item!r}: {k!r} is not a section of the config")
+            node = node[k]
+        node[keys[-1]] = yaml.safe_load(raw)
+    return validate_train_config(out)

@@ -1,0 +1,58 @@
+import math
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+import pps_gym  # noqa: F401
+from agents.baselines import POLICIES, ScriptedPolicy, run_episodes, summary_table
+from pps_gym.envs import OBS_LAYOUT
+
+SCENARIO = {"hole_offset": [0.002, 0.0002], "start_height": 0.012, "hole_tilt": [0.0, 0.015], "friction": 0.3,
+            "position_error": [0.0012, -0.0005, 0.0]}
+
+
+def _episode(kind):
+    env = gym.make("PPS-Insert-v0")
+    policy = ScriptedPolicy(kind, env)
+    obs, _ = env.reset(seed=0, options={"scenario": SCENARIO})
+    policy.reset(obs)
+    deltas, touched = [], []
+    while True:
+        obs, _, term, trunc, info = env.step(policy(obs))
+        deltas.append(info["delta"])
+        touched.append(info["peak_contact_force"] > 0.5)
+        if term or trunc:
+            break
+    env.close()
+    return np.array(deltas), np.array(touched), info
+
+
+@pytest.mark.parametrize("kind", POLICIES)
+def test_scripted_policies_insert_with_their_shape(kind):
+    deltas, touched, info = _episode(kind)
+    assert info["is_success"], info
+    free, contact = deltas[~touched], deltas[touched]
+    if kind == "stiff":
+        assert np.allclose(deltas, math.radians(60), atol=1e-3)
+    elif kind == "compliant":
+        assert contact.max() < math.radians(3.1)
+    else:
+        assert free.min() > math.radians(59) and contact[-1] < math.radians(3.1)
+
+
+def test_run_episodes_and_table():
+    results = {kind: run_episodes(kind, 1, seed=5) for kind in ("stiff", "switch")}
+    table = summary_table(results)
+    assert "| stiff | 1 |" in table and "| switch | 1 |" in table
+    assert set(results["stiff"][0]) == {"success", "peak_force", "positioning_error", "steps", "damaged"}
+
+
+def test_policy_rejects_bad_arguments():
+    env = gym.make("PPS-Insert-v0", control_mode="pose")
+    with pytest.raises(ValueError, match="kind must be one of"):
+        ScriptedPolicy("soft", env)
+    with pytest.raises(ValueError, match="control_mode='actuator'"):
+        ScriptedPolicy("stiff", env)
+    env.close()
+    assert OBS_LAYOUT["delta"][0] == slice(6, 7)

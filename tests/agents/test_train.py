@@ -1,0 +1,88 @@
+"""End-to-end smoke test of training, resuming and evaluation, and training determinism."""
+
+import numpy as np
+import pytest
+import yaml
+
+from agents.config import apply_overrides, load_train_config, validate_train_config
+from agents.evaluate import evaluate, main as eval_main, summary, wilson_interval
+from agents.train import latest_checkpoint, train
+
+SMALL = [
+    "n_envs=2", "vec_env=dummy", "n_timesteps=1024", "eval_freq=512", "eval_episodes=1", "checkpoint_freq=512",
+    "hyperparameters.n_steps=256", "hyperparameters.batch_size=128", "hyperparameters.n_epochs=2",
+    "policy_kwargs.net_arch=[32, 32]",
+]
+
+
+def test_train_resume_evaluate_end_to_end(tmp_path):
+    cfg = apply_overrides(load_train_config(), SMALL)
+    run = tmp_path / "run"
+    train(cfg, run, seed=1, progress_bar=False)
+    for name in ("config.yaml", "model.zip", "vecnormalize.pkl", "eval_log.csv"):
+        assert (run / name).exists(), name
+    assert yaml.safe_load((run / "config.yaml").read_text())["seed"] == 1
+    ckpt, stats = latest_checkpoint(run)
+    assert ckpt.name == "ppo_1024_steps.zip" and stats is not None
+    log = np.genfromtxt(run / "eval_log.csv", delimiter=",", names=True)
+    assert log.size >= 1 and np.all(np.isfinite(np.atleast_1d(log["mean_peak_contact_force"])))
+
+    resumed = apply_overrides(cfg, ["n_timesteps=1536"])
+    train(resumed, run, seed=1, resume=True, progress_bar=False)
+    assert latest_checkpoint(run)[0].name == "ppo_1536_steps.zip"
+
+    rows = evaluate(["stiff", str(run)], episodes=2, seed=123, workers=1)
+    assert [r["policy"] for r in rows] == ["stiff", "stiff", str(run), str(run)]
+    table = summary(rows)
+    assert "| stiff | 2 |" in table and "| run | 2 |" in table
+    out = tmp_path / "eval"
+    assert eval_main(["stiff", "--episodes", "1", "--workers", "1", "--out", str(out)]) == 0
+    for name in ("episodes.csv", "summary.md", "traces.png", "success_vs_force.png"):
+        assert (out / name).exists(), name
+
+
+def test_same_seed_same_training(tmp_path):
+    from stable_baselines3 import PPO
+
+    cfg = apply_overrides(load_train_config(), [*SMALL, "n_envs=1", "n_timesteps=256", "eval_freq=100000",
+                                                "checkpoint_freq=100000"])
+    models = []
+    for k in range(2):
+        train(cfg, tmp_path / f"r{k}", seed=7, progress_bar=False)
+        models.append(PPO.load(str(tmp_path / f"r{k}" / "model.zip"), device="cpu"))
+    obs = np.random.default_rng(0).uniform(-1, 1, (16, 33)).astype(np.float32)
+    a0, _ = models[0].predict(obs, deterministic=True)
+    a1, _ = models[1].predict(obs, deterministic=True)
+    np.testing.assert_array_equal(a0, a1)
+    p0 = models[0].policy.state_dict()
+    assert all(np.array_equal(p0[k].numpy(), v.numpy()) for k, v in models[1].policy.state_dict().items())
+
+
+@pytest.mark.parametrize(
+    ("override", "match"),
+    [
+        ("n_envz=2", r"unknown config keys \['n_envz'\]"),
+        ("n_envs=0", r"n_envs must be in \[1, 64\]"),
+        ("vec_env=threads", r"vec_env must be one of \['subproc', 'dummy'\]"),
+        ("hyperparameters.learning_rate=2", r"learning_rate must be a number in \(0, 1\]"),
+        ("hyperparameters.lr=0.1", r"unknown hyperparameters keys \['lr'\]"),
+        ("env_kwargs", "must look like key=value"),
+    ],
+)
+def test_config_rejects_bad_keys_and_values(override, match):
+    with pytest.raises(ValueError, match=match):
+        apply_overrides(load_train_config(), [override])
+
+
+def test_config_file_errors(tmp_path):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("PPS-Insert-v0:\n  n_envs: 2\nOther-v0: {}\n")
+    with pytest.raises(ValueError, match="unknown top-level keys"):
+        load_train_config(bad)
+    with pytest.raises(ValueError, match="missing config keys"):
+        validate_train_config({"n_envs": 2})
+
+
+def test_wilson_interval():
+    lo, hi = wilson_interval(180, 200)
+    assert lo < 0.9 < hi and 0.84 < lo and hi < 0.94
