@@ -4,7 +4,7 @@ VENV   := .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
 
-.PHONY: demo test lint bench reproduce validate baselines install clean
+.PHONY: demo test lint bench reproduce validate baselines train install clean
 
 # torch first, pinned to the CPU build on disk: a bare `torch` requirement would fetch a CUDA build.
 $(STAMP): pyproject.toml
@@ -15,9 +15,11 @@ $(STAMP): pyproject.toml
 
 install: $(STAMP)
 
-## demo: the main job on defaults (for now the paper reproduction, into out/demo)
+## demo: the main job on defaults: the paper reproduction into out/demo, then the scripted shape
+## policies on 10 seeded PPS-Insert-v0 episodes each (about 1 min)
 demo: $(STAMP)
 	$(PY) -m pps_gym.maps --out out/demo
+	$(PY) -m agents.baselines --episodes 10
 
 ## test: lint, type-check the core, run the test suite
 test: $(STAMP)
@@ -44,6 +46,10 @@ validate: $(STAMP)
 ## baselines: the three scripted shape policies on 200 seeded episodes (about 10 min)
 baselines: $(STAMP)
 	$(PY) -m agents.baselines --episodes 200
+
+## train: PPO on PPS-Insert-v0 from configs/ppo_insert.yaml into runs/ (2 M steps: hours on 2 cores)
+train: $(STAMP)
+	$(PY) -m agents.train --run-dir runs/ppo_insert
 
 clean:
 	rm -rf out runs .pytest_cache .ruff_cache .mypy_cache

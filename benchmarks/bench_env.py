@@ -56,8 +56,14 @@ def run(n_steps: int = 1500) -> dict[str, float]:
     env_rate, bare_rate, sub = _env_rate(n_steps)
     single = _vector_rate(1, n_steps)
     double = _vector_rate(2, n_steps)
-    figures = {"env_steps_per_s": env_rate, "bare_equivalent_per_s": bare_rate, "ratio": bare_rate / env_rate,
-               "async1_steps_per_s": single, "async2_steps_per_s": double, "scaling": double / single}
+    figures = {
+        "env_steps_per_s": env_rate,
+        "bare_equivalent_per_s": bare_rate,
+        "ratio": bare_rate / env_rate,
+        "async1_steps_per_s": single,
+        "async2_steps_per_s": double,
+        "scaling": double / single,
+    }
     print(f"env: PPS-Insert-v0, random actions, {sub} physics steps per env step")
     print(f"  single process          : {env_rate:,.0f} env steps/s")
     print(f"  bare physics, same steps: {bare_rate:,.0f} env-step equivalents/s")

@@ -80,8 +80,10 @@ def run(control_steps: int = 2000, memory_steps: int = 1_000_000, reset_every: i
     print(f"  bare stepSimulation             : {figures['bare_steps_per_s']:,.0f} physics steps/s")
     print(f"  with the control loop and guard : {figures['controlled_steps_per_s']:,.0f} physics steps/s")
     print(f"  overhead ratio                  : {figures['overhead_ratio']:.2f}  (target <= 1.5)")
-    print(f"  {memory_steps:,} steps, reset every {reset_every:,} ({t_mem:.0f} s): RSS {before:.1f} -> {after:.1f} MB,"
-          f" growth {figures['rss_growth_mb']:.2f} MB (target < 20)")
+    print(
+        f"  {memory_steps:,} steps, reset every {reset_every:,} ({t_mem:.0f} s): RSS {before:.1f} -> {after:.1f} MB,"
+        f" growth {figures['rss_growth_mb']:.2f} MB (target < 20)"
+    )
     return figures
 
 

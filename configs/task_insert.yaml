@@ -9,7 +9,7 @@ env_kwargs:
   randomisation:
     hole_offset_x: 0.004
     hole_offset_y: 0.0005
-    hole_tilt: 0.02618       # 1.5 deg
+    hole_tilt: 0.043633      # 2.5 deg
     start_height: [0.010, 0.016]
     friction: [0.2, 0.4]
     hole_noise_position: 0.001

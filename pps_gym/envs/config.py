@@ -55,7 +55,7 @@ class Randomisation:
 
     hole_offset_x: float = 0.004
     hole_offset_y: float = 0.0005
-    hole_tilt: float = math.radians(2.0)
+    hole_tilt: float = math.radians(2.5)
     start_height: tuple[float, float] = (0.010, 0.016)
     friction: tuple[float, float] = (0.2, 0.4)
     hole_noise_position: float = 1e-3

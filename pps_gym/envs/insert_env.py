@@ -81,7 +81,7 @@ class PPSInsertEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
     Starting State
     --------------
     The settled home pose (z = 0.3 m, level, delta = 60 deg or ``fixed_shape``). The hole is placed
-    10-16 mm below the tip, offset by up to 4 mm in x and 0.5 mm in y, tilted by up to 1.5 deg about y;
+    10-16 mm below the tip, offset by up to 4 mm in x and 0.5 mm in y, tilted by up to 2.5 deg about y;
     friction 0.2-0.4. All drawn from ``np_random``; ``reset(options={"scenario": {...}})`` sets them
     explicitly (keys of :class:`~pps_gym.envs.task.Scenario`).
 

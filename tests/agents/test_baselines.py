@@ -8,8 +8,13 @@ import pps_gym  # noqa: F401
 from agents.baselines import POLICIES, ScriptedPolicy, run_episodes, summary_table
 from pps_gym.envs import OBS_LAYOUT
 
-SCENARIO = {"hole_offset": [0.002, 0.0002], "start_height": 0.012, "hole_tilt": [0.0, 0.015], "friction": 0.3,
-            "position_error": [0.0012, -0.0005, 0.0]}
+SCENARIO = {
+    "hole_offset": [0.002, 0.0002],
+    "start_height": 0.012,
+    "hole_tilt": [0.0, 0.015],
+    "friction": 0.3,
+    "position_error": [0.0012, -0.0005, 0.0],
+}
 
 
 def _episode(kind):

@@ -9,8 +9,15 @@ from agents.evaluate import evaluate, main as eval_main, summary, wilson_interva
 from agents.train import latest_checkpoint, train
 
 SMALL = [
-    "n_envs=2", "vec_env=dummy", "n_timesteps=1024", "eval_freq=512", "eval_episodes=1", "checkpoint_freq=512",
-    "hyperparameters.n_steps=256", "hyperparameters.batch_size=128", "hyperparameters.n_epochs=2",
+    "n_envs=2",
+    "vec_env=dummy",
+    "n_timesteps=1024",
+    "eval_freq=512",
+    "eval_episodes=1",
+    "checkpoint_freq=512",
+    "hyperparameters.n_steps=256",
+    "hyperparameters.batch_size=128",
+    "hyperparameters.n_epochs=2",
     "policy_kwargs.net_arch=[32, 32]",
 ]
 
@@ -44,8 +51,9 @@ def test_train_resume_evaluate_end_to_end(tmp_path):
 def test_same_seed_same_training(tmp_path):
     from stable_baselines3 import PPO
 
-    cfg = apply_overrides(load_train_config(), [*SMALL, "n_envs=1", "n_timesteps=256", "eval_freq=100000",
-                                                "checkpoint_freq=100000"])
+    cfg = apply_overrides(
+        load_train_config(), [*SMALL, "n_envs=1", "n_timesteps=256", "eval_freq=100000", "checkpoint_freq=100000"]
+    )
     models = []
     for k in range(2):
         train(cfg, tmp_path / f"r{k}", seed=7, progress_bar=False)

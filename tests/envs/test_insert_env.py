@@ -154,7 +154,9 @@ def test_rgb_array_rendering_and_video(tmp_path):
     e.close()
     video = gym.wrappers.RecordVideo(
         gym.make("PPS-Insert-v0", render_mode="rgb_array", render_width=64, render_height=48),
-        str(tmp_path / "video"), episode_trigger=lambda ep: True, disable_logger=True,
+        str(tmp_path / "video"),
+        episode_trigger=lambda ep: True,
+        disable_logger=True,
     )
     video.reset(seed=0)
     for _ in range(10):
