@@ -5,7 +5,8 @@ import pytest
 import yaml
 
 from agents.config import apply_overrides, load_train_config, validate_train_config
-from agents.evaluate import evaluate, main as eval_main, summary, wilson_interval
+from agents.evaluate import evaluate, summary, wilson_interval
+from agents.evaluate import main as eval_main
 from agents.train import latest_checkpoint, train
 
 SMALL = [
