@@ -6,7 +6,7 @@
 __version__ = "0.1.0"
 
 #: id -> (entry point, max_episode_steps, kwargs)
-ENVIRONMENTS = {
+ENVIRONMENTS: dict[str, tuple[str, int, dict[str, object]]] = {
     "PPS-Insert-v0": ("pps_gym.envs.insert_env:PPSInsertEnv", 200, {}),
 }
 
