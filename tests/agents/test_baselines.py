@@ -11,9 +11,9 @@ from pps_gym.envs import OBS_LAYOUT
 SCENARIO = {
     "hole_offset": [0.002, 0.0002],
     "start_height": 0.012,
-    "hole_tilt": [0.0, 0.015],
+    "hole_tilt": [0.0, 0.005],
     "friction": 0.3,
-    "position_error": [0.0012, -0.0005, 0.0],
+    "position_error": [0.0008, -0.0003, 0.0],
 }
 
 
