@@ -8,6 +8,7 @@ Poses are ``[x, y, z, psi, theta, phi]`` in metres and radians, R = Rz(phi) Ry(t
 
 from __future__ import annotations
 
+from functools import lru_cache
 from typing import overload
 
 import numpy as np
@@ -15,7 +16,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from .design import Design, InfeasiblePoseError, check_finite
 from .geometry import constraint_normals, limb_axes, triangle_points
-from .linalg3 import solve3
+from .linalg3 import cross3, solve3
 from .rotations import euler_rate_matrix, euler_zyx
 
 __all__ = [
@@ -65,6 +66,22 @@ def parasitic_motion(
     return x, y, phi
 
 
+@lru_cache(maxsize=512)
+def _axes(delta: float, gamma: float) -> tuple[Array, Array, Array]:
+    """(f, g, n) of a shape, cached for the scalar hot paths (read-only arrays)."""
+    out = limb_axes(delta, gamma)
+    for v in out:
+        v.setflags(write=False)
+    return out
+
+
+@lru_cache(maxsize=512)
+def _triangle(side: float) -> Array:
+    out = triangle_points(side)
+    out.setflags(write=False)
+    return out
+
+
 def _unchecked_pose(design: Design, z: Array, psi: Array, theta: Array) -> Array:
     x, y, phi = parasitic_motion(design.a, design.b, design.delta, psi, theta)
     return np.stack(np.broadcast_arrays(x, y, z, psi, theta, phi), axis=-1)
@@ -74,11 +91,11 @@ def limb_points(design: Design, pose: ArrayLike) -> Array:
     """World positions a_i of the MP joints for ``pose`` (..., 6), returned as (..., 3, 3)."""
     pose = np.asarray(pose, dtype=float)
     rot = euler_zyx(pose[..., 3], pose[..., 4], pose[..., 5])
-    return pose[..., None, :3] + np.einsum("...jk,ik->...ij", rot, triangle_points(design.a))
+    return pose[..., None, :3] + np.einsum("...jk,ik->...ij", rot, _triangle(design.a))
 
 
 def _limb_offsets(design: Design, pose: ArrayLike) -> Array:
-    return limb_points(design, pose) - triangle_points(design.b)
+    return limb_points(design, pose) - _triangle(design.b)
 
 
 def pose_feasibility(design: Design, pose: ArrayLike) -> tuple[Array, list[str]]:
@@ -90,7 +107,7 @@ def pose_feasibility(design: Design, pose: ArrayLike) -> tuple[Array, list[str]]
     pose = np.asarray(pose, dtype=float)
     finite = np.all(np.isfinite(pose), axis=-1)
     with np.errstate(invalid="ignore"):
-        _, g, n = limb_axes(design.delta, design.gamma)
+        _, g, n = _axes(design.delta, design.gamma)
         off = _limb_offsets(design, np.where(finite[..., None], pose, 0.0))
         d = np.einsum("...ij,ij->...i", off, g)
         plane = np.einsum("...ij,ij->...i", off, n)
@@ -180,7 +197,7 @@ def _pose_rates(a: ArrayLike, delta: ArrayLike, psi: Array, theta: Array, phi: A
     rot = euler_zyx(psi, theta, phi)
     r = np.einsum("...jk,...ik->...ij", rot, triangle_points(a))
     e = euler_rate_matrix(psi, theta, phi)
-    m = np.cross(r, n)
+    m = cross3(r, n)
     n = np.broadcast_to(n, m.shape)
     me = np.einsum("...ij,...jk->...ik", m, e)  # (limb, [psi, theta, phi])
     # unknowns u = (x, y, phi), knowns q = (z, psi, theta); n has no z component
@@ -192,7 +209,9 @@ def _pose_rates(a: ArrayLike, delta: ArrayLike, psi: Array, theta: Array, phi: A
     t = np.stack([du[..., 0, :], du[..., 1, :], eye[..., 0, :], eye[..., 1, :], eye[..., 2, :], du[..., 2, :]], axis=-2)
     omega = np.einsum("...ij,...jk->...ik", e, t[..., 3:, :])  # (xyz, q)
     lin = t[..., :3, :]
-    vel = lin[..., None, :, :] + np.cross(omega[..., None, :, :], r[..., :, :, None], axisa=-2, axisb=-2, axisc=-2)
+    # d a_i / d q_k = lin_k + omega_k x r_i, with axes (limb, xyz, q)
+    w = np.swapaxes(omega, -1, -2)[..., None, :, :]  # (1 limb, q, xyz)
+    vel = lin[..., None, :, :] + np.swapaxes(cross3(w, r[..., :, None, :]), -1, -2)
     return t, r, vel
 
 
@@ -280,7 +299,11 @@ def forward_position(
         found = [q for q in (_solve_from(design, l, q0, tol * scale, max_iter) for q0 in starts[1:]) if q is not None]
     if found:
         best = min(found, key=lambda q: float(np.hypot(q[1], q[2])))
-        return _unchecked_pose(design, np.asarray(best[0]), np.asarray(best[1]), np.asarray(best[2]))
+        pose = _unchecked_pose(design, np.asarray(best[0]), np.asarray(best[1]), np.asarray(best[2]))
+        ok, reasons = pose_feasibility(design, pose)
+        if not bool(ok):
+            raise InfeasiblePoseError(reasons[0])
+        return pose
     raise InfeasiblePoseError(
         f"forward position did not converge for l={l}: no assembly near the guess, or inputs out of reach"
     )
@@ -305,13 +328,23 @@ def _solve_from(design: Design, l: Array, q: Array, tol: float, max_iter: int) -
 
 def _inputs_at(design: Design, q: Array) -> tuple[Array, Array] | None:
     """Actuator inputs and pose at q = (z, psi, theta), or None if q is not assemblable."""
-    if np.any(np.abs(q[1:]) >= 1.2):
+    if abs(q[1]) >= 1.2 or abs(q[2]) >= 1.2:
         return None
     pose = _unchecked_pose(design, np.asarray(q[0]), np.asarray(q[1]), np.asarray(q[2]))
-    if not bool(pose_feasibility(design, pose)[0]):
+    if not np.all(np.isfinite(pose)):
         return None
-    f = limb_axes(design.delta, design.gamma)[0]
-    return np.einsum("ij,ij->i", _limb_offsets(design, pose), f), pose
+    f, g, _ = _axes(design.delta, design.gamma)
+    rot = euler_zyx(pose[3], pose[4], pose[5])
+    off = pose[:3] + _triangle(design.a) @ rot.T - _triangle(design.b)
+    if np.any(np.abs(np.einsum("ij,ij->i", off, g)) > design.passive_stroke):
+        return None
+    return np.einsum("ij,ij->i", off, f), pose
+
+
+def _jacobian_at(design: Design, pose: Array) -> Array:
+    """Actuated Jacobian at an assemblable pose, without the public function's checks."""
+    _, _, vel = _pose_rates(design.a, design.delta, pose[3], pose[4], pose[5])
+    return actuator_jacobian_from(vel, _axes(design.delta, design.gamma)[0])
 
 
 def _newton(design: Design, target: Array, q: Array, tol: float, max_iter: int) -> Array | None:
@@ -319,13 +352,12 @@ def _newton(design: Design, target: Array, q: Array, tol: float, max_iter: int) 
     res = _inputs_at(design, q)
     if res is None:
         return None
-    err = res[0] - target
+    err, pose = res[0] - target, res[1]
     for _ in range(max_iter):
         if np.max(np.abs(err)) <= tol:
             return q
-        jac = jacobian(design, q[0], q[1], q[2])
         try:
-            step = np.linalg.solve(jac, -err)
+            step = np.linalg.solve(_jacobian_at(design, pose), -err)
         except np.linalg.LinAlgError:
             return None
         lam = 1.0
@@ -333,7 +365,7 @@ def _newton(design: Design, target: Array, q: Array, tol: float, max_iter: int) 
             trial = q + lam * step
             res = _inputs_at(design, trial)
             if res is not None and np.linalg.norm(res[0] - target) < np.linalg.norm(err):
-                q, err = trial, res[0] - target
+                q, err, pose = trial, res[0] - target, res[1]
                 break
             lam *= 0.5
         else:

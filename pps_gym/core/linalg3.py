@@ -5,14 +5,21 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["det3", "inv3", "solve3", "sym3_eigvalsh"]
+__all__ = ["cross3", "det3", "inv3", "solve3", "sym3_eigvalsh"]
 
 Array = NDArray[np.float64]
 
 
+def cross3(a: Array, b: Array) -> Array:
+    """Cross product over the last axis (broadcasting); much cheaper than ``np.cross`` on small arrays."""
+    a0, a1, a2 = a[..., 0], a[..., 1], a[..., 2]
+    b0, b1, b2 = b[..., 0], b[..., 1], b[..., 2]
+    return np.stack([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0], axis=-1)
+
+
 def det3(m: Array) -> Array:
     """Determinant of (..., 3, 3) matrices."""
-    return np.einsum("...i,...i->...", m[..., 0, :], np.cross(m[..., 1, :], m[..., 2, :]))
+    return np.einsum("...i,...i->...", m[..., 0, :], cross3(m[..., 1, :], m[..., 2, :]))
 
 
 def inv3(m: Array) -> tuple[Array, Array]:
@@ -21,7 +28,7 @@ def inv3(m: Array) -> tuple[Array, Array]:
     Singular matrices give inf/NaN entries (no exception); check the returned determinant.
     """
     r0, r1, r2 = m[..., 0, :], m[..., 1, :], m[..., 2, :]
-    adj = np.stack([np.cross(r1, r2), np.cross(r2, r0), np.cross(r0, r1)], axis=-1)
+    adj = np.stack([cross3(r1, r2), cross3(r2, r0), cross3(r0, r1)], axis=-1)
     det = np.einsum("...i,...i->...", r0, adj[..., :, 0])
     with np.errstate(divide="ignore", invalid="ignore"):
         return adj / det[..., None, None], det

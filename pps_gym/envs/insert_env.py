@@ -206,6 +206,7 @@ class PPSInsertEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
         self._positioning_error = 0.0
         self._touched = False
         _, depth = self._hole_state()
+        self._depth, self._force = depth, 0.0  # the state the next step starts from
         self.task.start(depth)
         m = robot.sense(
             self.np_random, (self.randomisation.ft_noise_force, self.randomisation.ft_noise_torque), stepped=False
@@ -226,8 +227,7 @@ class PPSInsertEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
             raise RuntimeError("call reset() before step()")
         a = self._check_action(action)
         robot, sim = self.robot, self.robot.sim
-        _, depth = self._hole_state()
-        free = depth < -0.002 and float(np.linalg.norm(sim.contact_wrench())) < CONTACT_FORCE
+        free = self._depth < -0.002 and self._force < CONTACT_FORCE
         if free and self.randomisation.disturbance_force > 0:
             if self._steps >= self._next_disturbance:
                 self._disturbance = self.task.disturbance(self.np_random)
@@ -242,13 +242,14 @@ class PPSInsertEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
         force = float(np.linalg.norm(sim.contact_wrench()))
         self._peak_force = max(self._peak_force, force)
         lateral, depth = self._hole_state()
+        self._depth, self._force = depth, force
         self._touched |= force >= CONTACT_FORCE
+        m = robot.sense(self.np_random, (self.randomisation.ft_noise_force, self.randomisation.ft_noise_torque))
         if not self._touched and depth < -0.002:
-            tip_cmd, top_cmd = robot.commanded_peg_points()
+            tip_cmd, top_cmd = robot.commanded_peg_points(m["l"])
             tip, _ = sim.peg_tip()
             top = sim.peg_point(robot.peg.length)
             self._positioning_error = float(max(np.linalg.norm(tip - tip_cmd), np.linalg.norm(top - top_cmd)))
-        m = robot.sense(self.np_random, (self.randomisation.ft_noise_force, self.randomisation.ft_noise_torque))
         state = StepState(lateral, depth, force, m["delta"], a, bool(health["ok"]))
         success = self.task.is_success(state)
         failure = self.task.is_failure(state)

@@ -11,7 +11,15 @@ import math
 import numpy as np
 from numpy.typing import NDArray
 
-from ..core import Design, InfeasiblePoseError, cartesian_compliance, forward_position, inverse_position
+from ..core import (
+    Design,
+    InfeasiblePoseError,
+    cartesian_compliance,
+    complete_pose,
+    forward_position,
+    inverse_position,
+    jacobian,
+)
 from ..core.rotations import euler_zyx
 from ..sim import HoleSpec, InsertionSim, PegSpec, SimConfig
 
@@ -24,6 +32,7 @@ SHAPE_RANGE = (math.radians(2.0), math.radians(90.0))  # rad, reachable by the s
 POSE_STEP = np.array([0.02, 0.1, 0.1])  # m/s, rad/s, rad/s at action +-1 (pose mode)
 FT_FILTER = 0.5  # first-order low-pass weight of the newest F/T sample per control step
 FT_CLIP = np.array([100.0, 100.0, 100.0, 10.0, 10.0, 10.0])  # N, N m
+FK_TOL = 1e-8  # relative tolerance of the forward kinematics: a few nanometres
 
 
 class PPSRobot:
@@ -93,7 +102,7 @@ class PPSRobot:
         delta = sim.shape_angle()
         design = self.shape_design(delta)
         try:
-            self.pose_est = forward_position(design, l, guess=self.pose_est)
+            self.pose_est = forward_position(design, l, guess=self.pose_est, tol=FK_TOL)
         except InfeasiblePoseError:
             pass  # keep the last estimate; the guard reports the fault
         noise = np.concatenate([rng.normal(0, ft_noise[0], 3), rng.normal(0, ft_noise[1], 3)])
@@ -114,11 +123,18 @@ class PPSRobot:
             "compliance_ry": float(comp[4, 4]),
         }
 
-    def commanded_peg_points(self) -> tuple[Array, Array]:
-        """Tip and top of the peg where the rigid model puts them for the commanded inputs."""
+    def commanded_peg_points(self, l_meas: Array) -> tuple[Array, Array]:
+        """Tip and top of the peg where the rigid model puts them for the commanded inputs.
+
+        One Newton step from the current estimate (the commanded and measured inputs differ by the
+        spring deflections, micrometres to a millimetre, so the step's error is negligible).
+        """
+        design = self.shape_design(self.sim.shape_angle())
+        q = self.pose_est[2:5]
         try:
-            pose = forward_position(self.shape_design(self.sim.shape_angle()), self.l_cmd, guess=self.pose_est)
-        except InfeasiblePoseError:
+            q = q + np.linalg.solve(np.asarray(jacobian(design, *q)), self.l_cmd - l_meas)
+            pose = np.asarray(complete_pose(design, *q))
+        except (InfeasiblePoseError, np.linalg.LinAlgError):
             pose = self.pose_est
         rot = euler_zyx(*pose[3:])
         return pose[:3] + rot @ self.tool, pose[:3]

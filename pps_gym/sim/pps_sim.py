@@ -18,6 +18,8 @@ from .mechanism import Mechanism, build_mechanism
 
 __all__ = ["PPSSim"]
 
+_POINT_UPDATE = 10  # physics steps between updates of an external force's world application point
+
 Array = NDArray[np.float64]
 
 
@@ -223,11 +225,14 @@ class PPSSim:
                 c.stepSimulation()
             return
         f, t, local = self._wrench
-        flist, tlist = f.tolist(), t.tolist()
-        for _ in range(n):
-            centre, rot = self._platform_frame()
-            c.applyExternalForce(body, mp, flist, (centre + rot @ local).tolist(), pybullet.WORLD_FRAME)
-            if np.any(t):
+        flist, tlist, torque = f.tolist(), t.tolist(), bool(np.any(t))
+        point: list[float] = []
+        for k in range(n):
+            if k % _POINT_UPDATE == 0:  # the point moves with the MP; micrometres per update
+                centre, rot = self._platform_frame()
+                point = (centre + rot @ local).tolist()
+            c.applyExternalForce(body, mp, flist, point, pybullet.WORLD_FRAME)
+            if torque:
                 c.applyExternalTorque(body, mp, tlist, pybullet.WORLD_FRAME)
             c.stepSimulation()
 
