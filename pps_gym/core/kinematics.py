@@ -193,9 +193,10 @@ def _pose_rates(a: ArrayLike, delta: ArrayLike, psi: Array, theta: Array, phi: A
     Joint velocities are d a_i / d q with axes (limb, xyz, q). Implicit differentiation of the
     constraints n_i . (dp + omega x r_i) = 0 (r_i = R a'_i): they do not depend on gamma, b or z.
     """
-    n = constraint_normals(delta)
+    scalar = np.ndim(delta) == 0 and np.ndim(a) == 0
+    n = _axes(float(delta), 0.0)[2] if scalar else constraint_normals(delta)  # type: ignore[arg-type]
     rot = euler_zyx(psi, theta, phi)
-    r = np.einsum("...jk,...ik->...ij", rot, triangle_points(a))
+    r = np.einsum("...jk,...ik->...ij", rot, _triangle(float(a)) if scalar else triangle_points(a))  # type: ignore[arg-type]
     e = euler_rate_matrix(psi, theta, phi)
     m = cross3(r, n)
     n = np.broadcast_to(n, m.shape)

@@ -5,6 +5,8 @@ No simulator imports: this module is tested on its own.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
@@ -40,6 +42,16 @@ def rot_z(angle: ArrayLike) -> Array:
 
 def euler_zyx(psi: ArrayLike, theta: ArrayLike, phi: ArrayLike) -> Array:
     """R = Rz(phi) Ry(theta) Rx(psi) (the paper's eq. (14)), shape (..., 3, 3)."""
+    if np.ndim(psi) == 0 and np.ndim(theta) == 0 and np.ndim(phi) == 0:  # scalar fast path
+        cps, sps, cth, sth = math.cos(psi), math.sin(psi), math.cos(theta), math.sin(theta)  # type: ignore[arg-type]
+        cph, sph = math.cos(phi), math.sin(phi)  # type: ignore[arg-type]
+        return np.array(
+            [
+                [cph * cth, cph * sth * sps - sph * cps, cph * sth * cps + sph * sps],
+                [sph * cth, sph * sth * sps + cph * cps, sph * sth * cps - cph * sps],
+                [-sth, cth * sps, cth * cps],
+            ]
+        )
     psi, theta, phi = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (psi, theta, phi)))
     cps, sps = np.cos(psi), np.sin(psi)
     cth, sth = np.cos(theta), np.sin(theta)
@@ -59,6 +71,9 @@ def euler_rate_matrix(psi: ArrayLike, theta: ArrayLike, phi: ArrayLike) -> Array
     Columns: Rz(phi) Ry(theta) e_x, Rz(phi) e_y, e_z. ``psi`` does not enter but is accepted
     for a uniform signature.
     """
+    if np.ndim(psi) == 0 and np.ndim(theta) == 0 and np.ndim(phi) == 0:  # scalar fast path
+        ct, st, cp, sp = math.cos(theta), math.sin(theta), math.cos(phi), math.sin(phi)  # type: ignore[arg-type]
+        return np.array([[cp * ct, -sp, 0.0], [sp * ct, cp, 0.0], [-st, 0.0, 1.0]])
     psi, theta, phi = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (psi, theta, phi)))
     cth, sth = np.cos(theta), np.sin(theta)
     cph, sph = np.cos(phi), np.sin(phi)
