@@ -23,6 +23,7 @@ from .config import DEFAULT_CONFIG, apply_overrides, load_train_config, validate
 __all__ = ["train", "main", "latest_checkpoint"]
 
 ENV_ID = "PPS-Insert-v0"
+MAKE_ID = f"pps_gym:{ENV_ID}"  # the module prefix makes subprocess workers import pps_gym (registration)
 MONITOR_KEYS = ("is_success", "peak_contact_force")
 
 
@@ -82,11 +83,9 @@ def _vec_envs(cfg: dict[str, Any], seed: int) -> tuple[Any, Any]:
     from stable_baselines3.common.env_util import make_vec_env
     from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv, VecNormalize
 
-    import pps_gym  # noqa: F401  (registration)
-
     cls = SubprocVecEnv if cfg["vec_env"] == "subproc" else DummyVecEnv
     venv = make_vec_env(
-        ENV_ID,
+        MAKE_ID,
         n_envs=cfg["n_envs"],
         seed=seed,
         vec_env_cls=cls,
@@ -94,7 +93,7 @@ def _vec_envs(cfg: dict[str, Any], seed: int) -> tuple[Any, Any]:
         monitor_kwargs={"info_keywords": MONITOR_KEYS},
     )
     eval_env = make_vec_env(
-        ENV_ID,
+        MAKE_ID,
         n_envs=1,
         seed=cfg["eval_seed"],
         vec_env_cls=DummyVecEnv,

@@ -95,3 +95,18 @@ def test_config_file_errors(tmp_path):
 def test_wilson_interval():
     lo, hi = wilson_interval(180, 200)
     assert lo < 0.9 < hi and 0.84 < lo and hi < 0.94
+
+
+def test_subprocess_workers_build_the_env():
+    from agents.train import _vec_envs
+
+    cfg = apply_overrides(load_train_config(), ["n_envs=2", "vec_env=subproc"])
+    venv, eval_env = _vec_envs(cfg, seed=0)
+    try:
+        obs = venv.reset()
+        assert obs.shape == (2, 33)
+        obs, reward, done, info = venv.step(np.zeros((2, 4), np.float32))
+        assert obs.shape == (2, 33) and np.all(np.isfinite(obs)) and len(info) == 2
+    finally:
+        venv.close()
+        eval_env.close()
