@@ -105,7 +105,7 @@ def test_subprocess_workers_build_the_env():
     try:
         obs = venv.reset()
         assert obs.shape == (2, 33)
-        obs, reward, done, info = venv.step(np.zeros((2, 4), np.float32))
+        obs, _, _, info = venv.step(np.zeros((2, 4), np.float32))
         assert obs.shape == (2, 33) and np.all(np.isfinite(obs)) and len(info) == 2
     finally:
         venv.close()
