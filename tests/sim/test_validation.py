@@ -3,7 +3,6 @@
 import math
 
 import numpy as np
-import pytest
 
 from pps_gym.sim.validate import (
     check_compliance,
@@ -70,8 +69,7 @@ def test_determinism():
     assert set(out) == {"two_instances_identical", "reset_replay_identical", "interleaved_identical", "moved"}
 
 
-@pytest.mark.parametrize("seed", [5])
-def test_validation_report(tmp_path, seed):
+def test_validation_report(tmp_path):
     from pps_gym.sim.validate import main
 
     assert main(["--out", str(tmp_path), "--cases", "3"]) == 0
