@@ -34,7 +34,6 @@ class Mechanism:
     body: int
     links: dict[str, int]
     loop_constraints: dict[int, int]
-    platform_offset: np.ndarray  # A_1 to the MP centre, in the MP frame (m)
     platform_points: np.ndarray  # a'_i (3, 3), MP frame (m)
     driver: list[int] = field(default_factory=list)
     active: list[int] = field(default_factory=list)
@@ -191,7 +190,6 @@ def build_mechanism(client: Any, design: Design, config: SimConfig, peg: PegSpec
         body=int(body),
         links=links,
         loop_constraints=loops,
-        platform_offset=-a_pts[0],
         platform_points=a_pts,
         driver=[links[f"driver_{k}"] for k in LIMBS],
         active=[links[f"carriage_{k}"] for k in LIMBS],

@@ -66,8 +66,7 @@ class PPSSim:
             self.home_pose = np.asarray(pose_delta0(design, *home), dtype=float)
         else:
             self.home_pose = np.asarray(complete_pose(design, *home), dtype=float)
-        self.home_inputs = self._inputs_of(self.home_pose)
-        self._write_joint_state(self.home_pose, design.delta)
+        self.home_inputs = self._write_joint_state(self.home_pose, design.delta)
         self._joints = self.mech.active + self.mech.constraint + self.mech.passive + self.mech.shape + self.mech.driver
         self._build_extras()
         self._l_target = self.home_inputs.copy()
@@ -82,11 +81,8 @@ class PPSSim:
     def _build_extras(self) -> None:
         """Hook for subclasses: add bodies before the initial state is saved."""
 
-    def _inputs_of(self, pose: Array) -> Array:
-        f = limb_axes(self.design.delta, self.design.gamma)[0]
-        return np.einsum("ij,ij->i", limb_points(self.design, pose) - triangle_points(self.design.b), f)
-
-    def _write_joint_state(self, pose: Array, delta: float) -> None:
+    def _write_joint_state(self, pose: Array, delta: float) -> Array:
+        """Put every joint where ``pose`` at shape ``delta`` has it; returns the actuator inputs l (m)."""
         c, m = self._pb.client, self.mech
         f, g, _ = limb_axes(delta, self.design.gamma)
         off = limb_points(self.design, pose) - triangle_points(self.design.b)
@@ -100,6 +96,7 @@ class PPSSim:
         c.resetJointState(m.body, m.shape[1], delta)
         quat = c.getQuaternionFromEuler([float(pose[3]), float(pose[4]), float(pose[5])])
         c.resetJointStateMultiDof(m.body, m.links["platform"], targetValue=list(quat))
+        return l
 
     def _send_commands(self) -> None:
         """(Re)send every motor command: they are not part of a saved state."""
