@@ -168,97 +168,84 @@ def check_shape_sweep(low_deg: float = 2.0, gamma: float = math.pi / 2, sample_e
     return out
 
 
+def _until_flagged(sim: PPSSim, command: Any, onset: Any, max_steps: int) -> dict[str, Any]:
+    """Step until the guard fails, then reset; ``command(k)`` runs before physics step k and
+    ``onset()`` says whether the independent criterion sees the jam yet."""
+    first, flagged = None, None
+    health = sim.health()
+    for k in range(1, max_steps):
+        command(k)
+        sim.step(1)
+        if first is None and onset():
+            first = k
+        health = sim.health()
+        if not health["ok"]:
+            flagged = k
+            break
+    sim.reset()
+    sim.step(5)
+    return {
+        "onset": first,
+        "flagged_step": flagged,
+        "reason": health["reason"],
+        "finite": health["finite"],
+        "recovered": sim.health()["ok"],
+    }
+
+
 def check_guard() -> dict[str, Any]:
     """Experiment 4: jams are flagged within a step or two, the state stays finite, reset recovers."""
     out: dict[str, Any] = {}
+    design = Design.from_degrees(0.125, 0.125, 60, 90)
     # (a) conflicting targets: the servos drive (at their speed limit) towards inputs that need a tilt
     # beyond the spherical joints' range; the model says when that happens
-    design = Design.from_degrees(0.125, 0.125, 60, 90)
     with PPSSim(design) as sim:
         sim.set_actuator_targets([0.20, 0.40, 0.40])
-        onset, flagged, guess = None, None, sim.home_pose
-        for k in range(1, 3000):
-            sim.step(1)
-            if onset is None:
-                try:
-                    guess = forward_position(design, sim.servo_positions(), guess=guess)
-                    tilt = math.acos(min(1.0, float(euler_zyx(*guess[3:])[2, 2])))
-                    if tilt > sim.config.spherical_range:
-                        onset = k
-                except Exception:
-                    onset = k
-            if not sim.health()["ok"]:
-                flagged = k
-                break
-        out["conflict"] = {
-            "model_step": onset,
-            "flagged_step": flagged,
-            "reason": sim.health()["reason"],
-            "finite": sim.health()["finite"],
-        }
-        sim.reset()
-        sim.step(5)
-        out["conflict_recovered"] = sim.health()["ok"]
+        guess = [sim.home_pose]
+
+        def beyond_range() -> bool:
+            try:
+                guess[0] = forward_position(design, sim.servo_positions(), guess=guess[0])
+            except Exception:
+                return True
+            return math.acos(min(1.0, float(euler_zyx(*guess[0][3:])[2, 2]))) > sim.config.spherical_range
+
+        run = _until_flagged(sim, lambda k: None, beyond_range, 3000)
+    out["conflict"] = {"model_step": run.pop("onset"), **run}
+    out["conflict_recovered"] = run["recovered"]
     # (b) an actuator ramped (1 mm per step) into its hard limit
     with PPSSim(design) as sim:
         hi = sim.config.actuator_range[1]
-        reached, flagged = None, None
-        target = sim.home_inputs.copy()
-        for k in range(1, 4000):
-            target = np.minimum(target + 1e-3, hi)
-            sim.set_actuator_targets(target)
-            sim.step(1)
-            if reached is None and np.max(sim.servo_positions()) >= hi - sim.config.limit_margin:
-                reached = k
-            if not sim.health()["ok"]:
-                flagged = k
-                break
-        out["limit"] = {
-            "reached_step": reached,
-            "flagged_step": flagged,
-            "reason": sim.health()["reason"],
-            "finite": sim.health()["finite"],
-        }
-        sim.reset()
-        sim.step(5)
-        out["limit_recovered"] = sim.health()["ok"]
+        target = [sim.home_inputs.copy()]
+
+        def ramp(k: int) -> None:
+            target[0] = np.minimum(target[0] + 1e-3, hi)
+            sim.set_actuator_targets(target[0])
+
+        run = _until_flagged(
+            sim, ramp, lambda: bool(np.max(sim.servo_positions()) >= hi - sim.config.limit_margin), 4000
+        )
+    out["limit"] = {"reached_step": run.pop("onset"), **run}
+    out["limit_recovered"] = run["recovered"]
     # (c) delta -> 0 with a != b: the passive joints run into their stroke
     jam = Design(0.12, 0.125, math.pi / 3, math.pi / 2, passive_stroke=0.02)
     with PPSSim(jam) as sim:
         sim.set_shape(0.0)
-        first_bad_model, first_fail = None, None
-        for k in range(1, 4000):
-            sim.step(1)
-            if first_bad_model is None:
-                d_now = sim.shape_angle()
-                try:
-                    if d_now <= 0:
-                        raise ValueError
-                    forward_position(jam.with_shape(delta=d_now), sim.home_inputs, guess=sim.home_pose)
-                except Exception:
-                    first_bad_model = k
-            if not sim.health()["ok"]:
-                first_fail = k
-                break
-        out["shape_jam"] = {
-            "model_infeasible_step": first_bad_model,
-            "flagged_step": first_fail,
-            "finite": sim.health()["finite"],
-            "reason": sim.health()["reason"],
-        }
-        sim.reset()
-        sim.step(5)
-        out["shape_jam_recovered"] = sim.health()["ok"]
+
+        def no_assembly() -> bool:
+            d_now = sim.shape_angle()
+            try:
+                if d_now <= 0:
+                    raise ValueError("delta reached 0")
+                forward_position(jam.with_shape(delta=d_now), sim.home_inputs, guess=sim.home_pose)
+            except Exception:
+                return True
+            return False
+
+        run = _until_flagged(sim, lambda k: None, no_assembly, 4000)
+    out["shape_jam"] = {"model_infeasible_step": run.pop("onset"), **run}
+    out["shape_jam_recovered"] = run["recovered"]
     return out
-
-
-def _first_failure(sim: PPSSim, max_steps: int) -> dict[str, Any]:
-    for k in range(1, max_steps + 1):
-        sim.step(1)
-        h = sim.health()
-        if not h["ok"]:
-            return {"step": k, "reason": h["reason"], "finite": h["finite"]}
-    return {"step": None, "reason": "", "finite": sim.health()["finite"]}
 
 
 def _trajectory(sim: PPSSim, rng: np.random.Generator, n: int = 300) -> Array:
