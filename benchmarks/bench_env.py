@@ -2,6 +2,8 @@
 
 Targets (issue: PPS-Insert-v0): env steps with random actions at most 1.5x the time of the bare
 physics of the same substeps; with 2 subprocess workers at least 1.6x the single-process throughput.
+The machine is shared and noisy, so each pair of figures is measured in short interleaved chunks
+(env, bare, env, bare, ...) and the ratio is the median of the per-round ratios.
 """
 
 from __future__ import annotations
@@ -13,63 +15,94 @@ import numpy as np
 
 import pps_gym  # noqa: F401
 
+ENV_ID = "PPS-Insert-v0"
 
-def _env_rate(n_steps: int, seed: int = 0) -> tuple[float, float, int]:
-    """Env steps/s with random actions, and bare-physics steps/s of the same world."""
-    env = gym.make("PPS-Insert-v0")
-    base = env.unwrapped
+
+def _random_actions(rng: np.random.Generator, n: int, n_envs: int | None = None) -> np.ndarray:
+    shape = (n, 4) if n_envs is None else (n, n_envs, 4)
+    return rng.uniform(-1, 1, shape).astype(np.float32)
+
+
+def env_vs_bare(n_steps: int = 300, rounds: int = 5, seed: int = 0) -> dict[str, list[float]]:
+    """Env steps/s with random actions and bare-physics env-step equivalents/s, per round.
+
+    The bare physics runs on a second instance of the same world (same substeps, solver and bodies),
+    held at the home pose, with the stepping function bound once as the simulator's own loop does.
+    """
+    env, bare = gym.make(ENV_ID), gym.make(ENV_ID)
     env.reset(seed=seed)
+    bare.reset(seed=seed)
+    sim = bare.unwrapped.robot.sim
+    sub = sim.config.substeps
+    step = sim._pb.client.stepSimulation
     rng = np.random.default_rng(seed)
-    actions = rng.uniform(-1, 1, (n_steps, 4)).astype(np.float32)
-    t0 = time.perf_counter()
-    for a in actions:
-        _, _, term, trunc, _ = env.step(a)
-        if term or trunc:
-            env.reset()
-    t_env = time.perf_counter() - t0
-    sub = base.robot.sim.config.substeps
-    client = base.robot.sim._pb.client
-    env.reset(seed=seed)
-    t0 = time.perf_counter()
-    for _ in range(n_steps * sub // 4):  # a quarter: bare stepping is the fast part
-        client.stepSimulation()
-    t_bare = (time.perf_counter() - t0) * 4
+    env_rates, bare_rates = [], []
+    for _ in range(rounds):
+        t0 = time.perf_counter()
+        for a in _random_actions(rng, n_steps):
+            _, _, term, trunc, _ = env.step(a)
+            if term or trunc:
+                env.reset()
+        env_rates.append(n_steps / (time.perf_counter() - t0))
+        t0 = time.perf_counter()
+        for _ in range(n_steps * sub):
+            step()
+        bare_rates.append(n_steps / (time.perf_counter() - t0))
     env.close()
-    return n_steps / t_env, n_steps / t_bare, sub
+    bare.close()
+    return {"env": env_rates, "bare": bare_rates, "substeps": [float(sub)]}
 
 
-def _vector_rate(n_envs: int, n_steps: int) -> float:
-    vec = gym.vector.AsyncVectorEnv([lambda: gym.make("PPS-Insert-v0") for _ in range(n_envs)])
-    vec.reset(seed=0)
-    rng = np.random.default_rng(1)
-    vec.step(rng.uniform(-1, 1, (n_envs, 4)).astype(np.float32))
-    t0 = time.perf_counter()
-    for _ in range(n_steps):
-        vec.step(rng.uniform(-1, 1, (n_envs, 4)).astype(np.float32))
-    rate = n_envs * n_steps / (time.perf_counter() - t0)
+def workers(n_steps: int = 300, rounds: int = 5, seed: int = 0) -> dict[str, list[float]]:
+    """Env steps/s of one plain env and of ``AsyncVectorEnv`` with 2 subprocess workers, per round."""
+    env = gym.make(ENV_ID)
+    env.reset(seed=seed)
+    vec = gym.vector.AsyncVectorEnv([lambda: gym.make(ENV_ID) for _ in range(2)])
+    vec.reset(seed=seed)
+    rng = np.random.default_rng(seed)
+    vec.step(_random_actions(rng, 1, 2)[0])
+    single, double = [], []
+    for _ in range(rounds):
+        t0 = time.perf_counter()
+        for a in _random_actions(rng, n_steps):
+            _, _, term, trunc, _ = env.step(a)
+            if term or trunc:
+                env.reset()
+        single.append(n_steps / (time.perf_counter() - t0))
+        t0 = time.perf_counter()
+        for a in _random_actions(rng, n_steps, 2):
+            vec.step(a)
+        double.append(2 * n_steps / (time.perf_counter() - t0))
     vec.close()
-    return rate
+    env.close()
+    return {"single": single, "double": double}
 
 
-def run(n_steps: int = 1500) -> dict[str, float]:
+def run(n_steps: int = 300, rounds: int = 5) -> dict[str, float]:
     """Measure and print the figures."""
-    env_rate, bare_rate, sub = _env_rate(n_steps)
-    single = _vector_rate(1, n_steps)
-    double = _vector_rate(2, n_steps)
+    a = env_vs_bare(n_steps, rounds)
+    ratios = [b / e for e, b in zip(a["env"], a["bare"], strict=True)]
+    w = workers(n_steps, rounds)
+    scalings = [d / s for s, d in zip(w["single"], w["double"], strict=True)]
     figures = {
-        "env_steps_per_s": env_rate,
-        "bare_equivalent_per_s": bare_rate,
-        "ratio": bare_rate / env_rate,
-        "async1_steps_per_s": single,
-        "async2_steps_per_s": double,
-        "scaling": double / single,
+        "env_steps_per_s": float(np.median(a["env"])),
+        "bare_equivalent_per_s": float(np.median(a["bare"])),
+        "ratio": float(np.median(ratios)),
+        "single_steps_per_s": float(np.median(w["single"])),
+        "async2_steps_per_s": float(np.median(w["double"])),
+        "scaling": float(np.median(scalings)),
     }
-    print(f"env: PPS-Insert-v0, random actions, {sub} physics steps per env step")
-    print(f"  single process          : {env_rate:,.0f} env steps/s")
-    print(f"  bare physics, same steps: {bare_rate:,.0f} env-step equivalents/s")
-    print(f"  ratio env / bare        : {bare_rate / env_rate:.2f}  (target <= 1.5)")
-    print(f"  AsyncVectorEnv 1 worker : {single:,.0f} env steps/s")
-    print(f"  AsyncVectorEnv 2 workers: {double:,.0f} env steps/s, {double / single:.2f}x  (target >= 1.6)")
+    sub = int(a["substeps"][0])
+    print(f"env: {ENV_ID}, random actions, {sub} physics steps per env step; medians of {rounds} interleaved rounds")
+    print(f"  single process          : {figures['env_steps_per_s']:,.0f} env steps/s")
+    print(f"  bare physics, same steps: {figures['bare_equivalent_per_s']:,.0f} env-step equivalents/s")
+    spread = f"rounds {min(ratios):.2f}-{max(ratios):.2f}"
+    print(f"  ratio env / bare time   : {figures['ratio']:.2f}  (target <= 1.5; {spread})")
+    print(f"  single process (again)  : {figures['single_steps_per_s']:,.0f} env steps/s")
+    print(
+        f"  AsyncVectorEnv 2 workers: {figures['async2_steps_per_s']:,.0f} env steps/s, {figures['scaling']:.2f}x "
+        f"the single process  (target >= 1.6; rounds {min(scalings):.2f}-{max(scalings):.2f})"
+    )
     return figures
 
 

@@ -154,14 +154,11 @@ class PPSInsertEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
         self._scenario: Scenario | None = None
 
     # --------------------------------------------------------------- helpers
-    def _hole_state(self) -> tuple[float, float]:
-        """True (tip lateral distance to the hole axis, depth below the hole top along the axis)."""
-        tip, _ = self.robot.sim.peg_tip()
-        pos, rot = self.robot.sim.hole_frame()
-        v = tip - pos
-        axis = rot[:, 2]
-        along = float(v @ axis)
-        return float(np.linalg.norm(v - along * axis)), -along
+    def _hole_state(self, tip: Array) -> tuple[float, float]:
+        """True (tip lateral distance to the hole axis, depth below the hole top along the axis), m."""
+        v = tip - self._hole_pos
+        along = float(v @ self._hole_axis)
+        return float(np.linalg.norm(v - along * self._hole_axis)), -along
 
     def _observe(self, m: dict[str, Any]) -> NDArray[np.float32]:
         parts = [
@@ -196,6 +193,8 @@ class PPSInsertEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
         sim.place_hole(top, (float(scenario.hole_tilt[0]), float(scenario.hole_tilt[1])))
         sim.set_friction(scenario.friction)
         sim.refresh_contacts()
+        self._hole_pos, hole_rot = sim.hole_frame()  # the fixture does not move during an episode
+        self._hole_axis = hole_rot[:, 2]
         self._hole_est_pos = top + scenario.position_error
         self._hole_est_tilt = scenario.hole_tilt + scenario.angle_error
         self._prev_action = np.zeros(4)
@@ -205,7 +204,8 @@ class PPSInsertEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
         self._peak_force = 0.0
         self._positioning_error = 0.0
         self._touched = False
-        _, depth = self._hole_state()
+        self._tip, self._peg_axis = sim.peg_tip()
+        _, depth = self._hole_state(self._tip)
         self._depth, self._force = depth, 0.0  # the state the next step starts from
         self.task.start(depth)
         m = robot.sense(
@@ -232,7 +232,9 @@ class PPSInsertEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
             if self._steps >= self._next_disturbance:
                 self._disturbance = self.task.disturbance(self.np_random)
                 self._next_disturbance = self._steps + max(1, round(self.randomisation.disturbance_period / robot.dt))
-            sim.apply_external_wrench(self._disturbance, point=sim.peg_point(robot.peg.length / 2))
+            # the peg's mid point from the last step (the point is fixed to the peg)
+            mid = self._tip + 0.5 * robot.peg.length * self._peg_axis
+            sim.apply_external_wrench(self._disturbance, point=mid)
         else:
             sim.clear_external_wrench()
         robot.apply(a)
@@ -241,14 +243,15 @@ class PPSInsertEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
         health = sim.health()
         force = float(np.linalg.norm(sim.contact_wrench()))
         self._peak_force = max(self._peak_force, force)
-        lateral, depth = self._hole_state()
+        tip, axis = sim.peg_tip()
+        self._tip, self._peg_axis = tip, axis
+        lateral, depth = self._hole_state(tip)
         self._depth, self._force = depth, force
         self._touched |= force >= CONTACT_FORCE
         m = robot.sense(self.np_random, (self.randomisation.ft_noise_force, self.randomisation.ft_noise_torque))
         if not self._touched and depth < -0.002:
             tip_cmd, top_cmd = robot.commanded_peg_points(m["l"])
-            tip, _ = sim.peg_tip()
-            top = sim.peg_point(robot.peg.length)
+            top = tip + robot.peg.length * axis
             self._positioning_error = float(max(np.linalg.norm(tip - tip_cmd), np.linalg.norm(top - top_cmd)))
         state = StepState(lateral, depth, force, m["delta"], a, bool(health["ok"]))
         success = self.task.is_success(state)

@@ -2,6 +2,7 @@
 
 The observation's MP pose comes from the core's forward kinematics of the measured actuator positions
 and shape, and the stiffness measure from the core's 6x6 compliance: never from simulator ground truth.
+Both come from :class:`~pps_gym.core.tracking.PoseTracker`, the core's one-pose path for control loops.
 """
 
 from __future__ import annotations
@@ -11,16 +12,8 @@ import math
 import numpy as np
 from numpy.typing import NDArray
 
-from ..core import (
-    Design,
-    InfeasiblePoseError,
-    cartesian_compliance,
-    complete_pose,
-    forward_position,
-    inverse_position,
-    jacobian,
-)
-from ..core.rotations import euler_zyx
+from ..core import Design, InfeasiblePoseError, inverse_position
+from ..core.tracking import PoseTracker
 from ..sim import HoleSpec, InsertionSim, PegSpec, SimConfig
 
 __all__ = ["PPSRobot", "ACTUATOR_SPEED", "SHAPE_SPEED", "SHAPE_RANGE", "POSE_STEP"]
@@ -33,6 +26,11 @@ POSE_STEP = np.array([0.02, 0.1, 0.1])  # m/s, rad/s, rad/s at action +-1 (pose 
 FT_FILTER = 0.5  # first-order low-pass weight of the newest F/T sample per control step
 FT_CLIP = np.array([100.0, 100.0, 100.0, 10.0, 10.0, 10.0])  # N, N m
 FK_TOL = 1e-8  # relative tolerance of the forward kinematics: a few nanometres
+
+
+def _shape(delta: float) -> float:
+    """A measured shape angle clamped into the core's range (0, pi/2] rad."""
+    return min(max(delta, 1e-6), math.pi / 2)
 
 
 class PPSRobot:
@@ -53,13 +51,17 @@ class PPSRobot:
         # The saved state is the settled home state, whose sensor reading is the bias; read it now:
         # after restoreState the sensor keeps the last computed value until the next step.
         self.ft_bias = self.sim.ft_raw()
+        self.tracker = PoseTracker(
+            self.sim.design, self.sim.home_pose, self.config.k_actuator, self.config.k_constraint, self.tool
+        )
         self._reset_state()
 
     def _reset_state(self) -> None:
         self.l_cmd = self.sim.home_inputs.copy()
         self.q_cmd = self.sim.home_pose[2:5].copy()
         self.delta_cmd = self.sim.design.delta
-        self.pose_est = self.sim.home_pose.copy()
+        self.tracker.set_shape(self.sim.design.delta)
+        self.tracker.reset(self.sim.home_pose)
         self.ft = np.zeros(6)
 
     def reset(self) -> None:
@@ -68,7 +70,12 @@ class PPSRobot:
         self._reset_state()
 
     def shape_design(self, delta: float) -> Design:
-        return self.sim.design.with_shape(delta=min(max(delta, 1e-6), math.pi / 2))
+        return self.sim.design.with_shape(delta=_shape(delta))
+
+    @property
+    def pose_est(self) -> Array:
+        """The MP pose estimate (6,), m and rad: forward kinematics of the last measured inputs."""
+        return self.tracker.pose
 
     def apply(self, action: Array) -> None:
         """Set targets from an action in [-1, 1]^4 (already validated and clipped)."""
@@ -98,27 +105,25 @@ class PPSRobot:
         the state was restored, so the tared reading of the home state (zero) is used instead.
         """
         sim = self.sim
-        l = sim.actuator_positions()
+        l, l_dot = sim.actuator_state()
         delta = sim.shape_angle()
-        design = self.shape_design(delta)
+        tracker = self.tracker
         try:
-            self.pose_est = forward_position(design, l, guess=self.pose_est, tol=FK_TOL)
+            tracker.update(l, _shape(delta), tol=FK_TOL)
         except InfeasiblePoseError:
             pass  # keep the last estimate; the guard reports the fault
         noise = np.concatenate([rng.normal(0, ft_noise[0], 3), rng.normal(0, ft_noise[1], 3)])
         raw = sim.ft_raw() if stepped else self.ft_bias
         self.ft = (1 - FT_FILTER) * self.ft + FT_FILTER * (raw - self.ft_bias + noise)
         self.ft = np.clip(self.ft, -FT_CLIP, FT_CLIP)
-        rot = euler_zyx(*self.pose_est[3:])
-        tip_est = self.pose_est[:3] + rot @ self.tool
-        comp = cartesian_compliance(design, self.pose_est, self.config.k_actuator, self.config.k_constraint, tip_est)
+        comp = tracker.tool_compliance()
         return {
             "l": l,
-            "l_dot": sim.actuator_velocities(),
+            "l_dot": l_dot,
             "delta": delta,
             "ft": self.ft.copy(),
-            "pose_est": self.pose_est.copy(),
-            "tip_est": tip_est,
+            "pose_est": tracker.pose.copy(),
+            "tip_est": tracker.tool_point(),
             "compliance_x": float(comp[0, 0]),
             "compliance_ry": float(comp[4, 4]),
         }
@@ -129,15 +134,11 @@ class PPSRobot:
         One Newton step from the current estimate (the commanded and measured inputs differ by the
         spring deflections, micrometres to a millimetre, so the step's error is negligible).
         """
-        design = self.shape_design(self.sim.shape_angle())
-        q = self.pose_est[2:5]
         try:
-            q = q + np.linalg.solve(np.asarray(jacobian(design, *q)), self.l_cmd - l_meas)
-            pose = np.asarray(complete_pose(design, *q))
-        except (InfeasiblePoseError, np.linalg.LinAlgError):
-            pose = self.pose_est
-        rot = euler_zyx(*pose[3:])
-        return pose[:3] + rot @ self.tool, pose[:3]
+            pose = self.tracker.pose_after(self.l_cmd - l_meas)
+        except np.linalg.LinAlgError:
+            pose = self.tracker.pose
+        return self.tracker.tool_point(pose), pose[:3]
 
     def close(self) -> None:
         self.sim.close()

@@ -217,21 +217,23 @@ class PPSSim:
             raise ValueError(f"n must be a non-negative integer number of physics steps, got {n!r}")
         c, body = self._pb.client, self.mech.body
         mp = self.mech.links["peg" if self.peg is not None else "platform"]
+        step = c.stepSimulation  # bound once: BulletClient builds a new partial on every attribute access
         if self._wrench is None:
             for _ in range(n):
-                c.stepSimulation()
+                step()
             return
         f, t, local = self._wrench
         flist, tlist, torque = f.tolist(), t.tolist(), bool(np.any(t))
         point: list[float] = []
+        apply_force, apply_torque = c.applyExternalForce, c.applyExternalTorque
         for k in range(n):
             if k % _POINT_UPDATE == 0:  # the point moves with the MP; micrometres per update
                 centre, rot = self._platform_frame()
                 point = (centre + rot @ local).tolist()
-            c.applyExternalForce(body, mp, flist, point, pybullet.WORLD_FRAME)
+            apply_force(body, mp, flist, point, pybullet.WORLD_FRAME)
             if torque:
-                c.applyExternalTorque(body, mp, tlist, pybullet.WORLD_FRAME)
-            c.stepSimulation()
+                apply_torque(body, mp, tlist, pybullet.WORLD_FRAME)
+            step()
 
     @property
     def control_dt(self) -> float:
@@ -255,8 +257,7 @@ class PPSSim:
 
     def actuator_positions(self) -> Array:
         """Measured actuator inputs l_i (3,), metres: servo position plus spring deflection."""
-        states = self._pb.client.getJointStates(self.mech.body, self.mech.driver + self.mech.active)
-        return np.array([states[i][0] + states[i + 3][0] for i in range(3)])
+        return self.actuator_state()[0]
 
     def servo_positions(self) -> Array:
         """Positions of the three position servos (3,), m: the actuator inputs with unloaded springs."""
@@ -264,8 +265,15 @@ class PPSSim:
 
     def actuator_velocities(self) -> Array:
         """Measured actuator speeds dl_i/dt (3,), m/s."""
+        return self.actuator_state()[1]
+
+    def actuator_state(self) -> tuple[Array, Array]:
+        """Measured actuator inputs (3,), m, and speeds (3,), m/s, from one joint-state query."""
         states = self._pb.client.getJointStates(self.mech.body, self.mech.driver + self.mech.active)
-        return np.array([states[i][1] + states[i + 3][1] for i in range(3)])
+        return (
+            np.array([states[i][0] + states[i + 3][0] for i in range(3)]),
+            np.array([states[i][1] + states[i + 3][1] for i in range(3)]),
+        )
 
     def shape_angle(self) -> float:
         """Current base shape delta (rad): the mean of the two mirrored R joint angles."""
