@@ -19,7 +19,7 @@ env_kwargs:
     disturbance_force: 3.0
     disturbance_period: 0.4
   reward_weights:
-    positioning: 0.05
+    positioning: 0.25
     force: 0.2
     force_free: 5.0
     insertion: 1.0

@@ -83,15 +83,17 @@ class Randomisation:
 class RewardWeights:
     """Weights of the reward terms (each term is reported in ``info["reward_terms"]``).
 
-    positioning : per step, exp(-(e / 2 mm)^2) of the tip's lateral error to the hole axis, in free
-        space, credited in proportion to how stiff the shape is (0 at delta <= 20 deg, 1 at >= 60 deg).
+    positioning : per step in free space, the decrease of the tip's lateral error e to the hole axis
+        (capped at 10 mm) per millimetre; a decrease is credited in proportion to how stiff the shape
+        is (0 at delta <= 20 deg, 1 at >= 60 deg), an increase always costs.
     force : per step, minus (contact force - force_free) / 10 N when above ``force_free`` N.
-    insertion : per step, the depth gained divided by the success depth (a potential difference).
+    insertion : per step, the depth gained (counted from 30 mm above the hole top to the success
+        depth) divided by the success depth (15 mm): a potential difference.
     success : once, on success. failure : once, subtracted on damage or a physics fault.
     action : per step, minus the squared norm of the action.
     """
 
-    positioning: float = 0.05
+    positioning: float = 0.25
     force: float = 0.2
     force_free: float = 5.0
     insertion: float = 1.0

@@ -75,8 +75,11 @@ class PPSInsertEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
     Rewards
     -------
     The sum of the terms in ``info["reward_terms"]`` (see :class:`~pps_gym.envs.RewardWeights`):
-    positioning (free space, credited while stiff), contact force above 5 N, insertion progress, a
-    success bonus, a failure penalty and a small action cost.
+    positioning (in free space, the decrease of the tip's lateral error to the hole axis, credited in
+    proportion to the shape's stiffness), contact force above 5 N, insertion progress (the depth
+    gained, from 30 mm above the hole top to the success depth), a success bonus, a failure penalty
+    and a small action cost. Positioning and insertion are potential differences: hovering earns
+    nothing, so the only lasting reward is inserting.
 
     Starting State
     --------------
@@ -205,9 +208,9 @@ class PPSInsertEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
         self._positioning_error = 0.0
         self._touched = False
         self._tip, self._peg_axis = sim.peg_tip()
-        _, depth = self._hole_state(self._tip)
+        lateral, depth = self._hole_state(self._tip)
         self._depth, self._force = depth, 0.0  # the state the next step starts from
-        self.task.start(depth)
+        self.task.start(depth, lateral)
         m = robot.sense(
             self.np_random, (self.randomisation.ft_noise_force, self.randomisation.ft_noise_torque), stepped=False
         )

@@ -18,6 +18,8 @@ __all__ = ["Scenario", "StepState", "InsertTask"]
 Array = NDArray[np.float64]
 SUCCESS_DEPTH = 0.015  # m below the hole top along its axis
 CONTACT_FORCE = 0.5  # N: above it the peg is in contact
+APPROACH_DEPTH = 0.03  # m above the hole top where the depth potential starts
+LATERAL_CAP = 0.01  # m: lateral errors beyond it earn no positioning potential
 
 
 @dataclass(frozen=True)
@@ -82,6 +84,7 @@ class InsertTask:
         self.clearance = clearance
         self.damage_force = damage_force
         self._prev_depth = 0.0
+        self._prev_lateral = 0.0
 
     def sample(self, rng: np.random.Generator) -> Scenario:
         """Draw a scenario from ``rng`` (the environment's ``np_random``)."""
@@ -102,8 +105,10 @@ class InsertTask:
         size = rng.uniform(0.0, self.rand.disturbance_force)
         return np.array([size * math.cos(angle), size * math.sin(angle), 0.0])
 
-    def start(self, depth: float) -> None:
+    def start(self, depth: float, lateral: float) -> None:
+        """Begin an episode from the tip's depth and lateral error (m)."""
         self._prev_depth = depth
+        self._prev_lateral = lateral
 
     def is_success(self, s: StepState) -> bool:
         # within the clearance: half of it geometrically, the rest absorbs the contact margin
@@ -113,17 +118,25 @@ class InsertTask:
         return (not s.physics_ok) or s.contact_force > self.damage_force
 
     def reward(self, s: StepState, success: bool, failure: bool) -> tuple[float, dict[str, float]]:
-        """Reward and its parts."""
+        """Reward and its parts (see :class:`~pps_gym.envs.config.RewardWeights`)."""
         w = self.w
         free = s.contact_force < CONTACT_FORCE and s.depth < 0.0
-        stiffness_credit = min(1.0, max(0.0, (math.degrees(s.delta) - 20.0) / 40.0))
+        # lateral potential -e / 1 mm (capped at 10 mm): getting closer is credited in proportion to the
+        # shape's stiffness, drifting away always costs, so compliant wandering cannot farm it
+        gain = min(self._prev_lateral, LATERAL_CAP) - min(s.tip_lateral, LATERAL_CAP)
+        credit = min(1.0, max(0.0, (math.degrees(s.delta) - 20.0) / 40.0))
+        positioning = w.positioning * (gain * credit if gain > 0 else gain) / 1e-3 if free else 0.0
+        # depth potential from APPROACH_DEPTH above the hole top down to the success depth
+        depth_now = min(max(s.depth, -APPROACH_DEPTH), SUCCESS_DEPTH)
+        depth_before = min(max(self._prev_depth, -APPROACH_DEPTH), SUCCESS_DEPTH)
         terms = {
-            "positioning": w.positioning * math.exp(-((s.tip_lateral / 2e-3) ** 2)) * stiffness_credit if free else 0.0,
+            "positioning": positioning,
             "force": -w.force * max(0.0, s.contact_force - w.force_free) / 10.0,
-            "insertion": w.insertion * (max(s.depth, 0.0) - max(self._prev_depth, 0.0)) / SUCCESS_DEPTH,
+            "insertion": w.insertion * (depth_now - depth_before) / SUCCESS_DEPTH,
             "success": w.success if success else 0.0,
             "failure": -w.failure if failure else 0.0,
             "action": -w.action * float(np.dot(s.action, s.action)),
         }
         self._prev_depth = s.depth
+        self._prev_lateral = s.tip_lateral
         return float(sum(terms.values())), terms
