@@ -4,7 +4,7 @@ VENV   := .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
 
-.PHONY: demo test lint bench reproduce validate baselines train install clean
+.PHONY: demo test lint bench reproduce validate baselines train ship install clean
 
 # torch first, pinned to the CPU build on disk: a bare `torch` requirement would fetch a CUDA build.
 $(STAMP): pyproject.toml
@@ -15,11 +15,11 @@ $(STAMP): pyproject.toml
 
 install: $(STAMP)
 
-## demo: the main job on defaults: the paper reproduction into out/demo, then the scripted shape
-## policies on 10 seeded PPS-Insert-v0 episodes each (about 1 min)
+## demo: the main job on defaults: the paper reproduction into out/demo, then the shipped PPO policy
+## against the three scripted shape policies on 200 fresh seeded episodes each, report in out/demo/eval
 demo: $(STAMP)
 	$(PY) -m pps_gym.maps --out out/demo
-	$(PY) -m agents.baselines --episodes 10
+	$(PY) -m agents.evaluate pretrained stiff compliant switch --episodes 200 --out out/demo/eval
 
 ## test: lint, type-check the core, run the test suite
 test: $(STAMP)
@@ -47,9 +47,15 @@ validate: $(STAMP)
 baselines: $(STAMP)
 	$(PY) -m agents.baselines --episodes 200
 
-## train: PPO on PPS-Insert-v0 from configs/ppo_insert.yaml into runs/ (2 M steps: hours on 2 cores)
+## train: the shipped policy from configs/ppo_insert.yaml into runs/ppo_insert (see the README for the time)
 train: $(STAMP)
 	$(PY) -m agents.train --run-dir runs/ppo_insert
+
+## ship: copy the trained run's model, normalisation, config and logs into agents/pretrained
+SHIPPED := model.zip vecnormalize.pkl config.yaml pretrain.yaml eval_log.csv
+ship:
+	mkdir -p agents/pretrained
+	cd runs/ppo_insert && cp $(SHIPPED) ../../agents/pretrained/
 
 clean:
 	rm -rf out runs .pytest_cache .ruff_cache .mypy_cache

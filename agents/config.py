@@ -40,15 +40,17 @@ _HYPER = {
     "target_kl",
     "normalize_advantage",
 }
+_OPTIONAL = {"pretrain"}  # may be absent or null
+_PRETRAIN = {"policy": ("stiff", "compliant", "switch"), "episodes": (1, 10**5), "epochs": (1, 10**4)}
 _NORMALIZE = {"norm_obs", "norm_reward", "clip_obs", "clip_reward", "gamma"}
 _POLICY_KWARGS = {"net_arch", "log_std_init", "ortho_init", "activation_fn"}
 
 
 def validate_train_config(cfg: dict[str, Any]) -> dict[str, Any]:
     """Check every key and value; raise ``ValueError`` naming the key and the allowed values."""
-    unknown = sorted(set(cfg) - set(_SCHEMA))
+    unknown = sorted(set(cfg) - set(_SCHEMA) - _OPTIONAL)
     if unknown:
-        raise ValueError(f"unknown config keys {unknown}; allowed: {sorted(_SCHEMA)}")
+        raise ValueError(f"unknown config keys {unknown}; allowed: {sorted(set(_SCHEMA) | _OPTIONAL)}")
     missing = sorted(set(_SCHEMA) - set(cfg))
     if missing:
         raise ValueError(f"missing config keys {missing}")
@@ -67,6 +69,7 @@ def validate_train_config(cfg: dict[str, Any]) -> dict[str, Any]:
         bad = sorted(set(cfg[key]) - allowed)
         if bad:
             raise ValueError(f"unknown {key} keys {bad}; allowed: {sorted(allowed)}")
+    _validate_pretrain(cfg.get("pretrain"))
     hp = cfg["hyperparameters"]
     for name in ("learning_rate", "gamma", "gae_lambda", "clip_range"):
         if name in hp and not (isinstance(hp[name], int | float) and 0 < hp[name] <= 1):
@@ -75,6 +78,27 @@ def validate_train_config(cfg: dict[str, Any]) -> dict[str, Any]:
         if name in hp and (not isinstance(hp[name], int) or hp[name] < 1):
             raise ValueError(f"hyperparameters.{name} must be a positive integer, got {hp[name]!r}")
     return cfg
+
+
+def _validate_pretrain(pre: Any) -> None:
+    """``pretrain``: null, or {policy, episodes, epochs, learning_rate} of the behaviour-cloning warm start."""
+    if pre is None:
+        return
+    if not isinstance(pre, dict):
+        raise ValueError(f"pretrain must be null or a mapping, got {pre!r}")
+    allowed = {*_PRETRAIN, "learning_rate"}
+    if set(pre) != allowed:
+        raise ValueError(f"pretrain must have exactly the keys {sorted(allowed)}, got {sorted(pre)}")
+    if pre["policy"] not in _PRETRAIN["policy"]:
+        raise ValueError(f"pretrain.policy must be one of {list(_PRETRAIN['policy'])}, got {pre['policy']!r}")
+    for name in ("episodes", "epochs"):
+        lo, hi = _PRETRAIN[name]
+        v = pre[name]
+        if isinstance(v, bool) or not isinstance(v, int) or not lo <= v <= hi:
+            raise ValueError(f"pretrain.{name} must be an integer in [{lo}, {hi}], got {v!r}")
+    lr = pre["learning_rate"]
+    if isinstance(lr, bool) or not isinstance(lr, int | float) or not 0 < lr <= 1:
+        raise ValueError(f"pretrain.learning_rate must be a number in (0, 1], got {lr!r}")
 
 
 def load_train_config(path: str | Path = DEFAULT_CONFIG, env_id: str = "PPS-Insert-v0") -> dict[str, Any]:

@@ -21,8 +21,10 @@ import numpy as np
 
 from .baselines import POLICIES, ScriptedPolicy
 
-__all__ = ["evaluate", "main", "wilson_interval", "TrainedPolicy"]
+__all__ = ["evaluate", "main", "wilson_interval", "TrainedPolicy", "targets", "training_steps"]
 
+#: the shipped policy, a run directory (model.zip, vecnormalize.pkl, config.yaml, ...); spec "pretrained"
+PRETRAINED = Path(__file__).resolve().parent / "pretrained"
 FREE_MAX_DELTA = math.radians(40.0)  # a shape above this counts as stiff, below COMPLIANT_MAX as compliant
 COMPLIANT_MAX = math.radians(20.0)
 
@@ -63,13 +65,20 @@ class TrainedPolicy:
         return action
 
 
+def run_dir(spec: str) -> Path:
+    """The run directory of a trained-policy spec: ``pretrained`` (the shipped policy) or a path."""
+    run = PRETRAINED if spec == "pretrained" else Path(spec)
+    if not (run / "model.zip").exists():
+        raise ValueError(
+            f"policy {spec!r} is neither one of {POLICIES}, nor 'pretrained', nor a run directory with model.zip"
+        )
+    return run
+
+
 def _make_policy(spec: str, env: Any) -> Any:
     if spec in POLICIES:
         return ScriptedPolicy(spec, env)
-    run = Path(spec)
-    if not (run / "model.zip").exists():
-        raise ValueError(f"policy {spec!r} is neither one of {POLICIES} nor a run directory with model.zip")
-    return TrainedPolicy(run)
+    return TrainedPolicy(run_dir(spec))
 
 
 def _episodes(job: tuple[str, list[int], dict[str, Any], int]) -> list[dict[str, Any]]:
@@ -172,6 +181,57 @@ def summary(rows: list[dict[str, Any]]) -> str:
     return "\n".join(lines)
 
 
+def training_steps(run: Path) -> tuple[int, int]:
+    """(demonstration steps, PPO steps) a saved run was trained with."""
+    import zipfile
+
+    import yaml
+
+    pre = run / "pretrain.yaml"
+    demo = int(yaml.safe_load(pre.read_text())["demo_steps"]) if pre.exists() else 0
+    with zipfile.ZipFile(run / "model.zip") as z:
+        import json
+
+        ppo = int(json.loads(z.read("data"))["num_timesteps"])
+    return demo, ppo
+
+
+def targets(rows: list[dict[str, Any]], trained: str) -> str:
+    """Markdown checklist of the shipped-policy targets for ``trained`` against ``stiff`` and ``switch``."""
+
+    def stats(spec: str) -> dict[str, float]:
+        sel = [r for r in rows if r["policy"] == spec]
+        return {
+            "n": len(sel),
+            "success": float(np.mean([r["success"] for r in sel])),
+            "peak": float(np.mean([r["peak_force"] for r in sel])),
+            "free": _nanmean(np.array([r["delta_free"] for r in sel], dtype=float)),
+            "contact": _nanmean(np.array([r["delta_contact"] for r in sel], dtype=float)),
+        }
+
+    t, stiff, switch = stats(trained), stats("stiff"), stats("switch")
+    demo, ppo = training_steps(run_dir(trained))
+    checks = [
+        (f"success >= 90 %: {t['success']:.1%}", t["success"] >= 0.9),
+        (
+            f"mean peak contact force <= 50 % of stiff's: {t['peak']:.1f} N vs {0.5 * stiff['peak']:.1f} N "
+            f"({t['peak'] / stiff['peak']:.0%} of {stiff['peak']:.1f} N)",
+            t["peak"] <= 0.5 * stiff["peak"],
+        ),
+        (
+            f"success at least switch's: {t['success']:.1%} vs {switch['success']:.1%}",
+            t["success"] >= switch["success"],
+        ),
+        (f"peak force at most switch's: {t['peak']:.1f} N vs {switch['peak']:.1f} N", t["peak"] <= switch["peak"]),
+        (f"free-space mean delta >= 40 deg: {t['free']:.1f} deg", t["free"] >= 40.0),
+        (f"contact mean delta <= 15 deg: {t['contact']:.1f} deg", t["contact"] <= 15.0),
+        (f"trained within 2 M environment steps: {demo:,} demonstration + {ppo:,} PPO", demo + ppo <= 2_000_000),
+    ]
+    lines = [f"Targets for `{trained}` on {int(t['n'])} episodes:", ""]
+    lines += [f"- [{'x' if ok else ' '}] {text}{'' if ok else ' (missed)'}" for text, ok in checks]
+    return "\n".join(lines)
+
+
 def _plots(rows: list[dict[str, Any]], out: Path, dt: float) -> None:
     import matplotlib
 
@@ -237,7 +297,9 @@ def _video(spec: str, seed: int, out: Path, env_kwargs: dict[str, Any]) -> None:
 def main(argv: list[str] | None = None) -> int:
     """Console entry point ``pps-eval``."""
     parser = argparse.ArgumentParser(prog="pps-eval", description="evaluate shape policies on PPS-Insert-v0")
-    parser.add_argument("policies", nargs="+", help=f"any of {list(POLICIES)} and trained run directories")
+    parser.add_argument(
+        "policies", nargs="+", help=f"any of {list(POLICIES)}, 'pretrained' (the shipped policy) and run directories"
+    )
     parser.add_argument("--episodes", type=int, default=200)
     parser.add_argument("--seed", type=int, default=500_000)
     parser.add_argument("--workers", type=int, default=2)
@@ -247,8 +309,11 @@ def main(argv: list[str] | None = None) -> int:
     if args.episodes < 1 or args.workers < 1:
         parser.error("--episodes and --workers must be >= 1")
     for spec in args.policies:
-        if spec not in POLICIES and not (Path(spec) / "model.zip").exists():
-            parser.error(f"policy {spec!r} is neither one of {list(POLICIES)} nor a run directory with model.zip")
+        if spec not in POLICIES:
+            try:
+                run_dir(spec)
+            except ValueError as exc:
+                parser.error(str(exc))
     args.out.mkdir(parents=True, exist_ok=True)
     rows = evaluate(args.policies, args.episodes, args.seed, args.workers)
     fields = [k for k in rows[0] if k != "trace"]
@@ -258,6 +323,9 @@ def main(argv: list[str] | None = None) -> int:
         for r in rows:
             writer.writerow({k: r[k] for k in fields})
     table = summary(rows)
+    trained = [p for p in args.policies if p not in POLICIES]
+    if trained and {"stiff", "switch"} <= set(args.policies):
+        table += "\n\n" + "\n\n".join(targets(rows, spec) for spec in trained)
     (args.out / "summary.md").write_text(
         f"# PPS-Insert-v0 evaluation\n\n`pps-eval {' '.join(args.policies)} --episodes {args.episodes} "
         f"--seed {args.seed}`\n\n{table}\n\n![traces](traces.png) ![success vs force](success_vs_force.png)\n"

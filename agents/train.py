@@ -1,8 +1,11 @@
 """PPO training on PPS-Insert-v0 (stable-baselines3): ``pps-train`` or ``python -m agents.train``.
 
 Each run directory holds ``config.yaml`` (the resolved configuration), ``checkpoints/``, ``model.zip``,
-``vecnormalize.pkl``, ``eval_log.csv`` (success rate and contact forces on held-out seeds) and ``tb/``
-(TensorBoard). ``--resume RUN_DIR`` continues from the newest checkpoint; Ctrl-C saves before exiting.
+``vecnormalize.pkl``, ``eval_log.csv`` (success rate and contact forces on held-out seeds), ``tb/``
+(TensorBoard) and, with a ``pretrain`` section, ``pretrain.yaml`` (the behaviour-cloning warm start:
+demonstration steps, their success rate, the fit's losses). ``n_timesteps`` is the run's whole budget of
+environment steps, demonstrations included. ``--resume RUN_DIR`` continues from the newest checkpoint;
+Ctrl-C saves before exiting.
 """
 
 from __future__ import annotations
@@ -130,6 +133,29 @@ def latest_checkpoint(run: Path) -> tuple[Path, Path | None]:
     return path, stats if stats.exists() else None
 
 
+def _pretrain(model: Any, venv: Any, cfg: dict[str, Any], run: Path, seed: int) -> None:
+    from .pretrain import DEMO_SEED, collect_demonstrations, warm_start
+
+    pre = cfg["pretrain"]
+    t0 = time.perf_counter()
+    demos = collect_demonstrations(pre["policy"], pre["episodes"], DEMO_SEED + 100_000 * seed, cfg["env_kwargs"])
+    losses = warm_start(model, venv, demos, pre["epochs"], pre["learning_rate"], seed=seed)
+    record = {
+        "policy": pre["policy"],
+        "episodes": pre["episodes"],
+        "demo_steps": demos.steps,
+        "demo_success_rate": float(demos.successes.mean()),
+        **losses,
+        "seconds": round(time.perf_counter() - t0, 1),
+    }
+    (run / "pretrain.yaml").write_text(yaml.safe_dump(record, sort_keys=False))
+
+
+def _demo_steps(run: Path) -> int:
+    path = run / "pretrain.yaml"
+    return int(yaml.safe_load(path.read_text())["demo_steps"]) if path.exists() else 0
+
+
 def train(cfg: dict[str, Any], run: Path, seed: int, resume: bool = False, progress_bar: bool = True) -> Path:
     """Train (or resume) into ``run``; returns the path of the saved model."""
     from stable_baselines3 import PPO
@@ -155,7 +181,10 @@ def train(cfg: dict[str, Any], run: Path, seed: int, resume: bool = False, progr
             device="cpu",
             **cfg["hyperparameters"],
         )
-    remaining = max(cfg["n_timesteps"] - model.num_timesteps, 0)
+        if cfg.get("pretrain"):
+            _pretrain(model, venv, cfg, run, seed)
+    demo_steps = _demo_steps(run)
+    remaining = max(cfg["n_timesteps"] - demo_steps - model.num_timesteps, 0)
     callbacks = _callbacks(cfg, run, eval_env)
     interrupted = False
     try:

@@ -23,6 +23,16 @@ def _random_actions(rng: np.random.Generator, n: int, n_envs: int | None = None)
     return rng.uniform(-1, 1, shape).astype(np.float32)
 
 
+def _single_rate(env: gym.Env, actions: np.ndarray) -> float:
+    """Env steps/s of ``env`` over ``actions``, resetting when an episode ends."""
+    t0 = time.perf_counter()
+    for a in actions:
+        _, _, term, trunc, _ = env.step(a)
+        if term or trunc:
+            env.reset()
+    return len(actions) / (time.perf_counter() - t0)
+
+
 def env_vs_bare(n_steps: int = 300, rounds: int = 5, seed: int = 0) -> dict[str, list[float]]:
     """Env steps/s with random actions and bare-physics env-step equivalents/s, per round.
 
@@ -38,12 +48,7 @@ def env_vs_bare(n_steps: int = 300, rounds: int = 5, seed: int = 0) -> dict[str,
     rng = np.random.default_rng(seed)
     env_rates, bare_rates = [], []
     for _ in range(rounds):
-        t0 = time.perf_counter()
-        for a in _random_actions(rng, n_steps):
-            _, _, term, trunc, _ = env.step(a)
-            if term or trunc:
-                env.reset()
-        env_rates.append(n_steps / (time.perf_counter() - t0))
+        env_rates.append(_single_rate(env, _random_actions(rng, n_steps)))
         t0 = time.perf_counter()
         for _ in range(n_steps * sub):
             step()
@@ -63,12 +68,7 @@ def workers(n_steps: int = 300, rounds: int = 5, seed: int = 0) -> dict[str, lis
     vec.step(_random_actions(rng, 1, 2)[0])
     single, double = [], []
     for _ in range(rounds):
-        t0 = time.perf_counter()
-        for a in _random_actions(rng, n_steps):
-            _, _, term, trunc, _ = env.step(a)
-            if term or trunc:
-                env.reset()
-        single.append(n_steps / (time.perf_counter() - t0))
+        single.append(_single_rate(env, _random_actions(rng, n_steps)))
         t0 = time.perf_counter()
         for a in _random_actions(rng, n_steps, 2):
             vec.step(a)

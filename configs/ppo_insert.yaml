@@ -1,30 +1,39 @@
 # PPO on PPS-Insert-v0, rl-zoo3 style: one file per algorithm, keyed by env id.
 # Override from the command line: pps-train --set hyperparameters.learning_rate=1e-4 --n-timesteps 500000
+# The shipped policy (agents/pretrained/) is `make train` with this file: a behaviour-cloning warm start
+# from the scripted `switch` policy, then PPO fine-tuning with conservative steps (small learning rate,
+# clip range and exploration noise, so that the first updates do not undo the warm start).
 PPS-Insert-v0:
   n_envs: 2
-  n_timesteps: 2000000
+  n_timesteps: 1000000       # environment steps in all, demonstrations included
   policy: MlpPolicy
   policy_kwargs:
-    net_arch: [256, 256]
-    log_std_init: -0.5
+    net_arch: [128, 128]
+    log_std_init: -1.5
   normalize:
     norm_obs: true
     norm_reward: true
     clip_obs: 10.0
     gamma: 0.99
   hyperparameters:
-    learning_rate: 0.0003
+    learning_rate: 0.0001
     n_steps: 1024
     batch_size: 256
-    n_epochs: 10
+    n_epochs: 5
     gamma: 0.99
     gae_lambda: 0.95
-    clip_range: 0.2
+    clip_range: 0.1
     ent_coef: 0.0
     max_grad_norm: 0.5
+    target_kl: 0.02
+  pretrain:                  # null for PPO from scratch
+    policy: switch
+    episodes: 300
+    epochs: 40
+    learning_rate: 0.001
   env_kwargs: {}
   vec_env: subproc
-  eval_freq: 20000
+  eval_freq: 50000
   eval_episodes: 20
   eval_seed: 900000
   checkpoint_freq: 50000

@@ -20,6 +20,8 @@ SMALL = [
     "hyperparameters.batch_size=128",
     "hyperparameters.n_epochs=2",
     "policy_kwargs.net_arch=[32, 32]",
+    "pretrain.episodes=2",
+    "pretrain.epochs=2",
 ]
 
 
@@ -27,9 +29,11 @@ def test_train_resume_evaluate_end_to_end(tmp_path):
     cfg = apply_overrides(load_train_config(), SMALL)
     run = tmp_path / "run"
     train(cfg, run, seed=1, progress_bar=False)
-    for name in ("config.yaml", "model.zip", "vecnormalize.pkl", "eval_log.csv"):
+    for name in ("config.yaml", "model.zip", "vecnormalize.pkl", "eval_log.csv", "pretrain.yaml"):
         assert (run / name).exists(), name
     assert yaml.safe_load((run / "config.yaml").read_text())["seed"] == 1
+    pre = yaml.safe_load((run / "pretrain.yaml").read_text())
+    assert pre["episodes"] == 2 and 0 < pre["demo_steps"] <= 400
     ckpt, stats = latest_checkpoint(run)
     assert ckpt.name == "ppo_1024_steps.zip" and stats is not None
     log = np.genfromtxt(run / "eval_log.csv", delimiter=",", names=True)
@@ -76,11 +80,41 @@ def test_same_seed_same_training(tmp_path):
         ("hyperparameters.learning_rate=2", r"learning_rate must be a number in \(0, 1\]"),
         ("hyperparameters.lr=0.1", r"unknown hyperparameters keys \['lr'\]"),
         ("env_kwargs", "must look like key=value"),
+        ("pretrain.policy=expert", r"pretrain.policy must be one of \['stiff', 'compliant', 'switch'\]"),
+        ("pretrain.episodes=0", r"pretrain.episodes must be an integer in \[1, 100000\]"),
+        ("pretrain.lr=0.1", "pretrain must have exactly the keys"),
     ],
 )
 def test_config_rejects_bad_keys_and_values(override, match):
     with pytest.raises(ValueError, match=match):
         apply_overrides(load_train_config(), [override])
+
+
+def test_config_accepts_no_pretrain():
+    assert apply_overrides(load_train_config(), ["pretrain=null"])["pretrain"] is None
+
+
+def test_warm_start_fits_the_demonstrations():
+    from stable_baselines3 import PPO
+    from stable_baselines3.common.env_util import make_vec_env
+    from stable_baselines3.common.vec_env import VecNormalize
+
+    from agents.pretrain import collect_demonstrations, warm_start
+
+    demos = collect_demonstrations("switch", 2, seed=77)
+    assert demos.steps == len(demos.obs) == len(demos.rewards) and demos.starts.sum() == 2
+    venv = VecNormalize(make_vec_env("PPS-Insert-v0", n_envs=1, seed=0))
+    try:
+        model = PPO("MlpPolicy", venv, seed=0, device="cpu", policy_kwargs={"net_arch": [64, 64]})
+        before, _ = model.predict(demos.obs, deterministic=True)
+        losses = warm_start(model, venv, demos, epochs=60, learning_rate=1e-3, seed=0)
+        after, _ = model.predict(venv.normalize_obs(demos.obs), deterministic=True)
+    finally:
+        venv.close()
+    mse_before = float(np.mean((before - demos.actions) ** 2))
+    mse_after = float(np.mean((after - demos.actions) ** 2))
+    assert mse_after < 0.25 * mse_before and losses["actor_mse"] < 0.25 * mse_before
+    assert venv.obs_rms.count > demos.steps  # normalisation initialised from the demonstrations
 
 
 def test_config_file_errors(tmp_path):
