@@ -78,12 +78,76 @@ def workers(n_steps: int = 300, rounds: int = 5, seed: int = 0) -> dict[str, lis
     return {"single": single, "double": double}
 
 
+def _independent_job(args: tuple[int, int]) -> float:
+    n_steps, seed = args
+    env = gym.make(ENV_ID)
+    env.reset(seed=seed)
+    rate = _single_rate(env, _random_actions(np.random.default_rng(seed), n_steps))
+    env.close()
+    return rate
+
+
+def independent(n_steps: int = 300, rounds: int = 5) -> list[float]:
+    """Ceiling of the machine: total env steps/s of 2 independent processes over that of 1, per round.
+
+    No vector env and no synchronisation: what two cores give this workload, measured in the same run.
+    """
+    import multiprocessing as mp
+
+    out = []
+    with mp.get_context("spawn").Pool(2) as pool:
+        pool.map(_independent_job, [(10, 0), (10, 1)])  # import and build once in both workers
+        for k in range(rounds):
+            one = pool.map(_independent_job, [(n_steps, k)])[0]
+            two = sum(pool.map(_independent_job, [(n_steps, k), (n_steps, k + 1)]))
+            out.append(two / one)
+    return out
+
+
+class BusyEnv(gym.Env):
+    """A reference env that only spins for ``work`` seconds per step: the vector env's own cost."""
+
+    observation_space = gym.spaces.Box(-1.0, 1.0, (33,), np.float32)
+    action_space = gym.spaces.Box(-1.0, 1.0, (4,), np.float32)
+
+    def __init__(self, work: float) -> None:
+        self.work = work
+
+    def reset(self, *, seed: int | None = None, options: dict | None = None):
+        super().reset(seed=seed)
+        return np.zeros(33, np.float32), {}
+
+    def step(self, action):
+        t0 = time.perf_counter()
+        while time.perf_counter() - t0 < self.work:
+            pass
+        return np.zeros(33, np.float32), 0.0, False, False, {}
+
+
+def busy_scaling(work: float, n_steps: int = 300) -> float:
+    """2-worker AsyncVectorEnv throughput over one in-process env, for a fixed ``work`` s per step."""
+    env = BusyEnv(work)
+    env.reset(seed=0)
+    single = _single_rate(env, np.zeros((n_steps, 4), np.float32))
+    vec = gym.vector.AsyncVectorEnv([lambda: BusyEnv(work) for _ in range(2)])
+    vec.reset(seed=0)
+    t0 = time.perf_counter()
+    for _ in range(n_steps):
+        vec.step(np.zeros((2, 4), np.float32))
+    double = 2 * n_steps / (time.perf_counter() - t0)
+    vec.close()
+    return double / single
+
+
 def run(n_steps: int = 300, rounds: int = 5) -> dict[str, float]:
     """Measure and print the figures."""
     a = env_vs_bare(n_steps, rounds)
     ratios = [b / e for e, b in zip(a["env"], a["bare"], strict=True)]
     w = workers(n_steps, rounds)
     scalings = [d / s for s, d in zip(w["single"], w["double"], strict=True)]
+    ceiling = independent(n_steps, rounds)
+    step_time = 1.0 / float(np.median(w["single"]))
+    busy = float(np.median([busy_scaling(step_time, n_steps) for _ in range(rounds)]))
     figures = {
         "env_steps_per_s": float(np.median(a["env"])),
         "bare_equivalent_per_s": float(np.median(a["bare"])),
@@ -91,6 +155,8 @@ def run(n_steps: int = 300, rounds: int = 5) -> dict[str, float]:
         "single_steps_per_s": float(np.median(w["single"])),
         "async2_steps_per_s": float(np.median(w["double"])),
         "scaling": float(np.median(scalings)),
+        "independent_scaling": float(np.median(ceiling)),
+        "busy_env_scaling": busy,
     }
     sub = int(a["substeps"][0])
     print(f"env: {ENV_ID}, random actions, {sub} physics steps per env step; medians of {rounds} interleaved rounds")
@@ -102,6 +168,14 @@ def run(n_steps: int = 300, rounds: int = 5) -> dict[str, float]:
     print(
         f"  AsyncVectorEnv 2 workers: {figures['async2_steps_per_s']:,.0f} env steps/s, {figures['scaling']:.2f}x "
         f"the single process  (target >= 1.6; rounds {min(scalings):.2f}-{max(scalings):.2f})"
+    )
+    print(
+        f"  2 independent processes : {figures['independent_scaling']:.2f}x one process, no vector env "
+        f"(the machine's ceiling; rounds {min(ceiling):.2f}-{max(ceiling):.2f})"
+    )
+    print(
+        f"  a spinning env, {step_time * 1e3:.2f} ms/step: {busy:.2f}x with 2 AsyncVectorEnv workers "
+        "(the vector env's own ceiling at this step time)"
     )
     return figures
 

@@ -1,0 +1,37 @@
+PPS-Insert-v0:
+  n_envs: 2
+  n_timesteps: 1000000
+  policy: MlpPolicy
+  policy_kwargs:
+    net_arch:
+    - 128
+    - 128
+    log_std_init: -1.5
+  normalize:
+    norm_obs: true
+    norm_reward: true
+    clip_obs: 10.0
+    gamma: 0.99
+  hyperparameters:
+    learning_rate: 0.0001
+    n_steps: 1024
+    batch_size: 256
+    n_epochs: 5
+    gamma: 0.99
+    gae_lambda: 0.95
+    clip_range: 0.1
+    ent_coef: 0.0
+    max_grad_norm: 0.5
+    target_kl: 0.02
+  pretrain:
+    policy: switch
+    episodes: 300
+    epochs: 40
+    learning_rate: 0.001
+  env_kwargs: {}
+  vec_env: subproc
+  eval_freq: 50000
+  eval_episodes: 20
+  eval_seed: 900000
+  checkpoint_freq: 50000
+seed: 0
