@@ -3,7 +3,8 @@
 ``pps-eval stiff switch runs/ppo_insert_... --episodes 200 --out out/eval`` writes ``episodes.csv``,
 ``summary.md`` and plots (contact force and delta over time for a representative episode of each
 policy; success against peak force). Seeds start at ``--seed`` (default 500000), disjoint from the
-training seeds (0 + worker index) and the training evaluation seeds (900000).
+training seeds (0 + worker index), the training evaluation seeds (900000) and the demonstration seeds of
+the warm start (2000000 + 100000 x seed). ``pretrained`` names the shipped policy (``agents/pretrained``).
 """
 
 from __future__ import annotations
