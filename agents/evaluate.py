@@ -184,17 +184,14 @@ def summary(rows: list[dict[str, Any]]) -> str:
 
 def training_steps(run: Path) -> tuple[int, int]:
     """(demonstration steps, PPO steps) a saved run was trained with."""
+    import json
     import zipfile
 
-    import yaml
+    from .pretrain import demo_steps
 
-    pre = run / "pretrain.yaml"
-    demo = int(yaml.safe_load(pre.read_text())["demo_steps"]) if pre.exists() else 0
-    with zipfile.ZipFile(run / "model.zip") as z:
-        import json
-
+    with zipfile.ZipFile(run / "model.zip") as z:  # SB3's "data" entry holds num_timesteps
         ppo = int(json.loads(z.read("data"))["num_timesteps"])
-    return demo, ppo
+    return demo_steps(run), ppo
 
 
 def targets(rows: list[dict[str, Any]], trained: str) -> str:

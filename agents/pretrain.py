@@ -12,14 +12,24 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from itertools import pairwise
+from pathlib import Path
 from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["Demonstrations", "collect_demonstrations", "warm_start", "DEMO_SEED"]
+__all__ = ["Demonstrations", "collect_demonstrations", "warm_start", "demo_steps", "DEMO_SEED", "RECORD"]
 
 DEMO_SEED = 2_000_000  # demonstration episodes use seeds from here: disjoint from evaluation seeds
+RECORD = "pretrain.yaml"  # in a run directory: what the warm start did (demo_steps, losses, ...)
+
+
+def demo_steps(run: Path) -> int:
+    """Demonstration steps a run's warm start used (0 for a run without one)."""
+    import yaml
+
+    path = run / RECORD
+    return int(yaml.safe_load(path.read_text())["demo_steps"]) if path.exists() else 0
 
 
 @dataclass

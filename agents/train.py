@@ -22,6 +22,7 @@ import numpy as np
 import yaml
 
 from .config import DEFAULT_CONFIG, apply_overrides, load_train_config, validate_train_config
+from .pretrain import DEMO_SEED, RECORD, collect_demonstrations, demo_steps, warm_start
 
 __all__ = ["train", "main", "latest_checkpoint"]
 
@@ -134,8 +135,6 @@ def latest_checkpoint(run: Path) -> tuple[Path, Path | None]:
 
 
 def _pretrain(model: Any, venv: Any, cfg: dict[str, Any], run: Path, seed: int) -> None:
-    from .pretrain import DEMO_SEED, collect_demonstrations, warm_start
-
     pre = cfg["pretrain"]
     t0 = time.perf_counter()
     demos = collect_demonstrations(pre["policy"], pre["episodes"], DEMO_SEED + 100_000 * seed, cfg["env_kwargs"])
@@ -148,12 +147,7 @@ def _pretrain(model: Any, venv: Any, cfg: dict[str, Any], run: Path, seed: int) 
         **losses,
         "seconds": round(time.perf_counter() - t0, 1),
     }
-    (run / "pretrain.yaml").write_text(yaml.safe_dump(record, sort_keys=False))
-
-
-def _demo_steps(run: Path) -> int:
-    path = run / "pretrain.yaml"
-    return int(yaml.safe_load(path.read_text())["demo_steps"]) if path.exists() else 0
+    (run / RECORD).write_text(yaml.safe_dump(record, sort_keys=False))
 
 
 def train(cfg: dict[str, Any], run: Path, seed: int, resume: bool = False, progress_bar: bool = True) -> Path:
@@ -183,8 +177,7 @@ def train(cfg: dict[str, Any], run: Path, seed: int, resume: bool = False, progr
         )
         if cfg.get("pretrain"):
             _pretrain(model, venv, cfg, run, seed)
-    demo_steps = _demo_steps(run)
-    remaining = max(cfg["n_timesteps"] - demo_steps - model.num_timesteps, 0)
+    remaining = max(cfg["n_timesteps"] - demo_steps(run) - model.num_timesteps, 0)
     callbacks = _callbacks(cfg, run, eval_env)
     interrupted = False
     try:

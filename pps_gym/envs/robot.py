@@ -72,11 +72,6 @@ class PPSRobot:
     def shape_design(self, delta: float) -> Design:
         return self.sim.design.with_shape(delta=_shape(delta))
 
-    @property
-    def pose_est(self) -> Array:
-        """The MP pose estimate (6,), m and rad: forward kinematics of the last measured inputs."""
-        return self.tracker.pose
-
     def apply(self, action: Array) -> None:
         """Set targets from an action in [-1, 1]^4 (already validated and clipped)."""
         delta_now = self.sim.shape_angle()
@@ -122,7 +117,7 @@ class PPSRobot:
             "l_dot": l_dot,
             "delta": delta,
             "ft": self.ft.copy(),
-            "pose_est": tracker.pose.copy(),
+            "pose_est": tracker.pose,  # a fresh array
             "tip_est": tracker.tool_point(),
             "compliance_x": float(comp[0, 0]),
             "compliance_ry": float(comp[4, 4]),
