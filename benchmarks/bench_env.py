@@ -1,7 +1,8 @@
 """Throughput of PPS-Insert-v0, as ratios measured in the same run.
 
 Targets (issue: PPS-Insert-v0): env steps with random actions at most 1.5x the time of the bare
-physics of the same substeps; with 2 subprocess workers at least 1.6x the single-process throughput.
+physics of the same substeps; with 2 subprocess workers at least 1.6x the single-process throughput
+(measured with ``pps_gym.envs.vector.make_vec``; Gymnasium's default ``AsyncVectorEnv`` is shown beside it).
 The machine is shared and noisy, so each pair of figures is measured in short interleaved chunks
 (env, bare, env, bare, ...) and the ratio is the median of the per-round ratios.
 """
@@ -14,6 +15,7 @@ import gymnasium as gym
 import numpy as np
 
 import pps_gym  # noqa: F401
+from pps_gym.envs.vector import Worker, make_vec
 
 ENV_ID = "PPS-Insert-v0"
 
@@ -58,24 +60,40 @@ def env_vs_bare(n_steps: int = 300, rounds: int = 5, seed: int = 0) -> dict[str,
     return {"env": env_rates, "bare": bare_rates, "substeps": [float(sub)]}
 
 
+def _vec_rate(vec: gym.vector.VectorEnv, actions: np.ndarray) -> float:
+    """Env steps/s of a vector env over ``actions`` (one row per vector step; autoreset inside)."""
+    t0 = time.perf_counter()
+    for a in actions:
+        vec.step(a)
+    return actions.shape[0] * actions.shape[1] / (time.perf_counter() - t0)
+
+
 def workers(n_steps: int = 300, rounds: int = 5, seed: int = 0) -> dict[str, list[float]]:
-    """Env steps/s of one plain env and of ``AsyncVectorEnv`` with 2 subprocess workers, per round."""
+    """Env steps/s of one plain env and of 2 subprocess workers, per round.
+
+    Two vector envs: Gymnasium's default ``AsyncVectorEnv`` and ``pps_gym.envs.vector.make_vec``
+    (the same, with spin-then-block waits and pinned workers). Each round measures the single
+    process, then both vector envs (their order alternating between rounds).
+    """
     env = gym.make(ENV_ID)
     env.reset(seed=seed)
-    vec = gym.vector.AsyncVectorEnv([lambda: gym.make(ENV_ID) for _ in range(2)])
-    vec.reset(seed=seed)
+    vecs = {
+        "default": gym.vector.AsyncVectorEnv([lambda: gym.make(ENV_ID) for _ in range(2)]),
+        "pps_gym": make_vec(2, ENV_ID),
+    }
     rng = np.random.default_rng(seed)
-    vec.step(_random_actions(rng, 1, 2)[0])
-    single, double = [], []
-    for _ in range(rounds):
-        single.append(_single_rate(env, _random_actions(rng, n_steps)))
-        t0 = time.perf_counter()
-        for a in _random_actions(rng, n_steps, 2):
-            vec.step(a)
-        double.append(2 * n_steps / (time.perf_counter() - t0))
-    vec.close()
+    for vec in vecs.values():
+        vec.reset(seed=seed)
+        vec.step(_random_actions(rng, 1, 2)[0])
+    out: dict[str, list[float]] = {"single": [], "default": [], "pps_gym": []}
+    for k in range(rounds):
+        out["single"].append(_single_rate(env, _random_actions(rng, n_steps)))
+        for name in list(vecs)[:: 1 if k % 2 == 0 else -1]:
+            out[name].append(_vec_rate(vecs[name], _random_actions(rng, n_steps, 2)))
+    for vec in vecs.values():
+        vec.close()
     env.close()
-    return {"single": single, "double": double}
+    return out
 
 
 def _independent_job(args: tuple[int, int]) -> float:
@@ -124,12 +142,15 @@ class BusyEnv(gym.Env):
         return np.zeros(33, np.float32), 0.0, False, False, {}
 
 
-def busy_scaling(work: float, n_steps: int = 300) -> float:
-    """2-worker AsyncVectorEnv throughput over one in-process env, for a fixed ``work`` s per step."""
+def busy_scaling(work: float, n_steps: int = 300, worker: Worker | None = None) -> float:
+    """2-worker AsyncVectorEnv throughput over one in-process env, for a fixed ``work`` s per step.
+
+    ``worker`` is the vector env's worker (None: Gymnasium's default).
+    """
     env = BusyEnv(work)
     env.reset(seed=0)
     single = _single_rate(env, np.zeros((n_steps, 4), np.float32))
-    vec = gym.vector.AsyncVectorEnv([lambda: BusyEnv(work) for _ in range(2)])
+    vec = gym.vector.AsyncVectorEnv([lambda: BusyEnv(work) for _ in range(2)], worker=worker)
     vec.reset(seed=0)
     t0 = time.perf_counter()
     for _ in range(n_steps):
@@ -139,24 +160,29 @@ def busy_scaling(work: float, n_steps: int = 300) -> float:
     return double / single
 
 
-def run(n_steps: int = 300, rounds: int = 5) -> dict[str, float]:
+def run(n_steps: int = 300, rounds: int = 9) -> dict[str, float]:
     """Measure and print the figures."""
     a = env_vs_bare(n_steps, rounds)
     ratios = [b / e for e, b in zip(a["env"], a["bare"], strict=True)]
     w = workers(n_steps, rounds)
-    scalings = [d / s for s, d in zip(w["single"], w["double"], strict=True)]
+    scalings = {name: [d / one for one, d in zip(w["single"], w[name], strict=True)] for name in ("default", "pps_gym")}
     ceiling = independent(n_steps, rounds)
     step_time = 1.0 / float(np.median(w["single"]))
     busy = float(np.median([busy_scaling(step_time, n_steps) for _ in range(rounds)]))
+    worker = Worker.for_envs(2)
+    busy_pps = float(np.median([busy_scaling(step_time, n_steps, worker) for _ in range(rounds)]))
     figures = {
         "env_steps_per_s": float(np.median(a["env"])),
         "bare_equivalent_per_s": float(np.median(a["bare"])),
         "ratio": float(np.median(ratios)),
         "single_steps_per_s": float(np.median(w["single"])),
-        "async2_steps_per_s": float(np.median(w["double"])),
-        "scaling": float(np.median(scalings)),
+        "async2_default_steps_per_s": float(np.median(w["default"])),
+        "scaling_default": float(np.median(scalings["default"])),
+        "async2_steps_per_s": float(np.median(w["pps_gym"])),
+        "scaling": float(np.median(scalings["pps_gym"])),
         "independent_scaling": float(np.median(ceiling)),
-        "busy_env_scaling": busy,
+        "busy_env_scaling_default": busy,
+        "busy_env_scaling": busy_pps,
     }
     sub = int(a["substeps"][0])
     print(f"env: {ENV_ID}, random actions, {sub} physics steps per env step; medians of {rounds} interleaved rounds")
@@ -165,17 +191,20 @@ def run(n_steps: int = 300, rounds: int = 5) -> dict[str, float]:
     spread = f"rounds {min(ratios):.2f}-{max(ratios):.2f}"
     print(f"  ratio env / bare time   : {figures['ratio']:.2f}  (target <= 1.5; {spread})")
     print(f"  single process (again)  : {figures['single_steps_per_s']:,.0f} env steps/s")
-    print(
-        f"  AsyncVectorEnv 2 workers: {figures['async2_steps_per_s']:,.0f} env steps/s, {figures['scaling']:.2f}x "
-        f"the single process  (target >= 1.6; rounds {min(scalings):.2f}-{max(scalings):.2f})"
-    )
+    for name, label, key in (("default", "AsyncVectorEnv, default", "_default"), ("pps_gym", "pps_gym make_vec", "")):
+        r = scalings[name]
+        target = "  (target >= 1.6)" if name == "pps_gym" else ""
+        print(
+            f"  {label:<24}: {figures['async2' + key + '_steps_per_s']:,.0f} env steps/s with 2 workers, "
+            f"{figures['scaling' + key]:.2f}x the single process{target}; rounds {min(r):.2f}-{max(r):.2f}"
+        )
     print(
         f"  2 independent processes : {figures['independent_scaling']:.2f}x one process, no vector env "
         f"(the machine's ceiling; rounds {min(ceiling):.2f}-{max(ceiling):.2f})"
     )
     print(
-        f"  a spinning env, {step_time * 1e3:.2f} ms/step: {busy:.2f}x with 2 AsyncVectorEnv workers "
-        "(the vector env's own ceiling at this step time)"
+        f"  a spinning env, {step_time * 1e3:.2f} ms/step: {busy:.2f}x (default) and {busy_pps:.2f}x (pps_gym) "
+        "with 2 workers: the vector env's own ceiling at this step time"
     )
     return figures
 

@@ -4,6 +4,7 @@ from .config import Randomisation, RewardWeights
 from .config_io import load_env_config
 from .insert_env import DEFAULT_DESIGN, OBS_LAYOUT, PPSInsertEnv
 from .task import InsertTask, Scenario
+from .vector import make_vec
 
 __all__ = [
     "DEFAULT_DESIGN",
@@ -14,4 +15,5 @@ __all__ = [
     "RewardWeights",
     "Scenario",
     "load_env_config",
+    "make_vec",
 ]
