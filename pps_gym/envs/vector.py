@@ -4,8 +4,9 @@ A PPS-Insert-v0 step is about 3 ms of physics. Between two steps, each subproces
 ``AsyncVectorEnv`` blocks on its pipe while the main process gathers the results, so every step
 starts with a wake-up, and the scheduler is free to move the worker to the other core. On the
 2-core benchmark machine both cost: a process that sleeps 0.5 ms between steps needs more CPU
-time per step than one that does not, and the default workers reach about 1.3x the throughput of
-one process against about 2x for two free-running processes (``make bench`` prints all three).
+time per step than one that does not, and the default workers reach 1.2x-1.5x the throughput of
+one process against about 2x for two free-running processes (``make bench`` prints both, and
+this module's workers beside them).
 
 ``Worker`` runs Gymnasium's own worker loop unchanged, with two differences:
 
