@@ -191,12 +191,12 @@ def run(n_steps: int = 300, rounds: int = 9) -> dict[str, float]:
     spread = f"rounds {min(ratios):.2f}-{max(ratios):.2f}"
     print(f"  ratio env / bare time   : {figures['ratio']:.2f}  (target <= 1.5; {spread})")
     print(f"  single process (again)  : {figures['single_steps_per_s']:,.0f} env steps/s")
-    for name, label, key in (("default", "AsyncVectorEnv, default", "_default"), ("pps_gym", "pps_gym make_vec", "")):
+    vector_rows = (("default", "AsyncVectorEnv, default", ""), ("pps_gym", "pps_gym make_vec", "  (target >= 1.6)"))
+    for name, label, target in vector_rows:
         r = scalings[name]
-        target = "  (target >= 1.6)" if name == "pps_gym" else ""
         print(
-            f"  {label:<24}: {figures['async2' + key + '_steps_per_s']:,.0f} env steps/s with 2 workers, "
-            f"{figures['scaling' + key]:.2f}x the single process{target}; rounds {min(r):.2f}-{max(r):.2f}"
+            f"  {label:<24}: {np.median(w[name]):,.0f} env steps/s with 2 workers, "
+            f"{np.median(r):.2f}x the single process{target}; rounds {min(r):.2f}-{max(r):.2f}"
         )
     print(
         f"  2 independent processes : {figures['independent_scaling']:.2f}x one process, no vector env "

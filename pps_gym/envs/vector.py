@@ -75,10 +75,9 @@ class SpinningConnection:
     def recv(self) -> Any:
         """Receive the next object; poll first, yielding the CPU between polls."""
         conn = self._conn
-        if not conn.poll():
-            deadline = time.perf_counter() + self._spin_wait
-            while time.perf_counter() < deadline and not conn.poll():
-                _yield()
+        deadline = time.perf_counter() + self._spin_wait
+        while not conn.poll() and time.perf_counter() < deadline:
+            _yield()
         return conn.recv()
 
     def __getattr__(self, name: str) -> Any:

@@ -141,3 +141,21 @@ def test_worker_plugs_into_gymnasium_make_vec():
         assert obs.shape == obs2.shape == (2, *vec.single_observation_space.shape)
     finally:
         vec.close()
+
+
+@pytest.mark.parametrize("spin_wait, pin_cpus", [(0.001, True), (0.0, False)])
+def test_worker_wraps_the_pipe_and_pins_before_gymnasiums_loop(monkeypatch, spin_wait, pin_cpus):
+    calls = []
+    monkeypatch.setattr("pps_gym.envs.vector.pin_to_cpu", lambda index: calls.append(("pin", index)))
+    monkeypatch.setattr("pps_gym.envs.vector._gymnasium_worker", lambda: lambda *args: calls.append(("loop", *args)))
+    here, there = mp.Pipe()
+    Worker(spin_wait, pin_cpus)(3, "env_fn", here, "parent", "shm")
+    loop = calls[-1]
+    assert calls[:-1] == ([("pin", 3)] if pin_cpus else [])
+    assert loop[0] == "loop" and loop[1:3] == (3, "env_fn") and loop[4:] == ("parent", "shm")
+    if spin_wait > 0:
+        assert isinstance(loop[3], SpinningConnection) and loop[3]._conn is here and loop[3]._spin_wait == spin_wait
+    else:
+        assert loop[3] is here
+    here.close()
+    there.close()
