@@ -12,6 +12,7 @@ from numpy.typing import NDArray
 
 from ..core import Design
 from ..core.design import check_range
+from ..sim import SimConfig
 from .config import Randomisation, RewardWeights, from_mapping
 from .robot import SHAPE_RANGE, PPSRobot
 from .task import CONTACT_FORCE, InsertTask, Scenario, StepState
@@ -99,7 +100,9 @@ class PPSInsertEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
     design (Design), clearance (m, [1e-4, 2e-3]), randomisation (Randomisation or mapping),
     reward_weights (RewardWeights or mapping), control_mode ("actuator" | "pose"), fixed_shape (rad in
     [2, 90] deg, or None), damage_force (N, > 0), render_mode (None | "rgb_array" | "human"),
-    render_width, render_height (pixels, 16-2048).
+    render_width, render_height (pixels, 16-2048), sim_config (:class:`~pps_gym.sim.SimConfig` or a
+    mapping of its fields: the physics, default 2 ms steps; its ``substeps`` and shape speed limit are
+    set by the env, and ``dt`` must divide the 40 ms control period).
 
     Version History
     ---------------
@@ -120,6 +123,7 @@ class PPSInsertEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
         render_mode: str | None = None,
         render_width: int = 320,
         render_height: int = 240,
+        sim_config: SimConfig | dict[str, Any] | None = None,
     ) -> None:
         self._kwargs = {k: v for k, v in locals().items() if k not in ("self", "__class__")}
         if design is not None and not isinstance(design, Design):
@@ -149,12 +153,20 @@ class PPSInsertEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
             low[sl], high[sl] = lo, hi
         self.observation_space = spaces.Box(low, high, (OBS_SIZE,), np.float32)
 
-        self.robot = PPSRobot(self.design, self.clearance, control_mode, fixed_shape, gui=render_mode == "human")
+        physics = from_mapping(SimConfig, sim_config, "sim_config")
+        self.robot = PPSRobot(
+            self.design, self.clearance, control_mode, fixed_shape, gui=render_mode == "human", physics=physics
+        )
         self.task = InsertTask(self.randomisation, self.reward_weights, self.clearance, self.damage_force)
         self.tip_home = self.robot.sim.peg_tip()[0]
         self._closed = False
         self._prev_action = np.zeros(4)
         self._scenario: Scenario | None = None
+
+    @property
+    def dt(self) -> float:
+        """Duration of one env step, s (the control period: ``CONTROL_PERIOD`` = 40 ms)."""
+        return self.robot.dt
 
     # --------------------------------------------------------------- helpers
     def _hole_state(self, tip: Array) -> tuple[float, float]:

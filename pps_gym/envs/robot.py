@@ -7,6 +7,7 @@ Both come from :class:`~pps_gym.core.tracking.PoseTracker`, the core's one-pose 
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
@@ -16,9 +17,10 @@ from ..core import Design, InfeasiblePoseError, inverse_position
 from ..core.tracking import PoseTracker
 from ..sim import HoleSpec, InsertionSim, PegSpec, SimConfig
 
-__all__ = ["PPSRobot", "ACTUATOR_SPEED", "SHAPE_SPEED", "SHAPE_RANGE", "POSE_STEP"]
+__all__ = ["PPSRobot", "CONTROL_PERIOD", "ACTUATOR_SPEED", "SHAPE_SPEED", "SHAPE_RANGE", "POSE_STEP"]
 
 Array = NDArray[np.float64]
+CONTROL_PERIOD = 0.04  # s per env step; the physics steps per env step are CONTROL_PERIOD / dt
 ACTUATOR_SPEED = 0.02  # m/s at action +-1 (actuator mode)
 SHAPE_SPEED = 2.0  # rad/s at action +-1, also the shape actuator's speed limit
 SHAPE_RANGE = (math.radians(2.0), math.radians(90.0))  # rad, reachable by the shape action
@@ -26,6 +28,19 @@ POSE_STEP = np.array([0.02, 0.1, 0.1])  # m/s, rad/s, rad/s at action +-1 (pose 
 FT_FILTER = 0.5  # first-order low-pass weight of the newest F/T sample per control step
 FT_CLIP = np.array([100.0, 100.0, 100.0, 10.0, 10.0, 10.0])  # N, N m
 FK_TOL = 1e-8  # relative tolerance of the forward kinematics: a few nanometres
+
+
+def control_config(physics: SimConfig | None = None) -> SimConfig:
+    """The simulation settings of the robot: ``physics`` (default ``SimConfig()``) with as many physics
+    steps per control step as make ``CONTROL_PERIOD``, and the shape actuator's speed limit."""
+    physics = physics or SimConfig()
+    substeps = round(CONTROL_PERIOD / physics.dt)
+    if substeps < 1 or abs(substeps * physics.dt - CONTROL_PERIOD) > 1e-9:
+        raise ValueError(
+            f"sim_config.dt must divide the control period {CONTROL_PERIOD:g} s (e.g. 1e-3, 2e-3, 4e-3 s), "
+            f"got {physics.dt!r}"
+        )
+    return dataclasses.replace(physics, substeps=substeps, shape_speed_limit=SHAPE_SPEED)
 
 
 def _shape(delta: float) -> float:
@@ -37,14 +52,20 @@ class PPSRobot:
     """Turns actions into actuator and shape targets and measurements into observations' raw parts."""
 
     def __init__(
-        self, design: Design, clearance: float, control_mode: str, fixed_shape: float | None, gui: bool = False
+        self,
+        design: Design,
+        clearance: float,
+        control_mode: str,
+        fixed_shape: float | None,
+        gui: bool = False,
+        physics: SimConfig | None = None,
     ) -> None:
         self.design = design
         self.control_mode = control_mode
         self.fixed_shape = fixed_shape
         self.peg = PegSpec()
         start = design if fixed_shape is None else design.with_shape(delta=fixed_shape)
-        self.config = SimConfig(substeps=40, shape_speed_limit=SHAPE_SPEED)
+        self.config = control_config(physics)
         self.sim = InsertionSim(start, self.config, gui, peg=self.peg, hole=HoleSpec(clearance=clearance))
         self.tool = np.array([0.0, 0.0, -self.peg.length])
         self.dt = self.sim.control_dt

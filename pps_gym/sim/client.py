@@ -41,7 +41,13 @@ class PyBullet:
     """
 
     def __init__(
-        self, dt: float, substeps: int = 1, gui: bool = False, solver_iterations: int = 100, erp: float = 0.8
+        self,
+        dt: float,
+        substeps: int = 1,
+        gui: bool = False,
+        solver_iterations: int = 100,
+        erp: float = 0.8,
+        solver_residual_threshold: float = 1e-7,
     ) -> None:
         mode = pybullet.GUI if gui else pybullet.DIRECT
         with _quiet_stdout():
@@ -58,6 +64,7 @@ class PyBullet:
             numSubSteps=0,
             numSolverIterations=solver_iterations,
             erp=erp,
+            solverResidualThreshold=solver_residual_threshold,
             deterministicOverlappingPairs=1,
             enableConeFriction=1,
         )

@@ -7,7 +7,7 @@ from dataclasses import dataclass, fields
 
 from ..core.design import check_range
 
-__all__ = ["PegSpec", "SimConfig"]
+__all__ = ["LEGACY_SIM_CONFIG", "PegSpec", "SimConfig"]
 
 
 @dataclass(frozen=True)
@@ -16,8 +16,14 @@ class SimConfig:
 
     Springs are explicit PD forces (``PD_CONTROL``, evaluated inside every physics step), so they must
     satisfy k dt^2 / m << 1 and c dt / m << 1 for the lightest link they act on; the defaults
-    (dt = 1 ms, 0.5 kg links, k_a = 2e4 N/m, k_c = 1e5 N/m) give 0.04 and 0.2. The constructor
+    (dt = 2 ms, 0.7 kg carriages under k_a = 2e4 N/m, 1 kg constraint links under k_c = 1e5 N/m,
+    150 N s/m dampers) give k dt^2 / m = 0.11 and 0.40, c dt / m = 0.43 and 0.30. The constructor
     enforces k dt^2 / m <= 0.5 and c dt / m <= 0.5.
+
+    A physics step costs about the same at 1 ms and 2 ms (the solver iterations barely matter either),
+    so the 2 ms step halves the cost of a simulated second; the link masses were raised to keep the
+    springs inside those bounds. ``LEGACY_SIM_CONFIG`` holds the earlier settings (1 ms, 0.5 kg links)
+    for comparisons; ``make validate`` checks the defaults against the analytic model.
 
     Attributes
     ----------
@@ -42,6 +48,13 @@ class SimConfig:
         dimensionless motor gains in (0, 1]; 1 holds the shape rigidly).
     solver_iterations, erp : constraint solver iterations and the global error reduction used by
         the loop-closure constraints.
+    solver_residual_threshold : the solver stops iterating once its residual falls below this
+        (PyBullet's ``solverResidualThreshold``). PyBullet's default, 1e-7, stops it before the loop
+        closures converge near the singular shapes: at dt = 2 ms and delta = 5 deg the rotational
+        compliance came out 10 % too large; 1e-10 brings it within 0.5 % of the 6x6 model. The loop
+        closures converge within 15 iterations (the same compliance as with 30), while contacts use
+        every iteration they are given: 15 instead of 30 made an insertion episode's physics about
+        18 % cheaper.
     max_closure_error, max_constraint_force, max_spring_force, max_joint_speed : guard thresholds
         (m, N, N, m/s or rad/s) above which :meth:`PPSSim.health` reports a failure.
     limit_margin : a joint closer than this to a hard stop (actuator range, passive stroke) counts as
@@ -50,7 +63,7 @@ class SimConfig:
         mechanism counts as jammed.
     """
 
-    dt: float = 1e-3
+    dt: float = 2e-3
     gravity: float = -9.81
     k_actuator: float = 2e4
     actuator_damping: float = 150.0
@@ -58,20 +71,21 @@ class SimConfig:
     constraint_damping: float = 150.0
     passive_damping: float = 5.0
     mp_mass: float = 1.0
-    carriage_mass: float = 0.5
-    constraint_link_mass: float = 0.5
+    carriage_mass: float = 0.7
+    constraint_link_mass: float = 1.0
     slider_mass: float = 0.1
     arm_mass: float = 1.0
     actuator_range: tuple[float, float] = (0.0, 0.8)
     actuator_speed_limit: float = 0.5
     actuator_max_force: float = 1e5
-    substeps: int = 10
+    substeps: int = 5
     shape_speed_limit: float = 0.5
     shape_max_torque: float = 1e5
     shape_position_gain: float = 1.0
     shape_velocity_gain: float = 1.0
-    solver_iterations: int = 30
+    solver_iterations: int = 15
     erp: float = 0.8
+    solver_residual_threshold: float = 1e-10
     max_closure_error: float = 5e-4
     max_constraint_force: float = 1e4
     max_spring_force: float = 3e3
@@ -93,6 +107,7 @@ class SimConfig:
         for name in sorted(positive):
             check_range(name, getattr(self, name), 0.0, math.inf, low_open=True)
         check_range("gravity", self.gravity, -math.inf, math.inf, low_open=True)
+        check_range("solver_residual_threshold", self.solver_residual_threshold, 0.0, 1e-3)
         for name in ("erp", "shape_position_gain", "shape_velocity_gain"):
             check_range(name, getattr(self, name), 0.0, 1.0, low_open=True)
         if not isinstance(self.substeps, int) or not 1 <= self.substeps <= 10_000:
@@ -117,6 +132,19 @@ class SimConfig:
                 raise ValueError(
                     f"{c_name} * dt / mass = {c * self.dt / mass:.3g} must be <= 0.5 for stable explicit damping"
                 )
+
+
+#: The settings before the 2 ms physics step (1 ms, 0.5 kg carriages and constraint links, 10 physics
+#: steps per control step, 30 solver iterations, PyBullet's default solver residual threshold): the reference of the
+#: benchmarks' real-time-factor comparison.
+LEGACY_SIM_CONFIG = SimConfig(
+    dt=1e-3,
+    carriage_mass=0.5,
+    constraint_link_mass=0.5,
+    substeps=10,
+    solver_iterations=30,
+    solver_residual_threshold=1e-7,
+)
 
 
 @dataclass(frozen=True)

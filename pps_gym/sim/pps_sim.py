@@ -57,7 +57,8 @@ class PPSSim:
         self.design = design
         self.config = config or SimConfig()
         self.peg = peg
-        self._pb = PyBullet(self.config.dt, self.config.substeps, gui, self.config.solver_iterations, self.config.erp)
+        cfg = self.config
+        self._pb = PyBullet(cfg.dt, cfg.substeps, gui, cfg.solver_iterations, cfg.erp, cfg.solver_residual_threshold)
         c = self._pb.client
         c.setGravity(0.0, 0.0, self.config.gravity)
         self.mech: Mechanism = build_mechanism(c, design, self.config, peg)

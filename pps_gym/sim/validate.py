@@ -152,7 +152,9 @@ def check_shape_sweep(low_deg: float = 2.0, gamma: float = math.pi / 2, sample_e
         step = 0
         for target in (math.radians(low_deg), design.delta):
             sim.set_shape(target)
-            n = int(abs(design.delta - target) / sim.config.shape_speed_limit / sim.config.dt) + 200
+            # each leg from where the shape is now (the return leg too), plus 0.2 s to settle
+            travel = abs(sim.shape_angle() - target) / sim.config.shape_speed_limit
+            n = int((travel + 0.2) / sim.config.dt)
             for _ in range(n // sample_every):
                 sim.step(sample_every)
                 step += sample_every
@@ -168,9 +170,11 @@ def check_shape_sweep(low_deg: float = 2.0, gamma: float = math.pi / 2, sample_e
     return out
 
 
-def _until_flagged(sim: PPSSim, command: Any, onset: Any, max_steps: int) -> dict[str, Any]:
+def _until_flagged(sim: PPSSim, command: Any, onset: Any, max_steps: int, grace: int = 3) -> dict[str, Any]:
     """Step until the guard fails, then reset; ``command(k)`` runs before physics step k and
-    ``onset()`` says whether the independent criterion sees the jam yet."""
+    ``onset()`` says whether the independent criterion sees the jam yet. When the guard flags first,
+    up to ``grace`` more steps look for the criterion's onset (so that a guard a step ahead of the
+    model is measured as such, not as a miss)."""
     first, flagged = None, None
     health = sim.health()
     for k in range(1, max_steps):
@@ -178,9 +182,11 @@ def _until_flagged(sim: PPSSim, command: Any, onset: Any, max_steps: int) -> dic
         sim.step(1)
         if first is None and onset():
             first = k
-        health = sim.health()
-        if not health["ok"]:
-            flagged = k
+        if flagged is None:
+            health = sim.health()
+            if not health["ok"]:
+                flagged = k
+        if flagged is not None and (first is not None or k >= flagged + grace):
             break
     sim.reset()
     sim.step(5)

@@ -130,11 +130,36 @@ def test_explicit_scenario_and_fixed_shape():
         ({"reward_weights": {"success": -1.0}}, "success must be in"),
         ({"render_mode": "ansi"}, "render_mode must be"),
         ({"render_width": 8}, "render_width must be an integer"),
+        ({"sim_config": {"dtt": 1e-3}}, r"sim_config has unknown keys \['dtt'\]"),
+        (
+            {"sim_config": {"dt": 3e-3, "constraint_link_mass": 2.0, "carriage_mass": 1.0}},
+            r"sim_config.dt must divide the control period",
+        ),
+        ({"sim_config": {"dt": 5e-3}}, r"k_constraint \* dt\^2 / mass = .* must be <= 0.5"),
     ],
 )
 def test_bad_kwargs_name_the_argument(kwargs, match):
     with pytest.raises(ValueError, match=match):
         PPSInsertEnv(**kwargs)
+
+
+def test_sim_config_sets_the_physics_and_keeps_the_control_period():
+    from pps_gym.sim import LEGACY_SIM_CONFIG
+
+    legacy = gym.make("PPS-Insert-v0", sim_config=LEGACY_SIM_CONFIG)
+    default = gym.make("PPS-Insert-v0")
+    try:
+        for env, dt in ((legacy, 1e-3), (default, 2e-3)):
+            robot = env.unwrapped.robot
+            assert robot.sim.config.dt == dt and robot.config.substeps == round(0.04 / dt)
+            assert env.unwrapped.dt == pytest.approx(0.04)
+        assert legacy.unwrapped.robot.config.carriage_mass == 0.5
+        obs, _ = legacy.reset(seed=3)
+        obs, *_ = legacy.step(legacy.action_space.sample())
+        assert legacy.observation_space.contains(obs)
+    finally:
+        legacy.close()
+        default.close()
 
 
 def test_pickling_and_double_close(env):
