@@ -176,10 +176,21 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--episodes", type=int, default=200)
     parser.add_argument("--seed", type=int, default=10_000)
     parser.add_argument("--policies", nargs="+", default=list(POLICIES), choices=POLICIES)
+    parser.add_argument(
+        "--physics",
+        choices=["default", "legacy"],
+        default="default",
+        help="the env's physics: the default SimConfig or pps_gym.sim.LEGACY_SIM_CONFIG (1 ms steps, 0.5 kg links)",
+    )
     args = parser.parse_args(argv)
     if args.episodes < 1:
         parser.error(f"--episodes must be >= 1, got {args.episodes}")
-    results = {kind: run_episodes(kind, args.episodes, args.seed) for kind in args.policies}
+    env_kwargs = {}
+    if args.physics == "legacy":
+        from pps_gym.sim import LEGACY_SIM_CONFIG
+
+        env_kwargs["sim_config"] = LEGACY_SIM_CONFIG
+    results = {kind: run_episodes(kind, args.episodes, args.seed, env_kwargs) for kind in args.policies}
     print(summary_table(results))
     return 0
 

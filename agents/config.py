@@ -8,9 +8,13 @@ from typing import Any
 
 import yaml
 
-__all__ = ["DEFAULT_CONFIG", "load_train_config", "apply_overrides", "validate_train_config"]
+__all__ = ["DEFAULT_CONFIG", "VEC_ENVS", "load_train_config", "apply_overrides", "validate_train_config"]
 
 DEFAULT_CONFIG = Path(__file__).resolve().parents[1] / "configs" / "ppo_insert.yaml"
+
+#: Training vector envs: ``pinned`` (SB3's SubprocVecEnv with spin-then-block, CPU-pinned workers,
+#: ``agents.vec_env``), ``subproc`` (SB3's own) and ``dummy`` (all envs in the main process).
+VEC_ENVS = ("pinned", "subproc", "dummy")
 
 _SCHEMA: dict[str, Any] = {
     "n_envs": (int, 1, 64),
@@ -20,7 +24,7 @@ _SCHEMA: dict[str, Any] = {
     "normalize": (dict,),
     "hyperparameters": (dict,),
     "env_kwargs": (dict,),
-    "vec_env": (str, ("subproc", "dummy")),
+    "vec_env": (str, VEC_ENVS),
     "eval_freq": (int, 1, 10**9),
     "eval_episodes": (int, 1, 10**5),
     "eval_seed": (int, 0, 2**31 - 1),
@@ -40,7 +44,13 @@ _HYPER = {
     "target_kl",
     "normalize_advantage",
 }
-_OPTIONAL = {"pretrain"}  # may be absent or null
+_OPTIONAL = {"pretrain", "torch_threads", "vec_env_kwargs"}  # may be absent or null
+#: keyword arguments each vector env accepts in ``vec_env_kwargs``
+VEC_ENV_KWARGS = {
+    "pinned": {"n_workers", "spin_wait", "pin_cpus", "start_method"},
+    "subproc": {"start_method"},
+    "dummy": set(),
+}
 _PRETRAIN = {"policy": ("stiff", "compliant", "switch"), "episodes": (1, 10**5), "epochs": (1, 10**4)}
 _NORMALIZE = {"norm_obs", "norm_reward", "clip_obs", "clip_reward", "gamma"}
 _POLICY_KWARGS = {"net_arch", "log_std_init", "ortho_init", "activation_fn"}
@@ -70,6 +80,19 @@ def validate_train_config(cfg: dict[str, Any]) -> dict[str, Any]:
         if bad:
             raise ValueError(f"unknown {key} keys {bad}; allowed: {sorted(allowed)}")
     _validate_pretrain(cfg.get("pretrain"))
+    kwargs = cfg.get("vec_env_kwargs") or {}
+    allowed_kwargs = VEC_ENV_KWARGS[cfg["vec_env"]]
+    if not isinstance(kwargs, dict) or set(kwargs) - allowed_kwargs:
+        raise ValueError(
+            f"vec_env_kwargs must be a mapping with keys from {sorted(allowed_kwargs)} for vec_env "
+            f"{cfg['vec_env']!r}, got {kwargs!r}"
+        )
+    threads = cfg.get("torch_threads")
+    if threads is not None and (isinstance(threads, bool) or not isinstance(threads, int) or not 1 <= threads <= 64):
+        raise ValueError(
+            f"torch_threads must be null (the CPUs the workers leave free, at least 1) or an integer in [1, 64], "
+            f"got {threads!r}"
+        )
     hp = cfg["hyperparameters"]
     for name in ("learning_rate", "gamma", "gae_lambda", "clip_range"):
         if name in hp and not (isinstance(hp[name], int | float) and 0 < hp[name] <= 1):

@@ -10,13 +10,16 @@ value, so PPO still explores. Demonstration steps count towards the run's enviro
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+import multiprocessing as mp
+from dataclasses import dataclass, fields
 from itertools import pairwise
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
+
+from pps_gym.envs.vector import available_cpus
 
 __all__ = ["Demonstrations", "collect_demonstrations", "warm_start", "demo_steps", "DEMO_SEED", "RECORD"]
 
@@ -48,23 +51,48 @@ class Demonstrations:
 
 
 def collect_demonstrations(
-    kind: str, episodes: int, seed: int = DEMO_SEED, env_kwargs: dict[str, Any] | None = None
+    kind: str,
+    episodes: int,
+    seed: int = DEMO_SEED,
+    env_kwargs: dict[str, Any] | None = None,
+    workers: int | None = None,
 ) -> Demonstrations:
-    """Run ``episodes`` episodes (seeds ``seed``, ``seed + 1``, ...) of the scripted policy ``kind``."""
+    """Run ``episodes`` episodes (seeds ``seed``, ``seed + 1``, ...) of the scripted policy ``kind``.
+
+    ``workers`` processes (default: one per available CPU, at most one per 10 episodes) each run a
+    contiguous block of the seeds; the blocks are joined in seed order, so the result does not depend
+    on ``workers`` (every episode is fully determined by its seed).
+    """
+    if episodes < 1:
+        raise ValueError(f"episodes must be >= 1, got {episodes}")
+    if workers is None:
+        workers = max(1, min(len(available_cpus()), episodes // 10))
+    if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
+        raise ValueError(f"workers must be an integer >= 1, got {workers!r}")
+    bounds = np.linspace(0, episodes, min(workers, episodes) + 1).round().astype(int)
+    jobs = [(kind, seed + int(a), int(b - a), env_kwargs) for a, b in pairwise(bounds)]
+    if len(jobs) == 1:
+        return _run_block(jobs[0])
+    with mp.get_context("spawn").Pool(len(jobs)) as pool:
+        blocks = pool.map(_run_block, jobs)
+    return Demonstrations(*(np.concatenate([getattr(b, f.name) for b in blocks]) for f in fields(Demonstrations)))
+
+
+def _run_block(job: tuple[str, int, int, dict[str, Any] | None]) -> Demonstrations:
+    """Episodes ``first_seed`` .. ``first_seed + episodes - 1`` of a scripted policy, in one process."""
     import gymnasium as gym
 
     import pps_gym  # noqa: F401  (registers the environments)
 
     from .baselines import ScriptedPolicy
 
-    if episodes < 1:
-        raise ValueError(f"episodes must be >= 1, got {episodes}")
+    kind, first_seed, episodes, env_kwargs = job
     env = gym.make("PPS-Insert-v0", **(env_kwargs or {}))
     policy = ScriptedPolicy(kind, env)
     obs_l, act_l, rew_l, start_l, succ_l = [], [], [], [], []
     try:
         for ep in range(episodes):
-            obs, _ = env.reset(seed=seed + ep)
+            obs, _ = env.reset(seed=first_seed + ep)
             policy.reset(obs)
             first, done = True, False
             info: dict[str, Any] = {}

@@ -1,7 +1,8 @@
 """PPO training on PPS-Insert-v0 (stable-baselines3): ``pps-train`` or ``python -m agents.train``.
 
 Each run directory holds ``config.yaml`` (the resolved configuration), ``checkpoints/``, ``model.zip``,
-``vecnormalize.pkl``, ``eval_log.csv`` (success rate and contact forces on held-out seeds), ``tb/``
+``vecnormalize.pkl``, ``eval_log.csv`` (success rate, contact forces and the evaluation's wall time on
+held-out seeds, ``agents.callbacks.EVAL_LOG_COLUMNS``), ``tb/``
 (TensorBoard) and, with a ``pretrain`` section, ``pretrain.yaml`` (the behaviour-cloning warm start:
 demonstration steps, their success rate, the fit's losses). ``n_timesteps`` is the run's whole budget of
 environment steps, demonstrations included. ``--resume RUN_DIR`` continues from the newest checkpoint;
@@ -11,20 +12,22 @@ Ctrl-C saves before exiting.
 from __future__ import annotations
 
 import argparse
-import csv
 import re
 import sys
 import time
+from collections.abc import Callable
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-import numpy as np
 import yaml
 
-from .config import DEFAULT_CONFIG, apply_overrides, load_train_config, validate_train_config
+from pps_gym.envs.vector import available_cpus
+
+from .config import DEFAULT_CONFIG, VEC_ENVS, apply_overrides, load_train_config, validate_train_config
 from .pretrain import DEMO_SEED, RECORD, collect_demonstrations, demo_steps, warm_start
 
-__all__ = ["train", "main", "latest_checkpoint"]
+__all__ = ["TrainingRun", "prepare", "learn", "train", "main", "latest_checkpoint"]
 
 ENV_ID = "PPS-Insert-v0"
 MAKE_ID = f"pps_gym:{ENV_ID}"  # the module prefix makes subprocess workers import pps_gym (registration)
@@ -32,41 +35,15 @@ MONITOR_KEYS = ("is_success", "peak_contact_force")
 
 
 def _callbacks(cfg: dict[str, Any], run: Path, eval_env: Any) -> list[Any]:
-    from stable_baselines3.common.callbacks import CheckpointCallback, EvalCallback
+    from stable_baselines3.common.callbacks import CheckpointCallback
 
-    class InsertEvalCallback(EvalCallback):
-        """EvalCallback that also records the peak contact force of each evaluation episode."""
-
-        def __init__(self, *args: Any, **kwargs: Any) -> None:
-            super().__init__(*args, **kwargs)
-            self._forces: list[float] = []
-
-        def _log_success_callback(self, locals_: dict[str, Any], globals_: dict[str, Any]) -> None:
-            super()._log_success_callback(locals_, globals_)
-            if locals_["done"]:
-                self._forces.append(float(locals_["info"].get("peak_contact_force", np.nan)))
-
-        def _on_step(self) -> bool:
-            evaluating = self.eval_freq > 0 and self.n_calls % self.eval_freq == 0
-            if evaluating:
-                self._forces = []
-            keep_going = super()._on_step()
-            if evaluating:
-                success = float(np.mean(self._is_success_buffer)) if self._is_success_buffer else float("nan")
-                force = float(np.mean(self._forces)) if self._forces else float("nan")
-                self.logger.record("eval/mean_peak_contact_force", force)
-                new = not (run / "eval_log.csv").exists()
-                with open(run / "eval_log.csv", "a", newline="") as fh:
-                    writer = csv.writer(fh)
-                    if new:
-                        writer.writerow(["timesteps", "mean_reward", "success_rate", "mean_peak_contact_force"])
-                    writer.writerow([self.num_timesteps, self.last_mean_reward, success, force])
-            return keep_going
+    from .callbacks import InsertEvalCallback
 
     n_envs = cfg["n_envs"]
     return [
         InsertEvalCallback(
             eval_env,
+            log_csv=run / "eval_log.csv",
             n_eval_episodes=cfg["eval_episodes"],
             eval_freq=max(cfg["eval_freq"] // n_envs, 1),
             best_model_save_path=str(run / "best"),
@@ -83,41 +60,54 @@ def _callbacks(cfg: dict[str, Any], run: Path, eval_env: Any) -> list[Any]:
     ]
 
 
-def _vec_envs(cfg: dict[str, Any], seed: int) -> tuple[Any, Any]:
-    from stable_baselines3.common.env_util import make_vec_env
-    from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv, VecNormalize
+def _vec_env_cls(kind: str) -> type:
+    from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv
 
-    cls = SubprocVecEnv if cfg["vec_env"] == "subproc" else DummyVecEnv
-    venv = make_vec_env(
-        MAKE_ID,
-        n_envs=cfg["n_envs"],
-        seed=seed,
-        vec_env_cls=cls,
-        env_kwargs=cfg["env_kwargs"],
-        monitor_kwargs={"info_keywords": MONITOR_KEYS},
-    )
-    eval_env = make_vec_env(
-        MAKE_ID,
-        n_envs=1,
-        seed=cfg["eval_seed"],
-        vec_env_cls=DummyVecEnv,
-        env_kwargs=cfg["env_kwargs"],
-        monitor_kwargs={"info_keywords": MONITOR_KEYS},
-    )
-    norm = cfg["normalize"]
-    venv = VecNormalize(venv, **norm) if norm else venv
-    eval_env = (
-        VecNormalize(
-            eval_env,
-            training=False,
-            norm_obs=norm.get("norm_obs", True),
-            norm_reward=False,
-            clip_obs=norm.get("clip_obs", 10.0),
+    from .vec_env import PinnedSubprocVecEnv
+
+    return {"pinned": PinnedSubprocVecEnv, "subproc": SubprocVecEnv, "dummy": DummyVecEnv}[kind]
+
+
+def _stepping_processes(cfg: dict[str, Any]) -> int:
+    """Worker processes that step the training envs (0: they step in the main process)."""
+    if cfg["vec_env"] == "dummy":
+        return 0
+    if cfg["vec_env"] == "subproc":
+        return cfg["n_envs"]
+    return (cfg.get("vec_env_kwargs") or {}).get("n_workers") or min(cfg["n_envs"], len(available_cpus()))
+
+
+def _vec_envs(cfg: dict[str, Any], seed: int, env_wrapper: Callable[[Any], Any] | None = None) -> tuple[Any, Any]:
+    """The training VecEnv (``n_envs`` envs in ``vec_env``) and the evaluation VecEnv (one env per
+    training worker process, of the same kind, so that an evaluation uses the cores the paused training
+    workers leave), both under ``VecNormalize`` when the config normalises."""
+    from stable_baselines3.common.env_util import make_vec_env
+    from stable_baselines3.common.vec_env import VecNormalize
+
+    cls = _vec_env_cls(cfg["vec_env"])
+    kwargs = cfg.get("vec_env_kwargs") or {}
+
+    def make(n_envs: int, first_seed: int, vec_env_kwargs: dict[str, Any]) -> Any:
+        return make_vec_env(
+            MAKE_ID,
+            n_envs=n_envs,
+            seed=first_seed,
+            vec_env_cls=cls,
+            vec_env_kwargs=vec_env_kwargs,
+            env_kwargs=cfg["env_kwargs"],
+            monitor_kwargs={"info_keywords": MONITOR_KEYS},
+            wrapper_class=env_wrapper,
         )
-        if norm
-        else eval_env
-    )
-    return venv, eval_env
+
+    venv = make(cfg["n_envs"], seed, kwargs)
+    n_eval = min(max(_stepping_processes(cfg), 1), cfg["eval_episodes"])
+    eval_kwargs = {k: v for k, v in kwargs.items() if k != "n_workers"}  # one env per eval worker
+    eval_env = make(n_eval, cfg["eval_seed"], eval_kwargs)
+    norm = cfg["normalize"]
+    if not norm:
+        return venv, eval_env
+    eval_norm = {"norm_obs": norm.get("norm_obs", True), "clip_obs": norm.get("clip_obs", 10.0)}
+    return VecNormalize(venv, **norm), VecNormalize(eval_env, training=False, norm_reward=False, **eval_norm)
 
 
 def latest_checkpoint(run: Path) -> tuple[Path, Path | None]:
@@ -150,14 +140,48 @@ def _pretrain(model: Any, venv: Any, cfg: dict[str, Any], run: Path, seed: int) 
     (run / RECORD).write_text(yaml.safe_dump(record, sort_keys=False))
 
 
-def train(cfg: dict[str, Any], run: Path, seed: int, resume: bool = False, progress_bar: bool = True) -> Path:
-    """Train (or resume) into ``run``; returns the path of the saved model."""
+@dataclass
+class TrainingRun:
+    """A prepared run: the model on its training VecEnv, the evaluation VecEnv, the callbacks and the
+    env steps still to go (``n_timesteps`` minus demonstrations minus steps already trained)."""
+
+    run: Path
+    model: Any
+    venv: Any
+    eval_env: Any
+    callbacks: list[Any]
+    remaining: int
+    resume: bool
+
+    @property
+    def eval_callback(self) -> Any:
+        """The run's ``InsertEvalCallback`` (its ``eval_seconds`` is the time spent evaluating)."""
+        from .callbacks import InsertEvalCallback
+
+        return next(cb for cb in self.callbacks if isinstance(cb, InsertEvalCallback))
+
+
+def prepare(
+    cfg: dict[str, Any],
+    run: Path,
+    seed: int,
+    resume: bool = False,
+    env_wrapper: Callable[[Any], Any] | None = None,
+) -> TrainingRun:
+    """Build (or load, with ``resume``) the model, its envs and callbacks, and run the warm start.
+
+    ``env_wrapper`` wraps every training and evaluation env (outermost, after ``Monitor``).
+    """
+    import torch
     from stable_baselines3 import PPO
     from stable_baselines3.common.vec_env import VecNormalize
 
+    from .vec_env import learner_threads
+
     cfg = validate_train_config(cfg)
+    torch.set_num_threads(cfg.get("torch_threads") or learner_threads(_stepping_processes(cfg)))
     run.mkdir(parents=True, exist_ok=True)
-    venv, eval_env = _vec_envs(cfg, seed)
+    venv, eval_env = _vec_envs(cfg, seed, env_wrapper)
     if resume:
         ckpt, stats = latest_checkpoint(run)
         if stats is not None and isinstance(venv, VecNormalize):
@@ -178,13 +202,21 @@ def train(cfg: dict[str, Any], run: Path, seed: int, resume: bool = False, progr
         if cfg.get("pretrain"):
             _pretrain(model, venv, cfg, run, seed)
     remaining = max(cfg["n_timesteps"] - demo_steps(run) - model.num_timesteps, 0)
-    callbacks = _callbacks(cfg, run, eval_env)
+    return TrainingRun(run, model, venv, eval_env, _callbacks(cfg, run, eval_env), remaining, resume)
+
+
+def learn(prepared: TrainingRun, progress_bar: bool = True, extra_callbacks: list[Any] | None = None) -> Path:
+    """Train a prepared run for its remaining steps and save it (also on Ctrl-C); closes its envs and
+    returns the path of the saved model. ``extra_callbacks`` run after the run's own."""
+    from stable_baselines3.common.vec_env import VecNormalize
+
+    model, venv, run = prepared.model, prepared.venv, prepared.run
     interrupted = False
     try:
         model.learn(
-            total_timesteps=remaining,
-            callback=callbacks,
-            reset_num_timesteps=not resume,
+            total_timesteps=prepared.remaining,
+            callback=[*prepared.callbacks, *(extra_callbacks or [])],
+            reset_num_timesteps=not prepared.resume,
             progress_bar=progress_bar,
             tb_log_name="ppo",
         )
@@ -195,10 +227,15 @@ def train(cfg: dict[str, Any], run: Path, seed: int, resume: bool = False, progr
         if isinstance(venv, VecNormalize):
             venv.save(str(run / "vecnormalize.pkl"))
         venv.close()
-        eval_env.close()
+        prepared.eval_env.close()
     if interrupted:
         print(f"interrupted: saved {run / 'model.zip'} at {model.num_timesteps} steps; resume with --resume {run}")
     return run / "model.zip"
+
+
+def train(cfg: dict[str, Any], run: Path, seed: int, resume: bool = False, progress_bar: bool = True) -> Path:
+    """Train (or resume) into ``run``; returns the path of the saved model."""
+    return learn(prepare(cfg, run, seed, resume), progress_bar)
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -209,7 +246,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--n-timesteps", type=int)
     parser.add_argument("--n-envs", type=int)
-    parser.add_argument("--vec-env", choices=["subproc", "dummy"])
+    parser.add_argument("--vec-env", choices=list(VEC_ENVS))
     parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="override a config key")
     parser.add_argument("--resume", type=Path, metavar="RUN_DIR", help="continue a run from its last checkpoint")
     parser.add_argument("--no-progress", action="store_true", help="no progress bar")

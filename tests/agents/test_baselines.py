@@ -61,3 +61,11 @@ def test_policy_rejects_bad_arguments():
         ScriptedPolicy("stiff", env)
     env.close()
     assert OBS_LAYOUT["delta"][0] == slice(6, 7)
+
+
+def test_cli_runs_on_either_physics(capsys):
+    from agents.baselines import main
+
+    for physics in ("default", "legacy"):
+        assert main(["--episodes", "1", "--policies", "stiff", "--physics", physics]) == 0
+        assert "| stiff | 1 |" in capsys.readouterr().out

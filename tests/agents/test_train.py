@@ -76,13 +76,15 @@ def test_same_seed_same_training(tmp_path):
     [
         ("n_envz=2", r"unknown config keys \['n_envz'\]"),
         ("n_envs=0", r"n_envs must be in \[1, 64\]"),
-        ("vec_env=threads", r"vec_env must be one of \['subproc', 'dummy'\]"),
+        ("vec_env=threads", r"vec_env must be one of \['pinned', 'subproc', 'dummy'\]"),
         ("hyperparameters.learning_rate=2", r"learning_rate must be a number in \(0, 1\]"),
         ("hyperparameters.lr=0.1", r"unknown hyperparameters keys \['lr'\]"),
         ("env_kwargs", "must look like key=value"),
         ("pretrain.policy=expert", r"pretrain.policy must be one of \['stiff', 'compliant', 'switch'\]"),
         ("pretrain.episodes=0", r"pretrain.episodes must be an integer in \[1, 100000\]"),
         ("pretrain.lr=0.1", "pretrain must have exactly the keys"),
+        ("vec_env_kwargs.workers=2", r"vec_env_kwargs must be a mapping with keys from \['n_workers', 'pin_cpus'"),
+        ("torch_threads=0", r"torch_threads must be null .* or an integer in \[1, 64\]"),
     ],
 )
 def test_config_rejects_bad_keys_and_values(override, match):
@@ -117,6 +119,18 @@ def test_warm_start_fits_the_demonstrations():
     assert venv.obs_rms.count > demos.steps  # normalisation initialised from the demonstrations
 
 
+def test_demonstrations_do_not_depend_on_the_worker_count():
+    from agents.pretrain import collect_demonstrations
+
+    one = collect_demonstrations("switch", 3, seed=55, workers=1)
+    two = collect_demonstrations("switch", 3, seed=55, workers=2)
+    for name in ("obs", "actions", "rewards", "starts", "successes"):
+        np.testing.assert_array_equal(getattr(one, name), getattr(two, name), err_msg=name)
+    assert one.starts.sum() == 3
+    with pytest.raises(ValueError, match="workers must be an integer >= 1"):
+        collect_demonstrations("switch", 3, workers=0)
+
+
 def test_config_file_errors(tmp_path):
     bad = tmp_path / "bad.yaml"
     bad.write_text("PPS-Insert-v0:\n  n_envs: 2\nOther-v0: {}\n")
@@ -131,16 +145,34 @@ def test_wilson_interval():
     assert lo < 0.9 < hi and 0.84 < lo and hi < 0.94
 
 
-def test_subprocess_workers_build_the_env():
+@pytest.mark.parametrize("vec_env", ["subproc", "pinned"])
+def test_subprocess_workers_build_the_env(vec_env):
     from agents.train import _vec_envs
 
-    cfg = apply_overrides(load_train_config(), ["n_envs=2", "vec_env=subproc"])
+    cfg = apply_overrides(load_train_config(), ["n_envs=3", f"vec_env={vec_env}"])
     venv, eval_env = _vec_envs(cfg, seed=0)
     try:
         obs = venv.reset()
-        assert obs.shape == (2, 33)
-        obs, _, _, info = venv.step(np.zeros((2, 4), np.float32))
-        assert obs.shape == (2, 33) and np.all(np.isfinite(obs)) and len(info) == 2
+        assert obs.shape == (3, 33)
+        obs, _, _, info = venv.step(np.zeros((3, 4), np.float32))
+        assert obs.shape == (3, 33) and np.all(np.isfinite(obs)) and len(info) == 3
+        workers = 3 if vec_env == "subproc" else 2  # pinned: one worker per CPU (2 here), groups of envs
+        assert eval_env.num_envs == workers
     finally:
         venv.close()
         eval_env.close()
+
+
+def test_same_seed_same_training_with_pinned_workers(tmp_path):
+    """Two worker processes stepping two envs each train bit-identically for equal seeds."""
+    from stable_baselines3 import PPO
+
+    cfg = apply_overrides(
+        load_train_config(),
+        [*SMALL, "n_envs=4", "vec_env=pinned", "n_timesteps=512", "hyperparameters.n_steps=64", "pretrain=null"],
+    )
+    params = []
+    for k in range(2):
+        train(cfg, tmp_path / f"r{k}", seed=3, progress_bar=False)
+        params.append(PPO.load(str(tmp_path / f"r{k}" / "model.zip"), device="cpu").policy.state_dict())
+    assert all(np.array_equal(params[0][k].numpy(), v.numpy()) for k, v in params[1].items())
