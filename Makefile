@@ -4,7 +4,7 @@ VENV   := .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
 
-.PHONY: demo test lint bench reproduce validate baselines train ship install clean
+.PHONY: demo test lint bench profile-train reproduce validate baselines train ship install clean
 
 # torch first, pinned to the CPU build on disk: a bare `torch` requirement would fetch a CUDA build.
 $(STAMP): pyproject.toml
@@ -14,6 +14,12 @@ $(STAMP): pyproject.toml
 	touch $(STAMP)
 
 install: $(STAMP)
+
+# the benchmarks' optional peer env (panda-gym), on top of the set-up
+BENCH_STAMP := $(VENV)/.installed-bench
+$(BENCH_STAMP): $(STAMP)
+	$(PY) -m pip install --quiet -e ".[bench]"
+	touch $(BENCH_STAMP)
 
 ## demo: the main job on defaults: the paper reproduction into out/demo, then the shipped PPO policy
 ## against the three scripted shape policies on 200 fresh seeded episodes each, report in out/demo/eval
@@ -31,9 +37,13 @@ lint: $(STAMP)
 	$(VENV)/bin/ruff check pps_gym agents tests benchmarks
 	$(VENV)/bin/ruff format --check pps_gym agents tests benchmarks
 
-## bench: speed figures (ratios measured in the same run)
-bench: $(STAMP)
+## bench: speed figures (ratios measured in the same run), with panda-gym as the peer env
+bench: $(BENCH_STAMP)
 	$(PY) -m benchmarks.run
+
+## profile-train: where the time of a short PPO run goes (env physics, overhead, IPC, updates, ...)
+profile-train: $(STAMP)
+	$(PY) -m benchmarks.profile_train
 
 ## reproduce: regenerate docs/reproduction.md, docs/figures and docs/data
 reproduce: $(STAMP)

@@ -2,13 +2,14 @@
 
 from __future__ import annotations
 
-from benchmarks import bench_core, bench_env, bench_sim
+from benchmarks import bench_core, bench_env, bench_sim, bench_train
 
 
 def main() -> None:
     bench_core.run()
     bench_sim.run()
     bench_env.run()
+    bench_train.run()
 
 
 if __name__ == "__main__":
