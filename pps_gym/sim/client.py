@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import contextlib
+import ctypes
+import ctypes.util
 import os
 import sys
 from collections.abc import Iterator
@@ -33,6 +35,32 @@ def _quiet_stdout() -> Iterator[None]:
         os.close(saved)
 
 
+def display_problem() -> str | None:
+    """Why PyBullet's GUI cannot open here, or None when it can (as far as can be told beforehand).
+
+    On Linux the GUI needs an X display: without one, PyBullet's ``connect(GUI)`` calls ``exit()``
+    inside its C code, ending the Python process with no exception. So check first: ``DISPLAY`` must
+    be set and, where libX11 can be loaded, the display must accept a connection.
+    """
+    if not sys.platform.startswith("linux"):
+        return None
+    display = os.environ.get("DISPLAY")
+    if not display:
+        return "DISPLAY is not set"
+    name = ctypes.util.find_library("X11")
+    if name is None:
+        return None  # cannot check; PyBullet will try
+    x11 = ctypes.CDLL(name)
+    x11.XOpenDisplay.restype = ctypes.c_void_p
+    x11.XOpenDisplay.argtypes = [ctypes.c_char_p]
+    x11.XCloseDisplay.argtypes = [ctypes.c_void_p]
+    handle = x11.XOpenDisplay(display.encode())
+    if not handle:
+        return f"cannot connect to the X display {display!r}"
+    x11.XCloseDisplay(handle)
+    return None
+
+
 class PyBullet:
     """A private PyBullet client (DIRECT by default, GUI on request), never the global one.
 
@@ -49,6 +77,11 @@ class PyBullet:
         erp: float = 0.8,
         solver_residual_threshold: float = 1e-7,
     ) -> None:
+        if gui and (problem := display_problem()):
+            raise RuntimeError(
+                f"PyBullet's GUI needs a display, and {problem}: use render_mode='rgb_array' (headless), "
+                "or run under a virtual display (xvfb-run)"
+            )
         mode = pybullet.GUI if gui else pybullet.DIRECT
         with _quiet_stdout():
             self.client: Any = bullet_client.BulletClient(connection_mode=mode)

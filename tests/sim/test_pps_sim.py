@@ -1,4 +1,5 @@
 import math
+import os
 import pathlib
 import subprocess
 import sys
@@ -106,3 +107,33 @@ def test_only_the_sim_package_imports_pybullet():
     assert "gymnasium" not in core_sources and "pybullet" not in core_sources
     code = "import sys, pps_gym.core, pps_gym.maps; assert 'pybullet' not in sys.modules"
     subprocess.run([sys.executable, "-c", code], check=True)
+
+
+def test_gui_without_a_display_raises_instead_of_exiting():
+    """PyBullet's GUI connection exits the process from C without a display: the env must raise first."""
+    code = (
+        "import gymnasium as gym, pps_gym\n"
+        "try:\n"
+        "    gym.make('PPS-Insert-v0', render_mode='human')\n"
+        "except RuntimeError as exc:\n"
+        "    print('raised:', exc)\n"
+        "print('survived')\n"
+    )
+    env = {k: v for k, v in os.environ.items() if k != "DISPLAY"}
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env, timeout=120)
+    assert out.returncode == 0, out.stderr
+    assert "raised: PyBullet's GUI needs a display, and DISPLAY is not set" in out.stdout
+    assert "survived" in out.stdout
+
+
+def test_display_problem_names_the_missing_display(monkeypatch):
+    from pps_gym.sim.client import display_problem
+
+    monkeypatch.delenv("DISPLAY", raising=False)
+    assert display_problem() == "DISPLAY is not set"
+    import ctypes.util
+
+    if ctypes.util.find_library("X11") is None:
+        pytest.skip("libX11 is not installed: a set DISPLAY cannot be probed")
+    monkeypatch.setenv("DISPLAY", ":97")  # no X server there
+    assert display_problem() == "cannot connect to the X display ':97'"
