@@ -83,7 +83,7 @@ def test_same_seed_same_training(tmp_path):
         ("pretrain.policy=expert", r"pretrain.policy must be one of \['stiff', 'compliant', 'switch'\]"),
         ("pretrain.episodes=0", r"pretrain.episodes must be an integer in \[1, 100000\]"),
         ("pretrain.lr=0.1", "pretrain must have exactly the keys"),
-        ("vec_env_kwargs.workers=2", r"vec_env_kwargs must be a mapping with keys from \['n_workers', 'pin_cpus'"),
+        ("vec_env_kwargs={workers: 2}", r"vec_env_kwargs must be a mapping with keys from \['n_workers', 'pin_cpus'"),
         ("torch_threads=0", r"torch_threads must be null .* or an integer in \[1, 64\]"),
     ],
 )
@@ -156,7 +156,9 @@ def test_subprocess_workers_build_the_env(vec_env):
         assert obs.shape == (3, 33)
         obs, _, _, info = venv.step(np.zeros((3, 4), np.float32))
         assert obs.shape == (3, 33) and np.all(np.isfinite(obs)) and len(info) == 3
-        workers = 3 if vec_env == "subproc" else 2  # pinned: one worker per CPU (2 here), groups of envs
+        from pps_gym.envs.vector import available_cpus
+
+        workers = 3 if vec_env == "subproc" else min(3, len(available_cpus()))  # pinned: one per CPU
         assert eval_env.num_envs == workers
     finally:
         venv.close()

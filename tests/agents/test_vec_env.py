@@ -8,6 +8,7 @@ from stable_baselines3.common.monitor import Monitor
 from stable_baselines3.common.vec_env import DummyVecEnv
 
 from agents.vec_env import PinnedSubprocVecEnv, _groups, learner_threads
+from pps_gym.envs.vector import available_cpus
 
 
 class CountingEnv(gym.Env):
@@ -96,7 +97,7 @@ def test_per_env_queries_follow_the_requested_order(pair):
 
 def test_close_twice_and_bad_worker_counts():
     v = PinnedSubprocVecEnv(_fns(2))
-    assert len(v.processes) == 2  # one per CPU (the test machines have at least 2), at most one per env
+    assert len(v.processes) == min(2, len(available_cpus()))  # one per CPU, at most one per env
     v.close()
     v.close()
     for bad in (0, 3, 1.5, True):

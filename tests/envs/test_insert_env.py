@@ -135,7 +135,7 @@ def test_explicit_scenario_and_fixed_shape():
             {"sim_config": {"dt": 3e-3, "constraint_link_mass": 2.0, "carriage_mass": 1.0}},
             r"sim_config.dt must divide the control period",
         ),
-        ({"sim_config": {"dt": 5e-3}}, r"k_constraint \* dt\^2 / mass = .* must be <= 0.5"),
+        ({"sim_config": {"dt": 5e-3}}, r"k_actuator \* dt\^2 / mass = 0.714 must be <= 0.5"),
     ],
 )
 def test_bad_kwargs_name_the_argument(kwargs, match):
