@@ -3,8 +3,10 @@
 # The shipped policy (agents/pretrained/) is `make train` with this file: a behaviour-cloning warm start
 # from the scripted `switch` policy, then PPO fine-tuning with conservative steps (small learning rate,
 # clip range and exploration noise, so that the first updates do not undo the warm start).
+# Collection: 16 envs in 2 worker processes (agents.vec_env.PinnedSubprocVecEnv: 8 envs each, pinned one
+# per CPU), 128 steps each per rollout (2048 per update, as 2 x 1024 before).
 PPS-Insert-v0:
-  n_envs: 2
+  n_envs: 16
   n_timesteps: 1000000       # environment steps in all, demonstrations included
   policy: MlpPolicy
   policy_kwargs:
@@ -17,7 +19,7 @@ PPS-Insert-v0:
     gamma: 0.99
   hyperparameters:
     learning_rate: 0.0001
-    n_steps: 1024
+    n_steps: 128
     batch_size: 256
     n_epochs: 5
     gamma: 0.99
@@ -32,7 +34,7 @@ PPS-Insert-v0:
     epochs: 40
     learning_rate: 0.001
   env_kwargs: {}
-  vec_env: subproc
+  vec_env: pinned
   eval_freq: 50000
   eval_episodes: 20
   eval_seed: 900000

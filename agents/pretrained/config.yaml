@@ -1,5 +1,5 @@
 PPS-Insert-v0:
-  n_envs: 2
+  n_envs: 16
   n_timesteps: 1000000
   policy: MlpPolicy
   policy_kwargs:
@@ -14,7 +14,7 @@ PPS-Insert-v0:
     gamma: 0.99
   hyperparameters:
     learning_rate: 0.0001
-    n_steps: 1024
+    n_steps: 128
     batch_size: 256
     n_epochs: 5
     gamma: 0.99
@@ -29,7 +29,7 @@ PPS-Insert-v0:
     epochs: 40
     learning_rate: 0.001
   env_kwargs: {}
-  vec_env: subproc
+  vec_env: pinned
   eval_freq: 50000
   eval_episodes: 20
   eval_seed: 900000
