@@ -7,7 +7,8 @@ Targets (issue: Training throughput):
 - (b) PPO training env steps/s (collection plus updates, ``benchmarks.profile_train``) with the default
   config's 2 worker processes against one process's env steps/s with random actions: >= 1.6x;
 - (d) the same short training (a warm start of 30 demonstrations, then PPO) with today's setup and with
-  the earlier one (1 ms physics, 2 envs in SB3's ``SubprocVecEnv``, 1024 steps per env and rollout):
+  the earlier one (1 ms physics, 2 envs in SB3's ``SubprocVecEnv``, 1024 steps per env and rollout,
+  torch's default threads):
   the same-run ratio behind ``make train``'s speed-up (target of the issue: >= 3x);
 - (c) PPS-Insert-v0 against panda-gym's ``PandaPickAndPlace-v3`` (also PyBullet and 40 ms per env
   step), random actions, one process, interleaved: >= 1.0. panda-gym is optional (``.[bench]``).
@@ -103,8 +104,25 @@ def _legacy_physics_override() -> str:
     return "env_kwargs.sim_config=" + yaml.safe_dump(changed, default_flow_style=True, width=10**6).strip()
 
 
-#: The training setup before the issue "Training throughput": 1 ms physics, two SB3 SubprocVecEnv workers.
-EARLIER_TRAINING = ["n_envs=2", "vec_env=subproc", "hyperparameters.n_steps=1024", _legacy_physics_override()]
+def _torch_default_threads() -> int:
+    """Torch's own default of intra-op threads (what the earlier pps-train left unset)."""
+    import torch
+
+    return int(torch.get_num_threads())
+
+
+#: Torch's default thread count, read when this module is imported (before a profile sets it).
+TORCH_DEFAULT_THREADS = _torch_default_threads()
+
+#: The training setup before the issue "Training throughput": 1 ms physics, two SB3 SubprocVecEnv
+#: workers, 1024 steps per env and rollout, torch's default threads.
+EARLIER_TRAINING = [
+    "n_envs=2",
+    "vec_env=subproc",
+    "hyperparameters.n_steps=1024",
+    f"torch_threads={TORCH_DEFAULT_THREADS}",
+    _legacy_physics_override(),
+]
 
 
 def versus_earlier_training(train_steps: int = 16384, demo_episodes: int = 30) -> dict[str, float]:
@@ -164,7 +182,8 @@ def run(n_steps: int = 300, rounds: int = 5) -> dict[str, float]:
     print(
         f"  (d) the same short training (30-episode warm start, then PPO): {d['now_train_steps_per_s']:,.0f} env "
         f"steps/s now against {d['earlier_train_steps_per_s']:,.0f} with the earlier setup (1 ms physics, 2 "
-        f"SubprocVecEnv workers): {d['training_speedup']:.2f}x (the issue's target for make train: >= 3x)"
+        f"SubprocVecEnv workers, {TORCH_DEFAULT_THREADS} torch threads): {d['training_speedup']:.2f}x "
+        "(the issue's target for make train: >= 3x)"
     )
     if c is None:
         print("  (c) PandaPickAndPlace-v3: skipped (pip install '.[bench]' for panda-gym)")
