@@ -106,14 +106,20 @@ def test_close_twice_and_bad_worker_counts():
 
 
 def test_workers_are_pinned_and_spin_by_default():
+    import os
+
     v = PinnedSubprocVecEnv(_fns(4), n_workers=2)
     try:
         assert v.worker_options.pin_cpus and v.worker_options.spin_wait > 0
+        cpus = available_cpus()
+        for i, process in enumerate(v.processes):  # pinned before building their envs
+            assert os.sched_getaffinity(process.pid) == {cpus[i % len(cpus)]}
     finally:
         v.close()
     v = PinnedSubprocVecEnv(_fns(4), n_workers=2, spin_wait=0.0, pin_cpus=False)
     try:
         assert not v.worker_options.pin_cpus and v.worker_options.spin_wait == 0.0
+        assert os.sched_getaffinity(v.processes[0].pid) == set(available_cpus())
         v.reset()
         v.step(np.zeros((4, 1), np.float32))
     finally:
