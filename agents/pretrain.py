@@ -69,13 +69,13 @@ def collect_demonstrations(
         workers = max(1, min(len(available_cpus()), episodes // 10))
     if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
         raise ValueError(f"workers must be an integer >= 1, got {workers!r}")
-    bounds = np.linspace(0, episodes, min(workers, episodes) + 1).round().astype(int)
-    jobs = [(kind, seed + int(a), int(b - a), env_kwargs) for a, b in pairwise(bounds)]
+    blocks = np.array_split(np.arange(episodes), min(workers, episodes))
+    jobs = [(kind, seed + int(b[0]), len(b), env_kwargs) for b in blocks]
     if len(jobs) == 1:
         return _run_block(jobs[0])
     with mp.get_context("spawn").Pool(len(jobs)) as pool:
-        blocks = pool.map(_run_block, jobs)
-    return Demonstrations(*(np.concatenate([getattr(b, f.name) for b in blocks]) for f in fields(Demonstrations)))
+        parts = pool.map(_run_block, jobs)
+    return Demonstrations(*(np.concatenate([getattr(p, f.name) for p in parts]) for f in fields(Demonstrations)))
 
 
 def _run_block(job: tuple[str, int, int, dict[str, Any] | None]) -> Demonstrations:

@@ -20,12 +20,12 @@ from pps_gym.envs.vector import Worker, make_vec
 ENV_ID = "PPS-Insert-v0"
 
 
-def _random_actions(rng: np.random.Generator, n: int, n_envs: int | None = None) -> np.ndarray:
+def random_actions(rng: np.random.Generator, n: int, n_envs: int | None = None) -> np.ndarray:
     shape = (n, 4) if n_envs is None else (n, n_envs, 4)
     return rng.uniform(-1, 1, shape).astype(np.float32)
 
 
-def _single_rate(env: gym.Env, actions: np.ndarray) -> float:
+def single_rate(env: gym.Env, actions: np.ndarray) -> float:
     """Env steps/s of ``env`` over ``actions``, resetting when an episode ends."""
     t0 = time.perf_counter()
     for a in actions:
@@ -50,7 +50,7 @@ def env_vs_bare(n_steps: int = 300, rounds: int = 5, seed: int = 0) -> dict[str,
     rng = np.random.default_rng(seed)
     env_rates, bare_rates = [], []
     for _ in range(rounds):
-        env_rates.append(_single_rate(env, _random_actions(rng, n_steps)))
+        env_rates.append(single_rate(env, random_actions(rng, n_steps)))
         t0 = time.perf_counter()
         for _ in range(n_steps * sub):
             step()
@@ -84,12 +84,12 @@ def workers(n_steps: int = 300, rounds: int = 5, seed: int = 0) -> dict[str, lis
     rng = np.random.default_rng(seed)
     for vec in vecs.values():
         vec.reset(seed=seed)
-        vec.step(_random_actions(rng, 1, 2)[0])
+        vec.step(random_actions(rng, 1, 2)[0])
     out: dict[str, list[float]] = {"single": [], "default": [], "pps_gym": []}
     for k in range(rounds):
-        out["single"].append(_single_rate(env, _random_actions(rng, n_steps)))
+        out["single"].append(single_rate(env, random_actions(rng, n_steps)))
         for name in list(vecs)[:: 1 if k % 2 == 0 else -1]:
-            out[name].append(_vec_rate(vecs[name], _random_actions(rng, n_steps, 2)))
+            out[name].append(_vec_rate(vecs[name], random_actions(rng, n_steps, 2)))
     for vec in vecs.values():
         vec.close()
     env.close()
@@ -100,7 +100,7 @@ def _independent_job(args: tuple[int, int]) -> float:
     n_steps, seed = args
     env = gym.make(ENV_ID)
     env.reset(seed=seed)
-    rate = _single_rate(env, _random_actions(np.random.default_rng(seed), n_steps))
+    rate = single_rate(env, random_actions(np.random.default_rng(seed), n_steps))
     env.close()
     return rate
 
@@ -149,7 +149,7 @@ def busy_scaling(work: float, n_steps: int = 300, worker: Worker | None = None) 
     """
     env = BusyEnv(work)
     env.reset(seed=0)
-    single = _single_rate(env, np.zeros((n_steps, 4), np.float32))
+    single = single_rate(env, np.zeros((n_steps, 4), np.float32))
     vec = gym.vector.AsyncVectorEnv([lambda: BusyEnv(work) for _ in range(2)], worker=worker)
     vec.reset(seed=0)
     t0 = time.perf_counter()

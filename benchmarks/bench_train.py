@@ -17,7 +17,6 @@ Targets (issue: Training throughput):
 from __future__ import annotations
 
 import dataclasses
-import time
 
 import gymnasium as gym
 import numpy as np
@@ -26,6 +25,7 @@ import yaml
 import pps_gym  # noqa: F401
 from pps_gym.sim import LEGACY_SIM_CONFIG, SimConfig
 
+from .bench_env import random_actions, single_rate
 from .profile_train import profile
 
 ENV_ID = "PPS-Insert-v0"
@@ -33,15 +33,8 @@ PANDA_ID = "PandaPickAndPlace-v3"
 
 
 def random_rate(env: gym.Env, n_steps: int, seed: int = 0) -> float:
-    """Env steps/s of ``env`` under uniform random actions, resetting when an episode ends."""
-    env.action_space.seed(seed)
-    actions = [env.action_space.sample() for _ in range(n_steps)]
-    t0 = time.perf_counter()
-    for a in actions:
-        _, _, term, trunc, _ = env.step(a)
-        if term or trunc:
-            env.reset()
-    return n_steps / (time.perf_counter() - t0)
+    """Env steps/s of ``env`` under uniform random actions in [-1, 1]^4, resetting when an episode ends."""
+    return single_rate(env, random_actions(np.random.default_rng(seed), n_steps))
 
 
 def interleaved(envs: dict[str, gym.Env], n_steps: int, rounds: int) -> dict[str, list[float]]:
