@@ -12,8 +12,8 @@ __all__ = ["DEFAULT_CONFIG", "VEC_ENVS", "load_train_config", "apply_overrides",
 
 DEFAULT_CONFIG = Path(__file__).resolve().parents[1] / "configs" / "ppo_insert.yaml"
 
-#: Training vector envs: ``pinned`` (SB3's SubprocVecEnv with spin-then-block, CPU-pinned workers,
-#: ``agents.vec_env``), ``subproc`` (SB3's own) and ``dummy`` (all envs in the main process).
+#: Training vector envs: ``pinned`` (``agents.vec_env.PinnedSubprocVecEnv``: pinned, polling workers that
+#: each step a group of envs), ``subproc`` (SB3's SubprocVecEnv) and ``dummy`` (all envs in the main process).
 VEC_ENVS = ("pinned", "subproc", "dummy")
 
 _SCHEMA: dict[str, Any] = {

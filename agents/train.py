@@ -22,8 +22,6 @@ from typing import Any
 
 import yaml
 
-from pps_gym.envs.vector import available_cpus
-
 from .config import DEFAULT_CONFIG, VEC_ENVS, apply_overrides, load_train_config, validate_train_config
 from .pretrain import DEMO_SEED, RECORD, collect_demonstrations, demo_steps, warm_start
 
@@ -74,7 +72,9 @@ def _stepping_processes(cfg: dict[str, Any]) -> int:
         return 0
     if cfg["vec_env"] == "subproc":
         return cfg["n_envs"]
-    return (cfg.get("vec_env_kwargs") or {}).get("n_workers") or min(cfg["n_envs"], len(available_cpus()))
+    from .vec_env import default_workers
+
+    return (cfg.get("vec_env_kwargs") or {}).get("n_workers") or default_workers(cfg["n_envs"])
 
 
 def _vec_envs(cfg: dict[str, Any], seed: int, env_wrapper: Callable[[Any], Any] | None = None) -> tuple[Any, Any]:

@@ -37,7 +37,7 @@ from stable_baselines3.common.vec_env.subproc_vec_env import _stack_obs
 
 from pps_gym.envs.vector import SpinningConnection, Worker, available_cpus, pin_to_cpu
 
-__all__ = ["PinnedSubprocVecEnv", "learner_threads"]
+__all__ = ["PinnedSubprocVecEnv", "default_workers", "learner_threads"]
 
 
 def _step(env: gym.Env, action: Any) -> tuple[Any, ...]:
@@ -128,7 +128,7 @@ class PinnedSubprocVecEnv(VecEnv):
     ) -> None:
         n_envs = len(env_fns)
         if n_workers is None:
-            n_workers = min(n_envs, len(available_cpus()))
+            n_workers = default_workers(n_envs)
         if isinstance(n_workers, bool) or not isinstance(n_workers, int) or not 1 <= n_workers <= max(n_envs, 1):
             raise ValueError(f"n_workers must be an integer in [1, {n_envs}] (at most one per env), got {n_workers!r}")
         self.worker_options = Worker.for_envs(n_workers, spin_wait, pin_cpus)
@@ -229,6 +229,12 @@ class PinnedSubprocVecEnv(VecEnv):
 
     def env_is_wrapped(self, wrapper_class: type[gym.Wrapper], indices: VecEnvIndices = None) -> list[bool]:
         return self._per_env("is_wrapped", indices, wrapper_class)
+
+
+def default_workers(n_envs: int) -> int:
+    """Worker processes of a ``PinnedSubprocVecEnv`` of ``n_envs`` envs by default: one per available
+    CPU, at most one per env."""
+    return min(n_envs, len(available_cpus()))
 
 
 def learner_threads(n_workers: int, cpus: int | None = None) -> int:

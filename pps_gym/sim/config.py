@@ -20,10 +20,10 @@ class SimConfig:
     150 N s/m dampers) give k dt^2 / m = 0.11 and 0.40, c dt / m = 0.43 and 0.30. The constructor
     enforces k dt^2 / m <= 0.5 and c dt / m <= 0.5.
 
-    A physics step costs about the same at 1 ms and 2 ms (the solver iterations barely matter either),
-    so the 2 ms step halves the cost of a simulated second; the link masses were raised to keep the
-    springs inside those bounds. ``LEGACY_SIM_CONFIG`` holds the earlier settings (1 ms, 0.5 kg links)
-    for comparisons; ``make validate`` checks the defaults against the analytic model.
+    A physics step at rest costs about the same at 1 ms and 2 ms, so the 2 ms step halves the cost of
+    a simulated second; the link masses were raised to keep the springs inside those bounds.
+    ``LEGACY_SIM_CONFIG`` holds the earlier settings (1 ms, 0.5 kg links, 30 iterations, PyBullet's
+    residual threshold) for comparisons; ``make validate`` checks the defaults against the analytic model.
 
     Attributes
     ----------
