@@ -4,13 +4,15 @@ VENV   := .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
 
-.PHONY: demo test lint bench profile-train reproduce validate baselines train ship install clean
+.PHONY: demo test lint bench profile-train fuzz media reproduce validate baselines train ship install clean
 
 # torch first, pinned to the CPU build on disk: a bare `torch` requirement would fetch a CUDA build.
+# Xvfb (Debian's xvfb) is the virtual display of the GUI tests; it is installed when missing (as root).
 $(STAMP): pyproject.toml
+	command -v Xvfb >/dev/null || (apt-get update -qq && apt-get install -y -qq xvfb >/dev/null)
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install --quiet torch==2.13.0
-	$(PY) -m pip install --quiet -e ".[sim,train,dev]"
+	$(PY) -m pip install --quiet -e ".[sim,train,dev,zoo]"
 	touch $(STAMP)
 
 install: $(STAMP)
@@ -25,7 +27,7 @@ $(BENCH_STAMP): $(STAMP)
 ## against the three scripted shape policies on 200 fresh seeded episodes each, report in out/demo/eval
 demo: $(STAMP)
 	$(PY) -m pps_gym.maps --out out/demo
-	$(PY) -m agents.evaluate pretrained stiff compliant switch --episodes 200 --out out/demo/eval
+	$(PY) -m pps_agents.evaluate pretrained stiff compliant switch --episodes 200 --out out/demo/eval
 
 ## test: lint, type-check the core, run the test suite
 test: $(STAMP)
@@ -45,6 +47,14 @@ bench: $(BENCH_STAMP)
 profile-train: $(STAMP)
 	$(PY) -m benchmarks.profile_train
 
+## fuzz: 1 M physics steps of adversarial input in both control modes, every step checked (about 2 min)
+fuzz: $(STAMP)
+	$(PY) -m benchmarks.fuzz --physics-steps 1000000
+
+## media: the README's frame and GIF of a shape switch (docs/media), from the shipped policy
+media: $(STAMP)
+	$(PY) -m pps_agents.media --out docs/media
+
 ## reproduce: regenerate docs/reproduction.md, docs/figures and docs/data
 reproduce: $(STAMP)
 	$(PY) -m pps_gym.maps --out docs
@@ -55,11 +65,11 @@ validate: $(STAMP)
 
 ## baselines: the three scripted shape policies on 200 seeded episodes (about 10 min)
 baselines: $(STAMP)
-	$(PY) -m agents.baselines --episodes 200
+	$(PY) -m pps_agents.baselines --episodes 200
 
 ## train: the shipped policy from configs/ppo_insert.yaml into runs/ppo_insert (see the README for the time)
 train: $(STAMP)
-	$(PY) -m agents.train --run-dir runs/ppo_insert
+	$(PY) -m pps_agents.train --run-dir runs/ppo_insert
 
 ## ship: copy the trained run's model, normalisation, config and logs into agents/pretrained
 SHIPPED := model.zip vecnormalize.pkl config.yaml pretrain.yaml eval_log.csv

@@ -169,10 +169,10 @@ def summary_table(results: dict[str, list[dict[str, float]]]) -> str:
 
 
 def main(argv: list[str] | None = None) -> int:
-    """``python -m agents.baselines --episodes 200``: evaluate the three scripted policies."""
+    """``python -m pps_agents.baselines --episodes 200``: evaluate the three scripted policies."""
     import argparse
 
-    parser = argparse.ArgumentParser(prog="python -m agents.baselines", description="scripted shape policies")
+    parser = argparse.ArgumentParser(prog="python -m pps_agents.baselines", description="scripted shape policies")
     parser.add_argument("--episodes", type=int, default=200)
     parser.add_argument("--seed", type=int, default=10_000)
     parser.add_argument("--policies", nargs="+", default=list(POLICIES), choices=POLICIES)

@@ -8,11 +8,15 @@ from typing import Any
 
 import yaml
 
+from pps_gym.envs.config_io import parse_value
+
+from .resources import package_path
+
 __all__ = ["DEFAULT_CONFIG", "VEC_ENVS", "load_train_config", "apply_overrides", "validate_train_config"]
 
-DEFAULT_CONFIG = Path(__file__).resolve().parents[1] / "configs" / "ppo_insert.yaml"
+DEFAULT_CONFIG = package_path("configs", "ppo_insert.yaml")
 
-#: Training vector envs: ``pinned`` (``agents.vec_env.PinnedSubprocVecEnv``: pinned, polling workers that
+#: Training vector envs: ``pinned`` (``pps_agents.vec_env.PinnedSubprocVecEnv``: pinned, polling workers that
 #: each step a group of envs), ``subproc`` (SB3's SubprocVecEnv) and ``dummy`` (all envs in the main process).
 VEC_ENVS = ("pinned", "subproc", "dummy")
 
@@ -136,7 +140,7 @@ def load_train_config(path: str | Path = DEFAULT_CONFIG, env_id: str = "PPS-Inse
 
 
 def apply_overrides(cfg: dict[str, Any], overrides: list[str]) -> dict[str, Any]:
-    """Apply ``key.sub=value`` overrides (values parsed as YAML) and validate the result."""
+    """Apply ``key.sub=value`` overrides (values parsed as YAML, ``3e-4`` as a number) and validate."""
     out = copy.deepcopy(cfg)
     for item in overrides:
         if "=" not in item:
@@ -148,5 +152,5 @@ def apply_overrides(cfg: dict[str, Any], overrides: list[str]) -> dict[str, Any]
             if not isinstance(node.get(k), dict):
                 raise ValueError(f"override {item!r}: {k!r} is not a section of the config")
             node = node[k]
-        node[keys[-1]] = yaml.safe_load(raw)
+        node[keys[-1]] = parse_value(raw)
     return validate_train_config(out)

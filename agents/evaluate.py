@@ -4,7 +4,7 @@
 ``summary.md`` and plots (contact force and delta over time for a representative episode of each
 policy; success against peak force). Seeds start at ``--seed`` (default 500000), disjoint from the
 training seeds (0 + worker index), the training evaluation seeds (900000) and the demonstration seeds of
-the warm start (2000000 + 100000 x seed). ``pretrained`` names the shipped policy (``agents/pretrained``).
+the warm start (2000000 + 100000 x seed). ``pretrained`` names the shipped policy (``pretrained/`` in this package).
 """
 
 from __future__ import annotations
@@ -13,21 +13,24 @@ import argparse
 import csv
 import math
 import multiprocessing as mp
-import pickle
 import sys
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from .baselines import POLICIES, ScriptedPolicy
+from pps_gym.envs.config_io import env_overrides
 
-__all__ = ["evaluate", "main", "wilson_interval", "TrainedPolicy", "targets", "training_steps"]
+from .baselines import POLICIES
+from .policies import PRETRAINED, TrainedPolicy, find_run, make_policy
 
-#: the shipped policy, a run directory (model.zip, vecnormalize.pkl, config.yaml, ...); spec "pretrained"
-PRETRAINED = Path(__file__).resolve().parent / "pretrained"
+__all__ = ["PRETRAINED", "TrainedPolicy", "evaluate", "main", "summary", "targets", "training_steps", "wilson_interval"]
+
+ENV_ID = "PPS-Insert-v0"
 FREE_MAX_DELTA = math.radians(40.0)  # a shape above this counts as stiff, below COMPLIANT_MAX as compliant
 COMPLIANT_MAX = math.radians(20.0)
+CHUNK = 10  # episodes per job: the progress bar advances by one job
 
 
 def wilson_interval(successes: int, n: int, z: float = 1.96) -> tuple[float, float]:
@@ -40,93 +43,89 @@ def wilson_interval(successes: int, n: int, z: float = 1.96) -> tuple[float, flo
     return (max(0.0, centre - half), min(1.0, centre + half))
 
 
-class TrainedPolicy:
-    """A saved PPO run used as ``policy(obs) -> action`` (deterministic, with its normalisation)."""
+@dataclass(frozen=True)
+class Job:
+    """Episodes of one policy on the given seeds; the first ``keep_traces`` keep their force/delta traces."""
 
-    def __init__(self, run: Path) -> None:
-        from stable_baselines3 import PPO
-
-        self.model = PPO.load(str(run / "model.zip"), device="cpu")
-        self.norm = None
-        stats = run / "vecnormalize.pkl"
-        if stats.exists():
-            with open(stats, "rb") as fh:
-                vn = pickle.load(fh)
-            self.norm = (vn.obs_rms.mean, np.sqrt(vn.obs_rms.var + vn.epsilon), vn.clip_obs) if vn.norm_obs else None
-
-    def reset(self, obs: np.ndarray) -> None:
-        pass
-
-    def __call__(self, obs: np.ndarray) -> np.ndarray:
-        x = obs
-        if self.norm is not None:
-            mean, std, clip = self.norm
-            x = np.clip((obs - mean) / std, -clip, clip).astype(np.float32)
-        action, _ = self.model.predict(x, deterministic=True)
-        return action
+    spec: str
+    seeds: tuple[int, ...]
+    env_kwargs: dict[str, Any]
+    keep_traces: int
 
 
-def run_dir(spec: str) -> Path:
-    """The run directory of a trained-policy spec: ``pretrained`` (the shipped policy) or a path."""
-    run = PRETRAINED if spec == "pretrained" else Path(spec)
-    if not (run / "model.zip").exists():
-        raise ValueError(
-            f"policy {spec!r} is neither one of {POLICIES}, nor 'pretrained', nor a run directory with model.zip"
-        )
-    return run
+#: the env and policy of this process's last job: a worker reuses them for the next job of the same policy
+_CACHED: dict[str, Any] = {}
 
 
-def _make_policy(spec: str, env: Any) -> Any:
-    if spec in POLICIES:
-        return ScriptedPolicy(spec, env)
-    return TrainedPolicy(run_dir(spec))
+def _env_and_policy(spec: str, env_kwargs: dict[str, Any]) -> tuple[Any, Any]:
+    key = repr((spec, sorted(env_kwargs.items())))
+    if _CACHED.get("key") != key:
+        _close_cached()
+        import gymnasium as gym
+
+        import pps_gym  # noqa: F401
+
+        env = gym.make(ENV_ID, **env_kwargs)
+        _CACHED.update(key=key, env=env, policy=make_policy(spec, env))
+    return _CACHED["env"], _CACHED["policy"]
 
 
-def _episodes(job: tuple[str, list[int], dict[str, Any], int]) -> list[dict[str, Any]]:
-    spec, seeds, env_kwargs, keep_traces = job
-    import gymnasium as gym
+def _close_cached() -> None:
+    if "env" in _CACHED:
+        _CACHED["env"].close()
+    _CACHED.clear()
 
-    import pps_gym  # noqa: F401
 
-    env = gym.make("PPS-Insert-v0", **env_kwargs)
-    policy = _make_policy(spec, env)
-    dt = env.unwrapped.robot.dt
-    rows = []
-    for i, seed in enumerate(seeds):
-        obs, info = env.reset(seed=seed)
-        policy.reset(obs)
-        forces, deltas, touched = [], [], []
-        while True:
-            obs, _, terminated, truncated, info = env.step(policy(obs))
-            forces.append(info["contact_force"])
-            deltas.append(info["delta"])
-            touched.append(info["peak_contact_force"] >= 0.5)
-            if terminated or truncated:
-                break
-        f, d, t = np.array(forces), np.array(deltas), np.array(touched)
-        state = 0  # 1 stiff, -1 compliant: count the changes between the two
-        switches = 0
-        for value in d:
-            new = 1 if value >= FREE_MAX_DELTA else (-1 if value <= COMPLIANT_MAX else state)
-            switches += int(state != 0 and new != state)
-            state = new
-        rows.append(
-            {
-                "policy": spec,
-                "seed": seed,
-                "success": bool(info["is_success"]),
-                "peak_force": float(f.max()),
-                "mean_contact_force": float(f[f >= 0.5].mean()) if (f >= 0.5).any() else 0.0,
-                "positioning_error": float(info["positioning_error"]),
-                "time_to_insertion": len(f) * dt if info["is_success"] else float("nan"),
-                "delta_free": float(np.degrees(d[~t].mean())) if (~t).any() else float("nan"),
-                "delta_contact": float(np.degrees(d[t].mean())) if t.any() else float("nan"),
-                "switches": switches,
-                "trace": (f.tolist(), np.degrees(d).tolist()) if i < keep_traces else None,
-            }
-        )
-    env.close()
-    return rows
+def _switches(deltas: np.ndarray) -> int:
+    """Changes between stiff (delta >= 40 deg) and compliant (<= 20 deg) shapes in a delta trace (rad)."""
+    state = 0  # 1 stiff, -1 compliant, 0 not yet either
+    switches = 0
+    for value in deltas:
+        new = 1 if value >= FREE_MAX_DELTA else (-1 if value <= COMPLIANT_MAX else state)
+        switches += int(state != 0 and new != state)
+        state = new
+    return switches
+
+
+def _episode(env: Any, policy: Any, spec: str, seed: int, keep_trace: bool) -> dict[str, Any]:
+    """One seeded episode's metrics (forces N, positioning error m, time s, deltas deg)."""
+    obs, info = env.reset(seed=seed)
+    policy.reset(obs)
+    forces, deltas, touched = [], [], []
+    while True:
+        obs, _, terminated, truncated, info = env.step(policy(obs))
+        forces.append(info["contact_force"])
+        deltas.append(info["delta"])
+        touched.append(info["peak_contact_force"] >= 0.5)
+        if terminated or truncated:
+            break
+    f, d, t = np.array(forces), np.array(deltas), np.array(touched)
+    return {
+        "policy": spec,
+        "seed": seed,
+        "success": bool(info["is_success"]),
+        "peak_force": float(f.max()),
+        "mean_contact_force": float(f[f >= 0.5].mean()) if (f >= 0.5).any() else 0.0,
+        "positioning_error": float(info["positioning_error"]),
+        "time_to_insertion": len(f) * env.unwrapped.dt if info["is_success"] else float("nan"),
+        "delta_free": float(np.degrees(d[~t].mean())) if (~t).any() else float("nan"),
+        "delta_contact": float(np.degrees(d[t].mean())) if t.any() else float("nan"),
+        "switches": _switches(d),
+        "trace": (f.tolist(), np.degrees(d).tolist()) if keep_trace else None,
+    }
+
+
+def _run_job(job: Job) -> list[dict[str, Any]]:
+    env, policy = _env_and_policy(job.spec, job.env_kwargs)
+    return [_episode(env, policy, job.spec, seed, i < job.keep_traces) for i, seed in enumerate(job.seeds)]
+
+
+def _jobs(specs: list[str], seeds: list[int], env_kwargs: dict[str, Any], keep_traces: int) -> list[Job]:
+    return [
+        Job(spec, tuple(seeds[i : i + CHUNK]), env_kwargs, keep_traces if i == 0 else 0)
+        for spec in specs
+        for i in range(0, len(seeds), CHUNK)
+    ]
 
 
 def evaluate(
@@ -136,22 +135,28 @@ def evaluate(
     workers: int = 2,
     env_kwargs: dict[str, Any] | None = None,
     keep_traces: int = 3,
+    progress: bool = False,
 ) -> list[dict[str, Any]]:
-    """Run every policy on the seeds ``seed .. seed + episodes - 1``, in ``workers`` processes."""
+    """Run every policy on the seeds ``seed .. seed + episodes - 1`` in ``workers`` processes, under the
+    env kwargs ``env_kwargs`` (default conditions when None); ``progress`` shows a bar with an ETA."""
+    from tqdm import tqdm
+
     seeds = list(range(seed, seed + episodes))
-    chunks = max(1, workers)
-    jobs = []
-    for spec in specs:
-        for k in range(chunks):
-            part = seeds[k::chunks]
-            if part:
-                jobs.append((spec, part, env_kwargs or {}, keep_traces if k == 0 else 0))
-    if workers <= 1:
-        results = [_episodes(j) for j in jobs]
-    else:
-        with mp.get_context("spawn").Pool(workers) as pool:
-            results = pool.map(_episodes, jobs)
-    rows = [r for part in results for r in part]
+    jobs = _jobs(specs, seeds, dict(env_kwargs or {}), keep_traces)
+    rows: list[dict[str, Any]] = []
+    with tqdm(total=len(specs) * episodes, unit="episode", disable=not progress, desc="pps-eval") as bar:
+        if workers <= 1:
+            try:
+                for job in jobs:
+                    rows += _run_job(job)
+                    bar.update(len(job.seeds))
+            finally:
+                _close_cached()
+        else:
+            with mp.get_context("spawn").Pool(workers) as pool:
+                for part in pool.imap_unordered(_run_job, jobs):
+                    rows += part
+                    bar.update(len(part))
     return sorted(rows, key=lambda r: (specs.index(r["policy"]), r["seed"]))
 
 
@@ -182,16 +187,17 @@ def summary(rows: list[dict[str, Any]]) -> str:
     return "\n".join(lines)
 
 
-def training_steps(run: Path) -> tuple[int, int]:
-    """(demonstration steps, PPO steps) a saved run was trained with."""
+def training_steps(spec: str) -> tuple[int, int]:
+    """(demonstration steps, PPO steps) a saved run (a trained-policy spec) was trained with."""
     import json
     import zipfile
 
     from .pretrain import demo_steps
 
-    with zipfile.ZipFile(run / "model.zip") as z:  # SB3's "data" entry holds num_timesteps
+    run = find_run(spec)
+    with zipfile.ZipFile(run.model) as z:  # SB3's "data" entry holds num_timesteps
         ppo = int(json.loads(z.read("data"))["num_timesteps"])
-    return demo_steps(run), ppo
+    return demo_steps(run.folder), ppo
 
 
 def targets(rows: list[dict[str, Any]], trained: str) -> str:
@@ -208,7 +214,7 @@ def targets(rows: list[dict[str, Any]], trained: str) -> str:
         }
 
     t, stiff, switch = stats(trained), stats("stiff"), stats("switch")
-    demo, ppo = training_steps(run_dir(trained))
+    demo, ppo = training_steps(trained)
     checks = [
         (f"success >= 90 %: {t['success']:.1%}", t["success"] >= 0.9),
         (
@@ -271,67 +277,96 @@ def _plots(rows: list[dict[str, Any]], out: Path, dt: float) -> None:
     plt.close(fig)
 
 
-def _video(spec: str, seed: int, out: Path, env_kwargs: dict[str, Any]) -> None:
+def conditions(env_kwargs: dict[str, Any]) -> str:
+    """One line naming the conditions an evaluation ran under (its ``--env-set`` items)."""
+    if not env_kwargs:
+        return "default conditions"
+    items = []
+    for key, value in env_kwargs.items():
+        if isinstance(value, dict):
+            items += [f"{key}.{field}={v!r}" for field, v in value.items()]
+        else:
+            items.append(f"{key}={value!r}")
+    return "conditions changed from the defaults: " + ", ".join(items)
+
+
+def _parse(argv: list[str] | None) -> tuple[argparse.Namespace, dict[str, Any]]:
+    parser = argparse.ArgumentParser(prog="pps-eval", description="evaluate shape policies on PPS-Insert-v0")
+    parser.add_argument(
+        "policies",
+        nargs="+",
+        help=f"any of {list(POLICIES)}, 'pretrained' (the shipped policy), pps-train run directories and "
+        "rl-zoo3 experiment folders",
+    )
+    parser.add_argument("--episodes", type=int, default=200)
+    parser.add_argument("--seed", type=int, default=500_000, help="first seed (default 500000)")
+    parser.add_argument("--workers", type=int, default=2)
+    parser.add_argument("--out", type=Path, default=Path("out/eval"))
+    parser.add_argument(
+        "--env-set",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        help="change a condition: an env kwarg or section field, e.g. clearance=3e-4, randomisation.friction=[0.4,0.6]",
+    )
+    parser.add_argument("--video", action="store_true", help="record one episode per policy (640x480, mp4)")
+    parser.add_argument("--no-progress", action="store_true", help="no progress bar")
+    args = parser.parse_args(argv)
+    if args.episodes < 1 or args.workers < 1:
+        parser.error("--episodes and --workers must be >= 1")
+    try:
+        for spec in args.policies:
+            if spec not in POLICIES:
+                find_run(spec)
+        env_kwargs = env_overrides(args.env_set)
+        _check_env_kwargs(env_kwargs)
+    except ValueError as exc:
+        parser.error(str(exc))
+    return args, env_kwargs
+
+
+def _check_env_kwargs(env_kwargs: dict[str, Any]) -> None:
+    """Build the env once here so that a bad value is reported before any worker starts."""
     import gymnasium as gym
 
     import pps_gym  # noqa: F401
 
-    env = gym.wrappers.RecordVideo(
-        gym.make("PPS-Insert-v0", render_mode="rgb_array", **env_kwargs),
-        str(out / "videos"),
-        name_prefix=Path(spec).name,
-        disable_logger=True,
-    )
-    policy = _make_policy(spec, env)
-    obs, _ = env.reset(seed=seed)
-    policy.reset(obs)
-    while True:
-        obs, _, terminated, truncated, _ = env.step(policy(obs))
-        if terminated or truncated:
-            break
-    env.close()
+    gym.make(ENV_ID, **env_kwargs).close()
 
 
-def main(argv: list[str] | None = None) -> int:
-    """Console entry point ``pps-eval``."""
-    parser = argparse.ArgumentParser(prog="pps-eval", description="evaluate shape policies on PPS-Insert-v0")
-    parser.add_argument(
-        "policies", nargs="+", help=f"any of {list(POLICIES)}, 'pretrained' (the shipped policy) and run directories"
-    )
-    parser.add_argument("--episodes", type=int, default=200)
-    parser.add_argument("--seed", type=int, default=500_000)
-    parser.add_argument("--workers", type=int, default=2)
-    parser.add_argument("--out", type=Path, default=Path("out/eval"))
-    parser.add_argument("--video", action="store_true", help="record one episode per policy")
-    args = parser.parse_args(argv)
-    if args.episodes < 1 or args.workers < 1:
-        parser.error("--episodes and --workers must be >= 1")
-    for spec in args.policies:
-        if spec not in POLICIES:
-            try:
-                run_dir(spec)
-            except ValueError as exc:
-                parser.error(str(exc))
-    args.out.mkdir(parents=True, exist_ok=True)
-    rows = evaluate(args.policies, args.episodes, args.seed, args.workers)
+def _write_episodes(rows: list[dict[str, Any]], path: Path) -> None:
     fields = [k for k in rows[0] if k != "trace"]
-    with open(args.out / "episodes.csv", "w", newline="") as fh:
+    with open(path, "w", newline="") as fh:
         writer = csv.DictWriter(fh, fieldnames=fields)
         writer.writeheader()
         for r in rows:
             writer.writerow({k: r[k] for k in fields})
-    table = summary(rows)
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Console entry point ``pps-eval``."""
+    args, env_kwargs = _parse(argv)
+    args.out.mkdir(parents=True, exist_ok=True)
+    rows = evaluate(
+        args.policies, args.episodes, args.seed, args.workers, env_kwargs=env_kwargs, progress=not args.no_progress
+    )
+    _write_episodes(rows, args.out / "episodes.csv")
+    table = f"{args.episodes} episodes per policy, seeds {args.seed}-{args.seed + args.episodes - 1}; "
+    table += conditions(env_kwargs) + ".\n\n" + summary(rows)
     trained = [p for p in args.policies if p not in POLICIES]
     if trained and {"stiff", "switch"} <= set(args.policies):
         table += "\n\n" + "\n\n".join(targets(rows, spec) for spec in trained)
+    command = " ".join(["pps-eval", *(argv if argv is not None else sys.argv[1:])])
     (args.out / "summary.md").write_text(
-        f"# PPS-Insert-v0 evaluation\n\n`pps-eval {' '.join(args.policies)} --episodes {args.episodes} "
-        f"--seed {args.seed}`\n\n{table}\n\n![traces](traces.png) ![success vs force](success_vs_force.png)\n"
+        f"# PPS-Insert-v0 evaluation\n\n`{command}`\n\n{table}\n\n"
+        "![traces](traces.png) ![success vs force](success_vs_force.png)\n"
     )
     _plots(rows, args.out, 0.04)
     if args.video:
+        from .media import record_video
+
         for spec in args.policies:
-            _video(spec, args.seed, args.out, {})
+            record_video(spec, args.seed, args.out / "videos", env_kwargs)
     print(table)
     return 0
 

@@ -2,7 +2,7 @@
 
 PPO from a random policy on PPS-Insert-v0 learns to stay clear of the hole (contact costs force
 penalties long before an insertion is ever seen). The warm start fits the actor's mean action to
-demonstrations of a scripted policy (``agents.baselines``) and the critic to their discounted returns,
+demonstrations of a scripted policy (``pps_agents.baselines``) and the critic to their discounted returns,
 with the observation and reward normalisation of the training ``VecNormalize`` initialised from the
 same data; PPO then improves on it with the environment's reward. The log-std is left at its initial
 value, so PPO still explores. Demonstration steps count towards the run's environment steps.

@@ -1,8 +1,8 @@
-"""PPO training on PPS-Insert-v0 (stable-baselines3): ``pps-train`` or ``python -m agents.train``.
+"""PPO training on PPS-Insert-v0 (stable-baselines3): ``pps-train`` or ``python -m pps_agents.train``.
 
 Each run directory holds ``config.yaml`` (the resolved configuration), ``checkpoints/``, ``model.zip``,
 ``vecnormalize.pkl``, ``eval_log.csv`` (success rate, contact forces and the evaluation's wall time on
-held-out seeds, ``agents.callbacks.EVAL_LOG_COLUMNS``), ``tb/``
+held-out seeds, ``pps_agents.callbacks.EVAL_LOG_COLUMNS``), ``tb/``
 (TensorBoard) and, with a ``pretrain`` section, ``pretrain.yaml`` (the behaviour-cloning warm start:
 demonstration steps, their success rate, the fit's losses). ``n_timesteps`` is the run's whole budget of
 environment steps, demonstrations included. ``--resume RUN_DIR`` continues from the newest checkpoint;

@@ -28,10 +28,9 @@ from pathlib import Path
 from typing import Any
 
 import gymnasium as gym
+from pps_agents.config import apply_overrides, load_train_config
+from pps_agents.train import learn, prepare
 from stable_baselines3.common.callbacks import BaseCallback
-
-from agents.config import apply_overrides, load_train_config
-from agents.train import learn, prepare
 
 __all__ = ["PhaseClock", "StepClock", "TrainingProfile", "profile"]
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
-__all__ = ["load_env_config"]
+__all__ = ["env_overrides", "load_env_config", "parse_value"]
 
 _TOP = {"env_id", "env_kwargs"}
 _KWARGS = {
@@ -19,6 +19,9 @@ _KWARGS = {
     "render_width",
     "render_height",
 }
+#: keys that ``env_overrides`` accepts: the env kwargs that change the task's conditions (the physics too)
+_OVERRIDABLE = (_KWARGS - {"render_mode", "render_width", "render_height"}) | {"sim_config"}
+_SECTIONS = {"randomisation", "reward_weights", "sim_config"}
 
 
 def load_env_config(path: str | Path) -> tuple[str, dict[str, Any]]:
@@ -39,3 +42,53 @@ def load_env_config(path: str | Path) -> tuple[str, dict[str, Any]]:
     if bad:
         raise ValueError(f"{path}: unknown env_kwargs {bad}; allowed: {sorted(_KWARGS)}")
     return str(data.get("env_id", "PPS-Insert-v0")), dict(kwargs)
+
+
+def _numbers(value: Any) -> Any:
+    """Strings that Python reads as floats become floats (YAML 1.1 leaves ``3e-4`` a string), recursively."""
+    if isinstance(value, str):
+        try:
+            return float(value)
+        except ValueError:
+            return value
+    if isinstance(value, list):
+        return [_numbers(v) for v in value]
+    if isinstance(value, dict):
+        return {k: _numbers(v) for k, v in value.items()}
+    return value
+
+
+def parse_value(raw: str) -> Any:
+    """A command-line value parsed as YAML, with exponent notation (``3e-4``) read as a number."""
+    import yaml
+
+    return _numbers(yaml.safe_load(raw))
+
+
+def env_overrides(items: list[str]) -> dict[str, Any]:
+    """Env kwargs from ``KEY=VALUE`` items (values parsed as YAML), e.g. ``clearance=3e-4`` or
+    ``randomisation.friction=[0.4,0.6]``: a dotted key sets one field of a section (``randomisation``,
+    ``reward_weights``, ``sim_config``), the rest keeping their defaults.
+
+    Unknown keys raise ``ValueError`` naming the allowed ones; the values are validated by the
+    environment's constructor (build one to check them).
+    """
+    kwargs: dict[str, Any] = {}
+    for item in items:
+        key, sep, raw = item.partition("=")
+        if not sep or not key:
+            raise ValueError(f"env setting {item!r} must look like KEY=VALUE or SECTION.FIELD=VALUE")
+        top, dot, field = key.partition(".")
+        if top not in _OVERRIDABLE:
+            raise ValueError(f"env setting {item!r}: unknown key {top!r}; allowed: {sorted(_OVERRIDABLE)}")
+        if dot and top not in _SECTIONS:
+            raise ValueError(f"env setting {item!r}: {top!r} has no fields; sections: {sorted(_SECTIONS)}")
+        value = parse_value(raw)
+        if dot:
+            section = kwargs.setdefault(top, {})
+            if not isinstance(section, dict):
+                raise ValueError(f"env setting {item!r}: {top!r} was already set as a whole")
+            section[field] = value
+        else:
+            kwargs[top] = value
+    return kwargs

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import time
 from typing import Any, ClassVar
 
 import gymnasium as gym
@@ -12,12 +13,12 @@ from numpy.typing import NDArray
 
 from ..core import Design
 from ..core.design import check_range
-from ..sim import SimConfig
+from ..sim import Camera, SimConfig
 from .config import Randomisation, RewardWeights, from_mapping
-from .robot import SHAPE_RANGE, PPSRobot
+from .robot import CONTROL_PERIOD, SHAPE_RANGE, PPSRobot
 from .task import CONTACT_FORCE, InsertTask, Scenario, StepState
 
-__all__ = ["PPSInsertEnv", "DEFAULT_DESIGN", "OBS_LAYOUT"]
+__all__ = ["PPSInsertEnv", "DEFAULT_DESIGN", "INFO_KEYS", "OBS_LAYOUT", "REWARD_TERMS"]
 
 Array = NDArray[np.float64]
 
@@ -41,6 +42,39 @@ OBS_LAYOUT: dict[str, tuple[slice, float, float, str]] = {
     "previous_action": (slice(29, 33), -1.0, 1.0, "-"),
 }
 OBS_SIZE = 33
+
+#: reward term names, in the order of ``info["reward_terms"]``; each also appears flat as ``reward_<term>``
+REWARD_TERMS = ("positioning", "force", "insertion", "success", "failure", "action")
+
+#: info key -> meaning and unit; every step's info and the reset info carry exactly these keys (reset adds
+#: ``scenario``); values are floats, bools or str, so ``Monitor(info_keywords=...)`` can log any of them
+INFO_KEYS: dict[str, str] = {
+    "is_success": "bool: the peg is inserted (tip 15 mm below the hole top, on the axis within the clearance)",
+    "contact_force": "N: magnitude of the peg's contact force with the fixture after this step",
+    "peak_contact_force": "N: largest contact force so far in the episode",
+    "positioning_error": "m: free-space tracking error of the peg (tip or top against the commanded ones), "
+    "last value before the first contact",
+    "tip_lateral_error": "m: true distance of the peg tip from the hole axis",
+    "depth": "m: true depth of the peg tip below the hole top along the hole axis (negative above)",
+    "delta": "rad: measured base shape angle",
+    "stiffness": "N m/rad: rotational stiffness about y at the estimated tip (1 / the compliance observed)",
+    "physics_ok": "bool: the physics guard found no fault (a fault ends the episode as a failure)",
+    "physics_reason": "str: what the guard flagged, empty when physics_ok",
+    "reward_terms": "dict term -> reward part; the reward is their sum",
+    **{f"reward_{t}": f"float: the {t} part of the reward (as in reward_terms)" for t in REWARD_TERMS},
+}
+
+
+def _camera(
+    target: tuple[float, float, float] | None,
+    distance: float | None,
+    yaw: float | None,
+    pitch: float | None,
+    roll: float | None,
+) -> Camera:
+    """The render camera from the env's ``render_*`` kwargs (None: the default view of the whole robot)."""
+    given = {"target": target, "distance": distance, "yaw": yaw, "pitch": pitch, "roll": roll}
+    return Camera(**{k: v for k, v in given.items() if v is not None})
 
 
 class PPSInsertEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
@@ -95,6 +129,19 @@ class PPSInsertEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
     (contact force above ``damage_force``, default 50 N) or on a physics fault reported by the guard.
     Truncated by the registered time limit (200 steps of 40 ms = 8 s).
 
+    Info
+    ----
+    Every step's info and the reset info hold the keys of ``INFO_KEYS`` (the reset info adds
+    ``scenario``, the :class:`~pps_gym.envs.task.Scenario` of the episode):
+    ``is_success`` (bool), ``contact_force`` (N, after this step), ``peak_contact_force`` (N, the
+    episode's largest so far), ``positioning_error`` (m, free-space tracking error of the peg before the
+    first contact), ``tip_lateral_error`` (m, true tip distance from the hole axis), ``depth`` (m, true
+    tip depth below the hole top, negative above), ``delta`` (rad, measured shape), ``stiffness``
+    (N m/rad, rotational stiffness about y at the estimated tip), ``physics_ok`` (bool) and
+    ``physics_reason`` (str, '' when ok) from the physics guard, ``reward_terms`` (dict of the reward's
+    parts) and the same parts flat as ``reward_positioning``, ``reward_force``, ``reward_insertion``,
+    ``reward_success``, ``reward_failure`` and ``reward_action`` (zero at reset).
+
     Arguments
     ---------
     design (Design), clearance (m, [1e-4, 2e-3]), randomisation (Randomisation or mapping),
@@ -102,14 +149,28 @@ class PPSInsertEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
     [2, 90] deg, or None), damage_force (N, > 0), render_mode (None | "rgb_array" | "human"),
     render_width, render_height (pixels, 16-2048), sim_config (:class:`~pps_gym.sim.SimConfig` or a
     mapping of its fields: the physics, default 2 ms steps; its ``substeps`` and shape speed limit are
-    set by the env, and ``dt`` must divide the 40 ms control period).
+    set by the env, and ``dt`` must divide the 40 ms control period), render_target_position (x, y, z
+    in m), render_distance (m), render_yaw, render_pitch, render_roll (deg): the camera of
+    ``rgb_array`` frames and of the GUI (:class:`~pps_gym.sim.Camera`; the default shows the whole
+    robot), scenery (bool, default True: draw the visual-only rails, sliders, shape motors, floor and
+    pedestal; no effect on the dynamics).
+
+    Rendering
+    ---------
+    ``render_mode="rgb_array"``: ``render()`` returns the frame (headless, PyBullet's TinyRenderer).
+    ``render_mode="human"``: PyBullet's GUI, paced to ``render_fps`` = 25 (one frame per 40 ms step, real
+    time); it needs a display (a ``RuntimeError`` names what is missing, before PyBullet is touched).
 
     Version History
     ---------------
     v0: initial release.
     """
 
-    metadata: ClassVar[dict[str, Any]] = {"render_modes": ["human", "rgb_array"], "render_fps": 25}
+    #: ``render_fps`` is one frame per env step: 1 / ``CONTROL_PERIOD``
+    metadata: ClassVar[dict[str, Any]] = {
+        "render_modes": ["human", "rgb_array"],
+        "render_fps": round(1 / CONTROL_PERIOD),
+    }
 
     def __init__(
         self,
@@ -124,6 +185,12 @@ class PPSInsertEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
         render_width: int = 320,
         render_height: int = 240,
         sim_config: SimConfig | dict[str, Any] | None = None,
+        render_target_position: tuple[float, float, float] | None = None,
+        render_distance: float | None = None,
+        render_yaw: float | None = None,
+        render_pitch: float | None = None,
+        render_roll: float | None = None,
+        scenery: bool = True,
     ) -> None:
         self._kwargs = {k: v for k, v in locals().items() if k not in ("self", "__class__")}
         if design is not None and not isinstance(design, Design):
@@ -145,6 +212,10 @@ class PPSInsertEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
                 raise ValueError(f"{name} must be an integer in [16, 2048] pixels, got {v!r}")
         self.render_mode = render_mode
         self.render_size = (render_width, render_height)
+        self.camera = _camera(render_target_position, render_distance, render_yaw, render_pitch, render_roll)
+        if not isinstance(scenery, bool):
+            raise ValueError(f"scenery must be True or False, got {scenery!r}")
+        self._last_frame = 0.0  # time.perf_counter() of the last human-mode frame
 
         self.action_space = spaces.Box(-1.0, 1.0, (4,), np.float32)
         low = np.empty(OBS_SIZE, np.float32)
@@ -155,8 +226,16 @@ class PPSInsertEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
 
         physics = from_mapping(SimConfig, sim_config, "sim_config")
         self.robot = PPSRobot(
-            self.design, self.clearance, control_mode, fixed_shape, gui=render_mode == "human", physics=physics
+            self.design,
+            self.clearance,
+            control_mode,
+            fixed_shape,
+            gui=render_mode == "human",
+            physics=physics,
+            scenery=scenery,
         )
+        if render_mode == "human":
+            self.robot.sim.show_camera(self.camera)
         self.task = InsertTask(self.randomisation, self.reward_weights, self.clearance, self.damage_force)
         self.tip_home = self.robot.sim.peg_tip()[0]
         self._closed = False
@@ -226,7 +305,11 @@ class PPSInsertEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
         m = robot.sense(
             self.np_random, (self.randomisation.ft_noise_force, self.randomisation.ft_noise_torque), stepped=False
         )
-        info = {"is_success": False, "scenario": scenario, "delta": m["delta"], "positioning_error": 0.0}
+        health = {"ok": True, "reason": ""}
+        info = self._info(StepState(lateral, depth, 0.0, m["delta"], np.zeros(4), True), m, health, False, None)
+        info["scenario"] = scenario
+        if self.render_mode == "human":
+            self.render()
         return self._observe(m), info
 
     def _check_action(self, action: Any) -> Array:
@@ -255,7 +338,6 @@ class PPSInsertEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
         robot.apply(a)
         sim.control_step()
         self._steps += 1
-        health = sim.health()
         force = float(np.linalg.norm(sim.contact_wrench()))
         self._peak_force = max(self._peak_force, force)
         tip, axis = sim.peg_tip()
@@ -264,6 +346,7 @@ class PPSInsertEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
         self._depth, self._force = depth, force
         self._touched |= force >= CONTACT_FORCE
         m = robot.sense(self.np_random, (self.randomisation.ft_noise_force, self.randomisation.ft_noise_torque))
+        health = robot.health(in_contact=force >= CONTACT_FORCE)  # after sensing: it checks the pose estimate
         if not self._touched and depth < -0.002:
             tip_cmd, top_cmd = robot.commanded_peg_points(m["l"])
             top = tip + robot.peg.length * axis
@@ -273,24 +356,47 @@ class PPSInsertEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
         failure = self.task.is_failure(state)
         reward, terms = self.task.reward(state, success, failure)
         self._prev_action = a
-        info = {
-            "reward_terms": terms,
-            "is_success": success,
-            "contact_force": force,
-            "peak_contact_force": self._peak_force,
-            "positioning_error": self._positioning_error,
-            "tip_lateral_error": lateral,
-            "depth": depth,
-            "delta": m["delta"],
-            "stiffness": 1.0 / m["compliance_ry"],
-            "physics_ok": bool(health["ok"]),
-            "physics_reason": health["reason"],
-        }
+        info = self._info(state, m, health, success, terms)
+        if self.render_mode == "human":
+            self.render()
         return self._observe(m), reward, bool(success or failure), False, info
 
+    def _info(
+        self,
+        state: StepState,
+        m: dict[str, Any],
+        health: dict[str, Any],
+        success: bool,
+        terms: dict[str, float] | None,
+    ) -> dict[str, Any]:
+        """The step info (``INFO_KEYS``); ``terms`` None (at reset) gives zero reward terms."""
+        terms = dict(terms) if terms is not None else dict.fromkeys(REWARD_TERMS, 0.0)
+        return {
+            "is_success": bool(success),
+            "contact_force": state.contact_force,
+            "peak_contact_force": self._peak_force,
+            "positioning_error": self._positioning_error,
+            "tip_lateral_error": state.tip_lateral,
+            "depth": state.depth,
+            "delta": float(m["delta"]),
+            "stiffness": 1.0 / float(m["compliance_ry"]),
+            "physics_ok": bool(health["ok"]),
+            "physics_reason": str(health["reason"]),
+            "reward_terms": terms,
+            **{f"reward_{name}": float(value) for name, value in terms.items()},
+        }
+
     def render(self) -> NDArray[np.uint8] | None:
+        """``rgb_array``: the frame (height, width, 3) seen by the camera. ``human``: the GUI shows the
+        scene; this waits so that frames come at ``render_fps`` (real time), and returns None. Human mode
+        renders on every ``step`` and ``reset`` by itself, as Gymnasium specifies."""
         if self.render_mode == "rgb_array":
-            return self.robot.sim.render(*self.render_size)
+            return self.robot.sim.render(*self.render_size, self.camera)
+        if self.render_mode == "human":
+            wait = self._last_frame + 1.0 / self.metadata["render_fps"] - time.perf_counter()
+            if wait > 0:
+                time.sleep(wait)
+            self._last_frame = time.perf_counter()
         return None
 
     def close(self) -> None:

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -28,6 +29,10 @@ POSE_STEP = np.array([0.02, 0.1, 0.1])  # m/s, rad/s, rad/s at action +-1 (pose 
 FT_FILTER = 0.5  # first-order low-pass weight of the newest F/T sample per control step
 FT_CLIP = np.array([100.0, 100.0, 100.0, 10.0, 10.0, 10.0])  # N, N m
 FK_TOL = 1e-8  # relative tolerance of the forward kinematics: a few nanometres
+#: m: in free space, the estimated peg tip (forward kinematics of the measured inputs) stays within about
+#: 2.7 mm of the simulated one under the scripted, trained and random policies; beyond this the springs
+#: hold the mechanism away from the rigid model (a jam that the fuzz found at delta = 2 deg)
+ESTIMATE_TOLERANCE = 0.005
 
 
 def control_config(physics: SimConfig | None = None) -> SimConfig:
@@ -59,6 +64,7 @@ class PPSRobot:
         fixed_shape: float | None,
         gui: bool = False,
         physics: SimConfig | None = None,
+        scenery: bool = True,
     ) -> None:
         self.design = design
         self.control_mode = control_mode
@@ -66,7 +72,9 @@ class PPSRobot:
         self.peg = PegSpec()
         start = design if fixed_shape is None else design.with_shape(delta=fixed_shape)
         self.config = control_config(physics)
-        self.sim = InsertionSim(start, self.config, gui, peg=self.peg, hole=HoleSpec(clearance=clearance))
+        self.sim = InsertionSim(
+            start, self.config, gui, peg=self.peg, hole=HoleSpec(clearance=clearance), scenery=scenery
+        )
         self.tool = np.array([0.0, 0.0, -self.peg.length])
         self.dt = self.sim.control_dt
         # The saved state is the settled home state, whose sensor reading is the bias; read it now:
@@ -77,7 +85,24 @@ class PPSRobot:
         )
         self._reset_state()
 
+    def health(self, in_contact: bool) -> dict[str, Any]:
+        """The simulation's physics guard (:meth:`~pps_gym.sim.PPSSim.health`), plus the pose estimate
+        of the last :meth:`sense`: a fault too when no rigid pose fits the measured inputs (the estimate
+        is stale), or when, out of contact, the estimated peg tip is more than ``ESTIMATE_TOLERANCE``
+        from the simulated one (the springs hold the mechanism away from the rigid model: jammed)."""
+        health = self.sim.health()
+        if not health["ok"]:
+            return health
+        if not self.estimate_ok:
+            return {**health, "ok": False, "reason": "no rigid pose fits the measured inputs (stale pose estimate)"}
+        error = float(np.linalg.norm(self.tracker.tool_point() - self.sim.peg_tip()[0]))
+        if not in_contact and error > ESTIMATE_TOLERANCE:
+            reason = f"estimated peg tip {error * 1e3:.1f} mm from the simulated one out of contact (jammed)"
+            return {**health, "ok": False, "reason": reason}
+        return health
+
     def _reset_state(self) -> None:
+        self.estimate_ok = True
         self.l_cmd = self.sim.home_inputs.copy()
         self.q_cmd = self.sim.home_pose[2:5].copy()
         self.delta_cmd = self.sim.design.delta
@@ -126,8 +151,9 @@ class PPSRobot:
         tracker = self.tracker
         try:
             tracker.update(l, _shape(delta), tol=FK_TOL)
+            self.estimate_ok = True
         except InfeasiblePoseError:
-            pass  # keep the last estimate; the guard reports the fault
+            self.estimate_ok = False  # the estimate is the last one; health() reports the fault
         noise = np.concatenate([rng.normal(0, ft_noise[0], 3), rng.normal(0, ft_noise[1], 3)])
         raw = sim.ft_raw() if stepped else self.ft_bias
         self.ft = (1 - FT_FILTER) * self.ft + FT_FILTER * (raw - self.ft_bias + noise)

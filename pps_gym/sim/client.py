@@ -103,6 +103,7 @@ class PyBullet:
         )
         if gui:
             c.configureDebugVisualizer(pybullet.COV_ENABLE_GUI, 0)
+            c.configureDebugVisualizer(pybullet.COV_ENABLE_SHADOWS, 0)
 
     @property
     def connected(self) -> bool:

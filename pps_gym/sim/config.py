@@ -7,7 +7,7 @@ from dataclasses import dataclass, fields
 
 from ..core.design import check_range
 
-__all__ = ["LEGACY_SIM_CONFIG", "PegSpec", "SimConfig"]
+__all__ = ["LEGACY_SIM_CONFIG", "Camera", "PegSpec", "SimConfig"]
 
 
 @dataclass(frozen=True)
@@ -166,3 +166,31 @@ class PegSpec:
         check_range("friction", self.friction, 0.0, 10.0)
         if self.width >= self.length:
             raise ValueError(f"width must be below length ({self.length:g} m), got {self.width!r}")
+
+
+@dataclass(frozen=True)
+class Camera:
+    """Where frames are seen from: the point looked at (``target``, world m), the ``distance`` from it
+    (m), and ``yaw``, ``pitch``, ``roll`` (deg, PyBullet's convention: pitch < 0 looks down). The
+    default frames the whole mechanism, base to rails' ends."""
+
+    target: tuple[float, float, float] = (0.0, 0.0, 0.17)
+    distance: float = 0.68
+    yaw: float = 35.0
+    pitch: float = -20.0
+    roll: float = 0.0
+
+    def __post_init__(self) -> None:
+        try:
+            target = tuple(float(v) for v in self.target)
+        except (TypeError, ValueError):
+            target = ()
+        if len(target) != 3:
+            raise ValueError(f"render_target_position must be (x, y, z) in m, got {self.target!r}")
+        for i, v in enumerate(target):
+            check_range(f"render_target_position[{i}]", v, -10.0, 10.0)
+        object.__setattr__(self, "target", target)
+        check_range("render_distance", self.distance, 0.0, 10.0, low_open=True)
+        check_range("render_yaw", self.yaw, -360.0, 360.0)
+        check_range("render_pitch", self.pitch, -90.0, 90.0)
+        check_range("render_roll", self.roll, -360.0, 360.0)

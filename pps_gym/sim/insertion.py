@@ -12,8 +12,9 @@ from numpy.typing import NDArray
 
 from ..core import Design
 from ..core.design import check_range
-from .config import PegSpec, SimConfig
+from .config import Camera, PegSpec, SimConfig
 from .pps_sim import PPSSim
+from .scenery import FLOOR_Z, add_floor, pedestal_visual
 
 __all__ = ["HoleSpec", "InsertionSim"]
 
@@ -85,9 +86,10 @@ class InsertionSim(PPSSim):
         peg: PegSpec | None = None,
         hole: HoleSpec | None = None,
         settle_steps: int = 1000,
+        scenery: bool = True,
     ) -> None:
         self.hole_spec = hole or HoleSpec()
-        super().__init__(design, config, gui, home, peg or PegSpec(), settle_steps)
+        super().__init__(design, config, gui, home, peg or PegSpec(), settle_steps, scenery)
 
     def _build_extras(self) -> None:
         c = self._pb.client
@@ -99,12 +101,23 @@ class InsertionSim(PPSSim):
             collisionFramePositions=pos,
             collisionFrameOrientations=orn,
         )
+        colours = [[0.45, 0.55, 0.6, 1.0]] * len(half)
+        vis_half, vis_pos, vis_orn = list(half), list(pos), list(orn)
+        if self.scenery:  # a pedestal from under the fixture down to the floor, and the floor
+            spec = self.hole_spec
+            height = float(self.home_pose[2]) - self.peg.length - spec.depth - 0.005 - FLOOR_Z
+            box_half, box_pos = pedestal_visual(-spec.depth - 0.005, max(height, 0.0), spec.outer / 3)
+            vis_half.append(box_half)
+            vis_pos.append(box_pos)
+            vis_orn.append([0.0, 0.0, 0.0, 1.0])
+            colours = [*colours, [0.55, 0.55, 0.58, 1.0]]
+            self._pb.bodies["floor"] = add_floor(c)
         vis = c.createVisualShapeArray(
-            [pybullet.GEOM_BOX] * len(half),
-            halfExtents=half,
-            visualFramePositions=pos,
-            visualFrameOrientations=orn,
-            rgbaColors=[[0.45, 0.55, 0.6, 1.0]] * len(half),
+            [pybullet.GEOM_BOX] * len(vis_half),
+            halfExtents=vis_half,
+            visualFramePositions=vis_pos,
+            visualFrameOrientations=vis_orn,
+            rgbaColors=colours,
         )
         body = c.createMultiBody(
             baseMass=0.0, baseCollisionShapeIndex=col, baseVisualShapeIndex=vis, basePosition=[0.0, 0.0, -1.0]
@@ -163,20 +176,23 @@ class InsertionSim(PPSSim):
             total += pt[9] * np.array(pt[7]) + pt[10] * np.array(pt[11]) + pt[12] * np.array(pt[13])
         return total
 
-    def render(self, width: int = 320, height: int = 240) -> NDArray[np.uint8]:
-        """RGB image (height, width, 3) of the peg and hole, headless TinyRenderer."""
+    def render(self, width: int, height: int, camera: Camera) -> NDArray[np.uint8]:
+        """RGB image (height, width, 3) seen by ``camera``: TinyRenderer headless, OpenGL in the GUI."""
         c = self._pb.client
-        target, _ = self.hole_frame()
         view = c.computeViewMatrixFromYawPitchRoll(
-            cameraTargetPosition=(target + np.array([0.0, 0.0, 0.04])).tolist(),
-            distance=0.35,
-            yaw=30.0,
-            pitch=-20.0,
-            roll=0.0,
+            cameraTargetPosition=list(camera.target),
+            distance=camera.distance,
+            yaw=camera.yaw,
+            pitch=camera.pitch,
+            roll=camera.roll,
             upAxisIndex=2,
         )
-        proj = c.computeProjectionMatrixFOV(fov=45.0, aspect=width / height, nearVal=0.01, farVal=2.0)
+        proj = c.computeProjectionMatrixFOV(fov=45.0, aspect=width / height, nearVal=0.01, farVal=5.0)
         renderer = pybullet.ER_BULLET_HARDWARE_OPENGL if self._pb.gui else pybullet.ER_TINY_RENDERER
         img = c.getCameraImage(width, height, view, proj, renderer=renderer)
         rgba = np.reshape(np.asarray(img[2], dtype=np.uint8), (height, width, 4))
         return rgba[..., :3].copy()
+
+    def show_camera(self, camera: Camera) -> None:
+        """Point the GUI's camera (human mode) like ``camera``."""
+        self._pb.client.resetDebugVisualizerCamera(camera.distance, camera.yaw, camera.pitch, list(camera.target))

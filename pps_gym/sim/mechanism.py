@@ -21,6 +21,7 @@ import pybullet
 
 from ..core import Design, limb_axes, triangle_points
 from .config import PegSpec, SimConfig
+from .scenery import mechanism_visuals
 
 __all__ = ["Mechanism", "build_mechanism"]
 
@@ -42,8 +43,12 @@ class Mechanism:
     shape: list[int] = field(default_factory=list)
 
 
-def build_mechanism(client: Any, design: Design, config: SimConfig, peg: PegSpec | None = None) -> Mechanism:
+def build_mechanism(
+    client: Any, design: Design, config: SimConfig, peg: PegSpec | None = None, scenery: bool = True
+) -> Mechanism:
     """Create the multibody in ``client`` (a BulletClient) and return its handles.
+
+    ``scenery`` adds the visual-only rails, rods and shape motors (:mod:`~pps_gym.sim.scenery`).
 
     With ``peg``, a link ``peg`` is fixed under the MP (joint frame at the MP centre, MP axes) with a
     force/torque sensor on its joint; its collision box is the only collidable part of the mechanism.
@@ -54,27 +59,7 @@ def build_mechanism(client: Any, design: Design, config: SimConfig, peg: PegSpec
     f0, g0, n0 = (v[1] for v in limb_axes(0.0, design.gamma))  # limbs 2 and 3 in their arm frames
     r_mp = design.a / np.sqrt(3.0)
 
-    def vis(shape: int, **kw: Any) -> int:
-        return int(c.createVisualShape(shape, **kw))
-
-    v_car = vis(pybullet.GEOM_BOX, halfExtents=[0.015, 0.015, 0.015], rgbaColor=[0.2, 0.4, 0.8, 1])
-    v_con = vis(pybullet.GEOM_BOX, halfExtents=[0.01, 0.01, 0.01], rgbaColor=[0.8, 0.5, 0.2, 1])
-    v_sli = vis(pybullet.GEOM_SPHERE, radius=0.01, rgbaColor=[0.3, 0.3, 0.3, 1])
-    v_arm = vis(pybullet.GEOM_BOX, halfExtents=[0.03, 0.01, 0.005], rgbaColor=[0.5, 0.5, 0.5, 1])
-    v_mp = vis(
-        pybullet.GEOM_CYLINDER,
-        radius=r_mp,
-        length=0.01,
-        rgbaColor=[0.7, 0.7, 0.75, 1],
-        visualFramePosition=list(-a_pts[0]),
-    )
-    v_base = vis(
-        pybullet.GEOM_CYLINDER,
-        radius=design.b / np.sqrt(3.0) * 1.2,
-        length=0.01,
-        rgbaColor=[0.35, 0.35, 0.4, 1],
-        visualFramePosition=[0, 0, -0.01],
-    )
+    vis = mechanism_visuals(c, design, peg, scenery)
 
     # Collision shapes give each link its inertia; collisions of the mechanism's links are filtered out.
     s_small = int(c.createCollisionShape(pybullet.GEOM_SPHERE, radius=0.02))
@@ -106,37 +91,58 @@ def build_mechanism(client: Any, design: Design, config: SimConfig, peg: PegSpec
 
     zero3, z_axis = np.zeros(3), np.array([0.0, 0.0, 1.0])
     add("driver_1", None, config.carriage_mass, -1, b_pts[0], pybullet.JOINT_PRISMATIC, f1, s_small)
-    add("carriage_1", "driver_1", config.carriage_mass, v_car, zero3, pybullet.JOINT_PRISMATIC, f1, s_small)
-    add("constraint_1", "carriage_1", config.constraint_link_mass, v_con, zero3, pybullet.JOINT_PRISMATIC, n1, s_small)
-    add("slider_1", "constraint_1", config.slider_mass, v_sli, zero3, pybullet.JOINT_PRISMATIC, g1, s_small)
-    add("platform", "slider_1", config.mp_mass, v_mp, zero3, pybullet.JOINT_SPHERICAL, z_axis, s_mp)
+    add("carriage_1", "driver_1", config.carriage_mass, vis["carriage"], zero3, pybullet.JOINT_PRISMATIC, f1, s_small)
+    add(
+        "constraint_1",
+        "carriage_1",
+        config.constraint_link_mass,
+        vis["constraint"],
+        zero3,
+        pybullet.JOINT_PRISMATIC,
+        n1,
+        s_small,
+    )
+    add("slider_1", "constraint_1", config.slider_mass, vis["slider_1"], zero3, pybullet.JOINT_PRISMATIC, g1, s_small)
+    add("platform", "slider_1", config.mp_mass, vis["platform"], zero3, pybullet.JOINT_SPHERICAL, z_axis, s_mp)
     if peg is not None:  # listed right after its parent: PyBullet stores links depth first
         half = [peg.width / 2, peg.width / 2, peg.length / 2]
         s_peg = int(
             c.createCollisionShape(pybullet.GEOM_BOX, halfExtents=half, collisionFramePosition=[0, 0, -peg.length / 2])
         )
-        v_peg = vis(
-            pybullet.GEOM_BOX,
-            halfExtents=half,
-            rgbaColor=[0.85, 0.7, 0.2, 1],
-            visualFramePosition=[0, 0, -peg.length / 2],
-        )
-        add("peg", "platform", peg.mass, v_peg, -a_pts[0], pybullet.JOINT_FIXED, z_axis, s_peg)
+        add("peg", "platform", peg.mass, vis["peg"], -a_pts[0], pybullet.JOINT_FIXED, z_axis, s_peg)
     for k in (2, 3):
-        add(f"arm_{k}", None, config.arm_mass, v_arm, b_pts[k - 1], pybullet.JOINT_REVOLUTE, z_axis, s_arm)
+        add(f"arm_{k}", None, config.arm_mass, vis["arm"], b_pts[k - 1], pybullet.JOINT_REVOLUTE, z_axis, s_arm)
         add(f"driver_{k}", f"arm_{k}", config.carriage_mass, -1, zero3, pybullet.JOINT_PRISMATIC, f0, s_small)
-        add(f"carriage_{k}", f"driver_{k}", config.carriage_mass, v_car, zero3, pybullet.JOINT_PRISMATIC, f0, s_small)
+        add(
+            f"carriage_{k}",
+            f"driver_{k}",
+            config.carriage_mass,
+            vis["carriage"],
+            zero3,
+            pybullet.JOINT_PRISMATIC,
+            f0,
+            s_small,
+        )
         add(
             f"constraint_{k}",
             f"carriage_{k}",
             config.constraint_link_mass,
-            v_con,
+            vis["constraint"],
             zero3,
             pybullet.JOINT_PRISMATIC,
             n0,
             s_small,
         )
-        add(f"slider_{k}", f"constraint_{k}", config.slider_mass, v_sli, zero3, pybullet.JOINT_PRISMATIC, g0, s_small)
+        add(
+            f"slider_{k}",
+            f"constraint_{k}",
+            config.slider_mass,
+            vis["slider_23"],
+            zero3,
+            pybullet.JOINT_PRISMATIC,
+            g0,
+            s_small,
+        )
 
     n = len(names)
     inertial_pos = [[0.0, 0.0, 0.0]] * n
@@ -146,7 +152,7 @@ def build_mechanism(client: Any, design: Design, config: SimConfig, peg: PegSpec
     body = c.createMultiBody(
         baseMass=0.0,
         baseCollisionShapeIndex=-1,
-        baseVisualShapeIndex=v_base,
+        baseVisualShapeIndex=vis["base"],
         basePosition=[0.0, 0.0, 0.0],
         linkMasses=masses,
         linkCollisionShapeIndices=shapes,

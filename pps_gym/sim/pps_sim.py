@@ -53,15 +53,17 @@ class PPSSim:
         home: tuple[float, float, float] = (0.3, 0.0, 0.0),
         peg: PegSpec | None = None,
         settle_steps: int = 0,
+        scenery: bool = True,
     ) -> None:
         self.design = design
+        self.scenery = scenery
         self.config = config or SimConfig()
         self.peg = peg
         cfg = self.config
         self._pb = PyBullet(cfg.dt, cfg.substeps, gui, cfg.solver_iterations, cfg.erp, cfg.solver_residual_threshold)
         c = self._pb.client
         c.setGravity(0.0, 0.0, self.config.gravity)
-        self.mech: Mechanism = build_mechanism(c, design, self.config, peg)
+        self.mech: Mechanism = build_mechanism(c, design, self.config, peg, scenery)
         self._pb.bodies["pps"] = self.mech.body
         if design.delta == 0.0:
             self.home_pose = np.asarray(pose_delta0(design, *home), dtype=float)

@@ -3,9 +3,9 @@ import math
 import gymnasium as gym
 import numpy as np
 import pytest
+from pps_agents.baselines import POLICIES, ScriptedPolicy, run_episodes, summary_table
 
 import pps_gym  # noqa: F401
-from agents.baselines import POLICIES, ScriptedPolicy, run_episodes, summary_table
 from pps_gym.envs import OBS_LAYOUT
 
 SCENARIO = {
@@ -64,7 +64,7 @@ def test_policy_rejects_bad_arguments():
 
 
 def test_cli_runs_on_either_physics(capsys):
-    from agents.baselines import main
+    from pps_agents.baselines import main
 
     for physics in ("default", "legacy"):
         assert main(["--episodes", "1", "--policies", "stiff", "--physics", physics]) == 0

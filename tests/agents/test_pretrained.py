@@ -2,29 +2,46 @@
 
 import numpy as np
 import yaml
-
-from agents.config import load_train_config
-from agents.evaluate import PRETRAINED, TrainedPolicy, evaluate, run_dir, targets, training_steps
+from pps_agents.config import load_train_config
+from pps_agents.evaluate import PRETRAINED, evaluate, targets, training_steps
+from pps_agents.policies import TrainedPolicy, find_run
 
 
 def test_shipped_run_is_complete_and_small():
     for name in ("model.zip", "vecnormalize.pkl", "config.yaml", "pretrain.yaml", "eval_log.csv"):
         assert (PRETRAINED / name).exists(), name
     assert sum(p.stat().st_size for p in PRETRAINED.iterdir()) < 1_000_000
-    assert run_dir("pretrained") == PRETRAINED
+    run = find_run("pretrained")
+    assert run.folder == PRETRAINED and run.model == PRETRAINED / "model.zip"
+    assert run.vecnormalize == PRETRAINED / "vecnormalize.pkl"
 
 
 def test_shipped_policy_comes_from_the_default_config():
     saved = yaml.safe_load((PRETRAINED / "config.yaml").read_text())
     assert saved["PPS-Insert-v0"] == load_train_config()
-    demo, ppo = training_steps(PRETRAINED)
+    demo, ppo = training_steps("pretrained")
     assert 0 < demo and demo + ppo <= saved["PPS-Insert-v0"]["n_timesteps"] + 2048  # PPO rounds up to a rollout
 
 
-def test_shipped_policy_acts_and_the_target_report_reads_its_rows():
-    policy = TrainedPolicy(PRETRAINED)
-    action = policy(np.zeros(33, np.float32))
+def test_shipped_policy_normalises_through_sb3s_vecnormalize():
+    import gymnasium as gym
+    from stable_baselines3.common.vec_env import VecNormalize
+
+    env = gym.make("PPS-Insert-v0")
+    policy = TrainedPolicy(find_run("pretrained"), env)
+    obs, _ = env.reset(seed=3)
+    assert isinstance(policy.normalisation, VecNormalize) and not policy.normalisation.training
+    stats = policy.normalisation.obs_rms
+    expected = np.clip((obs - stats.mean) / np.sqrt(stats.var + policy.normalisation.epsilon), -10, 10)
+    np.testing.assert_allclose(policy.normalisation.normalize_obs(obs), expected, rtol=1e-6)
+    before = stats.mean.copy()
+    action = policy(obs)
     assert action.shape == (4,) and np.all(np.abs(action) <= 1.0)
+    np.testing.assert_array_equal(policy.normalisation.obs_rms.mean, before)  # frozen statistics
+    env.close()
+
+
+def test_shipped_policy_acts_and_the_target_report_reads_its_rows():
     rows = evaluate(["pretrained", "stiff", "switch"], episodes=1, seed=424242, workers=1)
     report = targets(rows, "pretrained")
     assert report.count("- [") == 7 and "on 1 episodes" in report

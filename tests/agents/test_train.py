@@ -3,11 +3,10 @@
 import numpy as np
 import pytest
 import yaml
-
-from agents.config import apply_overrides, load_train_config, validate_train_config
-from agents.evaluate import evaluate, summary, wilson_interval
-from agents.evaluate import main as eval_main
-from agents.train import latest_checkpoint, train
+from pps_agents.config import apply_overrides, load_train_config, validate_train_config
+from pps_agents.evaluate import evaluate, summary, wilson_interval
+from pps_agents.evaluate import main as eval_main
+from pps_agents.train import latest_checkpoint, train
 
 SMALL = [
     "n_envs=2",
@@ -97,11 +96,10 @@ def test_config_accepts_no_pretrain():
 
 
 def test_warm_start_fits_the_demonstrations():
+    from pps_agents.pretrain import collect_demonstrations, warm_start
     from stable_baselines3 import PPO
     from stable_baselines3.common.env_util import make_vec_env
     from stable_baselines3.common.vec_env import VecNormalize
-
-    from agents.pretrain import collect_demonstrations, warm_start
 
     demos = collect_demonstrations("switch", 2, seed=77)
     assert demos.steps == len(demos.obs) == len(demos.rewards) and demos.starts.sum() == 2
@@ -120,7 +118,7 @@ def test_warm_start_fits_the_demonstrations():
 
 
 def test_demonstrations_do_not_depend_on_the_worker_count():
-    from agents.pretrain import collect_demonstrations
+    from pps_agents.pretrain import collect_demonstrations
 
     one = collect_demonstrations("switch", 3, seed=55, workers=1)
     two = collect_demonstrations("switch", 3, seed=55, workers=2)
@@ -147,7 +145,7 @@ def test_wilson_interval():
 
 @pytest.mark.parametrize("vec_env", ["subproc", "pinned"])
 def test_subprocess_workers_build_the_env(vec_env):
-    from agents.train import _vec_envs
+    from pps_agents.train import _vec_envs
 
     cfg = apply_overrides(load_train_config(), ["n_envs=3", f"vec_env={vec_env}"])
     venv, eval_env = _vec_envs(cfg, seed=0)

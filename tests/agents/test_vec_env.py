@@ -3,11 +3,11 @@
 import gymnasium as gym
 import numpy as np
 import pytest
+from pps_agents.vec_env import PinnedSubprocVecEnv, _groups, learner_threads
 from stable_baselines3.common.env_util import make_vec_env
 from stable_baselines3.common.monitor import Monitor
 from stable_baselines3.common.vec_env import DummyVecEnv
 
-from agents.vec_env import PinnedSubprocVecEnv, _groups, learner_threads
 from pps_gym.envs.vector import available_cpus
 
 

@@ -9,6 +9,7 @@ from gymnasium.utils.env_checker import check_env
 
 import pps_gym
 from pps_gym.envs import OBS_LAYOUT, PPSInsertEnv, load_env_config
+from pps_gym.envs.insert_env import INFO_KEYS, REWARD_TERMS
 
 ENV_IDS = sorted(pps_gym.ENVIRONMENTS)
 ROOT = pathlib.Path(__file__).resolve().parents[2]
@@ -71,22 +72,40 @@ def test_two_envs_are_exactly_deterministic_and_reset_replays():
     b.close()
 
 
-def test_info_carries_the_reward_terms_and_metrics(env):
-    env.reset(seed=1)
+def test_info_carries_the_documented_keys_at_reset_and_step(env):
+    _, reset_info = env.reset(seed=1)
     _, reward, _, _, info = env.step(np.zeros(4, np.float32))
-    for key in (
-        "reward_terms",
-        "is_success",
-        "contact_force",
-        "peak_contact_force",
-        "positioning_error",
-        "delta",
-        "stiffness",
-        "physics_ok",
-    ):
-        assert key in info
+    assert set(info) == set(INFO_KEYS)
+    assert set(reset_info) == set(INFO_KEYS) | {"scenario"}
+    assert set(info["reward_terms"]) == set(REWARD_TERMS)
     assert reward == pytest.approx(sum(info["reward_terms"].values()))
-    assert set(info["reward_terms"]) == {"positioning", "force", "insertion", "success", "failure", "action"}
+    for term, value in info["reward_terms"].items():
+        assert info[f"reward_{term}"] == value
+        assert reset_info[f"reward_{term}"] == 0.0
+    doc = PPSInsertEnv.__doc__
+    for key in INFO_KEYS:
+        assert f"``{key}``" in doc, key
+    scalar = (bool, float, str)
+    assert all(isinstance(info[k], scalar) for k in INFO_KEYS if k != "reward_terms")
+
+
+def test_render_fps_is_one_frame_per_env_step(env):
+    assert env.metadata["render_fps"] * env.unwrapped.dt == pytest.approx(1.0)
+
+
+def test_monitor_logs_the_flat_reward_terms(tmp_path):
+    from stable_baselines3.common.monitor import Monitor
+
+    keys = ("is_success", "reward_insertion", "reward_force")
+    e = Monitor(gym.make("PPS-Insert-v0"), str(tmp_path / "m"), info_keywords=keys)
+    e.reset(seed=5)
+    done = False
+    while not done:
+        _, _, terminated, truncated, _ = e.step(np.array([0.0, 0.0, 0.0, 0.0], np.float32))
+        done = terminated or truncated
+    e.close()
+    header = (tmp_path / "m.monitor.csv").read_text().splitlines()[1]
+    assert header.split(",")[3:] == list(keys)
 
 
 @pytest.mark.parametrize("bad", [np.zeros(3), np.array([0.0, np.nan, 0.0, 0.0]), np.array([np.inf, 0, 0, 0])])
@@ -130,6 +149,10 @@ def test_explicit_scenario_and_fixed_shape():
         ({"reward_weights": {"success": -1.0}}, "success must be in"),
         ({"render_mode": "ansi"}, "render_mode must be"),
         ({"render_width": 8}, "render_width must be an integer"),
+        ({"render_pitch": -120.0}, r"render_pitch must be in \[-90, 90\], got -120.0"),
+        ({"render_distance": 0.0}, r"render_distance must be in \(0, 10\]"),
+        ({"render_target_position": (0.0, 0.1)}, r"render_target_position must be \(x, y, z\) in m"),
+        ({"scenery": "yes"}, "scenery must be True or False"),
         ({"sim_config": {"dtt": 1e-3}}, r"sim_config has unknown keys \['dtt'\]"),
         (
             {"sim_config": {"dt": 3e-3, "constraint_link_mass": 2.0, "carriage_mass": 1.0}},

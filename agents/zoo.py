@@ -1,0 +1,122 @@
+"""rl-zoo3 interoperability: the zoo's hyperparameter file from a pps-train config, and a saved run in
+the zoo's folder layout so that ``rl_zoo3.enjoy`` plays it with its normalisation.
+
+``python -m pps_agents.zoo config`` prints ``configs/rl_zoo3/ppo.yml`` (derived from
+``configs/ppo_insert.yaml``; a test keeps the two equal). ``python -m pps_agents.zoo export pretrained
+--folder logs`` writes ``logs/ppo/PPS-Insert-v0_<N>/`` (``PPS-Insert-v0.zip``, and in
+``PPS-Insert-v0/`` the ``vecnormalize.pkl`` and a flat ``config.yml`` with ``normalize``), then::
+
+    python -m rl_zoo3.enjoy --algo ppo --env PPS-Insert-v0 --gym-packages pps_gym -f logs --exp-id <N>
+
+What the zoo's format cannot express: the behaviour-cloning warm start (``pretrain``), the pinned
+vector env (``vec_env``, ``vec_env_kwargs``, ``torch_threads``) and the held-out evaluation seeds
+(``eval_*``); see the README.
+"""
+
+from __future__ import annotations
+
+import argparse
+import re
+import shutil
+import sys
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from .config import load_train_config
+from .policies import ENV_ID, find_run
+from .resources import package_path
+
+__all__ = ["ZOO_CONFIG", "export_run", "zoo_hyperparameters", "main"]
+
+ZOO_CONFIG = package_path("configs", "rl_zoo3", "ppo.yml")
+ALGO = "ppo"
+
+
+def zoo_hyperparameters(cfg: dict[str, Any]) -> dict[str, Any]:
+    """The flat rl-zoo3 hyperparameters (one env id's entry) of a validated pps-train config."""
+    flat: dict[str, Any] = {
+        "n_envs": cfg["n_envs"],
+        "n_timesteps": cfg["n_timesteps"],
+        "policy": cfg["policy"],
+        # as a string: the zoo then plays with raw rewards (it sets norm_reward from --norm-reward)
+        "normalize": _call("dict", cfg["normalize"]) if cfg["normalize"] else False,
+        "policy_kwargs": dict(cfg["policy_kwargs"]),
+    }
+    if cfg["env_kwargs"]:
+        flat["env_kwargs"] = dict(cfg["env_kwargs"])
+    flat.update(cfg["hyperparameters"])
+    return flat
+
+
+def _call(name: str, kwargs: dict[str, Any]) -> str:
+    """``name(k=v, ...)`` with Python literals: the string form the zoo evaluates."""
+    return f"{name}({', '.join(f'{k}={v!r}' for k, v in kwargs.items())})"
+
+
+def _next_experiment(folder: Path) -> Path:
+    """``folder/ppo/PPS-Insert-v0_<N>`` with N one above the highest there (the zoo's numbering)."""
+    ids = [0]
+    for path in (folder / ALGO).glob(f"{ENV_ID}_*"):
+        m = re.fullmatch(rf"{re.escape(ENV_ID)}_(\d+)", path.name)
+        if m and path.is_dir():
+            ids.append(int(m.group(1)))
+    return folder / ALGO / f"{ENV_ID}_{max(ids) + 1}"
+
+
+def export_run(spec: str, folder: Path) -> Path:
+    """Copy a pps-train run (``pretrained`` or a run directory) into rl-zoo3's layout under ``folder``;
+    returns the experiment folder."""
+    run = find_run(spec)
+    saved = run.folder / "config.yaml"
+    if not saved.exists():
+        raise ValueError(f"{spec!r} has no config.yaml: only pps-train runs can be exported")
+    cfg = yaml.safe_load(saved.read_text())[ENV_ID]
+    exp = _next_experiment(folder)
+    stats = exp / ENV_ID
+    stats.mkdir(parents=True)
+    shutil.copyfile(run.model, exp / f"{ENV_ID}.zip")
+    if run.vecnormalize is not None:
+        shutil.copyfile(run.vecnormalize, stats / "vecnormalize.pkl")
+    (stats / "config.yml").write_text(yaml.safe_dump(zoo_hyperparameters(cfg), sort_keys=True))
+    return exp
+
+
+def config_text() -> str:
+    """The text of ``configs/rl_zoo3/ppo.yml``: the default pps-train config in the zoo's format."""
+    header = (
+        "# rl-zoo3 hyperparameters for PPS-Insert-v0, derived from configs/ppo_insert.yaml by\n"
+        "# `python -m pps_agents.zoo config` (a test keeps them equal). PPO from scratch: the zoo has no\n"
+        "# warm start. Train: python -m rl_zoo3.train --algo ppo --env PPS-Insert-v0 --gym-packages pps_gym \\\n"
+        "#   -conf configs/rl_zoo3/ppo.yml\n"
+    )
+    return header + yaml.safe_dump({ENV_ID: zoo_hyperparameters(load_train_config())}, sort_keys=False)
+
+
+def main(argv: list[str] | None = None) -> int:
+    """``python -m pps_agents.zoo {config,export}``."""
+    parser = argparse.ArgumentParser(prog="python -m pps_agents.zoo", description="rl-zoo3 interoperability")
+    sub = parser.add_subparsers(dest="command", required=True)
+    sub.add_parser("config", help="print the rl-zoo3 hyperparameter file of the default config")
+    export = sub.add_parser("export", help="copy a pps-train run into rl-zoo3's folder layout")
+    export.add_argument("run", help="'pretrained' or a pps-train run directory")
+    export.add_argument("--folder", type=Path, default=Path("logs"), help="rl-zoo3 log folder (default logs)")
+    args = parser.parse_args(argv)
+    if args.command == "config":
+        sys.stdout.write(config_text())
+        return 0
+    try:
+        exp = export_run(args.run, args.folder)
+    except ValueError as exc:
+        parser.error(str(exc))
+    exp_id = exp.name.rsplit("_", 1)[1]
+    print(
+        f"wrote {exp}; play it with: python -m rl_zoo3.enjoy --algo {ALGO} --env {ENV_ID} --gym-packages pps_gym "
+        f"-f {args.folder} --exp-id {exp_id}"
+    )
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

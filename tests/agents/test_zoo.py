@@ -1,0 +1,63 @@
+"""rl-zoo3: its hyperparameter file trains, and rl_zoo3.enjoy plays runs with their normalisation."""
+
+from __future__ import annotations
+
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import yaml
+from pps_agents.config import load_train_config
+from pps_agents.policies import TrainedPolicy, find_run
+from pps_agents.zoo import ZOO_CONFIG, config_text, export_run, main, zoo_hyperparameters
+
+ENV = ["--algo", "ppo", "--env", "PPS-Insert-v0", "--gym-packages", "pps_gym"]
+
+
+def _zoo(module: str, args: list[str], cwd: Path) -> str:
+    done = subprocess.run(
+        [sys.executable, "-m", f"rl_zoo3.{module}", *ENV, *args], cwd=cwd, capture_output=True, text=True, timeout=600
+    )
+    assert done.returncode == 0, done.stdout[-3000:] + done.stderr[-3000:]
+    return done.stdout
+
+
+def test_zoo_file_is_the_default_config_in_the_zoos_format():
+    assert ZOO_CONFIG.read_text() == config_text()
+    entry = yaml.safe_load(ZOO_CONFIG.read_text())["PPS-Insert-v0"]
+    cfg = load_train_config()
+    assert entry == zoo_hyperparameters(cfg)
+    assert {k: entry[k] for k in cfg["hyperparameters"]} == cfg["hyperparameters"]
+    assert entry["normalize"] == "dict(norm_obs=True, norm_reward=True, clip_obs=10.0, gamma=0.99)"
+    assert eval(entry["normalize"]) == cfg["normalize"]  # the zoo evaluates the string
+    assert "pretrain" not in entry and "vec_env" not in entry
+
+
+def test_rl_zoo3_trains_from_the_file_and_enjoy_plays_with_normalisation(tmp_path):
+    tiny = ["-n", "256", "--seed", "1", "--eval-freq", "-1", "-params", "n_envs:2", "n_steps:64", "batch_size:64"]
+    _zoo("train", ["-conf", str(ZOO_CONFIG), "--log-folder", "logs", *tiny], tmp_path)
+    exp = tmp_path / "logs" / "ppo" / "PPS-Insert-v0_1"
+    assert (exp / "PPS-Insert-v0.zip").exists() and (exp / "PPS-Insert-v0" / "vecnormalize.pkl").exists()
+    out = _zoo("enjoy", ["-f", "logs", "--exp-id", "1", "--no-render", "-n", "60"], tmp_path)
+    assert "Loading running average" in out
+    # pps-eval reads the zoo's folder too, normalisation included
+    import gymnasium as gym
+
+    env = gym.make("PPS-Insert-v0")
+    policy = TrainedPolicy(find_run(str(exp)), env)
+    assert policy.normalisation is not None
+    obs, _ = env.reset(seed=0)
+    assert np.all(np.abs(policy(obs)) <= 1.0)
+    env.close()
+
+
+def test_exported_shipped_policy_plays_in_enjoy_with_its_normalisation(tmp_path, capsys):
+    assert main(["export", "pretrained", "--folder", str(tmp_path / "logs")]) == 0
+    assert "--exp-id 1" in capsys.readouterr().out
+    assert export_run("pretrained", tmp_path / "logs").name == "PPS-Insert-v0_2"  # the zoo's numbering
+    out = _zoo("enjoy", ["-f", "logs", "--exp-id", "1", "--no-render", "-n", "400", "--deterministic"], tmp_path)
+    assert "Loading running average" in out
+    rate = float(re.search(r"Success rate: ([\d.]+)%", out).group(1))
+    assert rate >= 80.0, out[-1000:]  # without its normalisation the shipped policy scores 0 %
