@@ -7,10 +7,10 @@ scenarios, and resets at random moments. After every step it checks:
 
 - no unexpected exception; the observation finite and inside ``observation_space``; the reward finite;
 - a step whose guard reports a fault (``physics_ok`` False) ends the episode;
-- a check of the physics from the outside finds no fault that the guard left unflagged: out of contact,
-  the estimated peg tip (forward kinematics of the measured inputs) within 10 mm of the simulated one
-  (the guard's own limit is 5 mm: this checks that it holds); the tip not through the fixture's walls
-  or floor; the MP slower than 1 m/s; everything finite;
+- a check of the physics from the outside finds no fault that the guard left unflagged: in free space
+  (the tip 2 mm above the hole top, no contact), the estimated peg tip (forward kinematics of the
+  measured inputs) within 10 mm of the simulated one (the guard's own limit is 5 mm: this checks that
+  it holds); the tip not through the fixture's walls or floor; the MP slower than 1 m/s; all finite;
 - memory stays flat (resident set size after a warm-up against the end).
 
 Prints a report and exits non-zero if any check failed.
@@ -30,12 +30,12 @@ from typing import Any
 
 import numpy as np
 
-from pps_gym.envs.task import CONTACT_FORCE
+from pps_gym.envs.task import CONTACT_FORCE, FREE_SPACE_HEIGHT
 
 __all__ = ["FuzzReport", "fuzz", "main"]
 
 ENV_ID = "PPS-Insert-v0"
-TIP_MISMATCH = 0.01  # m: out of contact, the forward kinematics of the measured inputs against the simulated tip
+TIP_MISMATCH = 0.01  # m: in free space, the forward kinematics of the measured inputs against the simulated tip
 WALL_MARGIN = 0.001  # m: how far the tip may pass a wall or the floor before it counts as through it
 MAX_MP_SPEED = 1.0  # m/s: far above anything the 0.02 m/s actuators can drive
 STRATEGIES = ("bang_bang", "out_of_range", "huge", "uniform", "constant_extreme", "zero")
@@ -118,19 +118,21 @@ def independent_fault(env: Any, previous_position: np.ndarray | None) -> str:
     if not np.all(np.isfinite(pose)):
         return "non-finite MP pose"
     tip, _ = sim.peg_tip()
+    lateral, depth = unwrapped._hole_state(tip)
     # compared at the tip: the compliant shapes swing the MP about the remote centre of compliance there
     # (free-space MP rotations of 0.1-0.2 rad at delta = 2 deg), which the measured inputs cannot show.
-    # Out of contact only: in contact near delta = 0 the deflection is large and nonlinear (a 6-10 N
-    # contact moved the tip 4-10 mm from the rigid estimate, and the linear compliance predicted 4-8 mm)
-    if float(np.linalg.norm(sim.contact_wrench())) < CONTACT_FORCE:
+    # In free space only: in or near the hole at delta = 2 deg a 6-10 N contact moved the tip 4-10 mm
+    # from the rigid estimate (nonlinearly: the linear compliance predicted 4-8 mm), and the peg stays
+    # deflected between contacts
+    free = depth < -FREE_SPACE_HEIGHT and float(np.linalg.norm(sim.contact_wrench())) < CONTACT_FORCE
+    if free:
         mismatch = float(np.linalg.norm(unwrapped.robot.tracker.tool_point() - tip))
         if mismatch > TIP_MISMATCH:
-            return f"peg tip {mismatch * 1e3:.1f} mm from the forward kinematics of the measured inputs, out of contact"
+            return f"peg tip {mismatch * 1e3:.1f} mm from the forward kinematics of its measured inputs in free space"
     if previous_position is not None:
         speed = float(np.linalg.norm(pose[:3] - previous_position)) / unwrapped.dt
         if speed > MAX_MP_SPEED:
             return f"MP speed {speed:.2f} m/s"
-    lateral, depth = unwrapped._hole_state(tip)
     spec = sim.hole_spec
     if depth > spec.depth + WALL_MARGIN:
         return f"peg tip {depth * 1e3:.1f} mm below the hole top: through the floor"

@@ -16,7 +16,7 @@ from ..core.design import check_range
 from ..sim import Camera, SimConfig
 from .config import Randomisation, RewardWeights, from_mapping
 from .robot import CONTROL_PERIOD, SHAPE_RANGE, PPSRobot
-from .task import CONTACT_FORCE, InsertTask, Scenario, StepState
+from .task import CONTACT_FORCE, FREE_SPACE_HEIGHT, InsertTask, Scenario, StepState
 
 __all__ = ["PPSInsertEnv", "DEFAULT_DESIGN", "INFO_KEYS", "OBS_LAYOUT", "REWARD_TERMS"]
 
@@ -325,7 +325,7 @@ class PPSInsertEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
             raise RuntimeError("call reset() before step()")
         a = self._check_action(action)
         robot, sim = self.robot, self.robot.sim
-        free = self._depth < -0.002 and self._force < CONTACT_FORCE
+        free = self._depth < -FREE_SPACE_HEIGHT and self._force < CONTACT_FORCE
         if free and self.randomisation.disturbance_force > 0:
             if self._steps >= self._next_disturbance:
                 self._disturbance = self.task.disturbance(self.np_random)
@@ -346,8 +346,9 @@ class PPSInsertEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
         self._depth, self._force = depth, force
         self._touched |= force >= CONTACT_FORCE
         m = robot.sense(self.np_random, (self.randomisation.ft_noise_force, self.randomisation.ft_noise_torque))
-        health = robot.health(in_contact=force >= CONTACT_FORCE)  # after sensing: it checks the pose estimate
-        if not self._touched and depth < -0.002:
+        # after sensing: the health includes the pose estimate
+        health = robot.health(free_space=depth < -FREE_SPACE_HEIGHT and force < CONTACT_FORCE)
+        if not self._touched and depth < -FREE_SPACE_HEIGHT:
             tip_cmd, top_cmd = robot.commanded_peg_points(m["l"])
             top = tip + robot.peg.length * axis
             self._positioning_error = float(max(np.linalg.norm(tip - tip_cmd), np.linalg.norm(top - top_cmd)))

@@ -29,9 +29,10 @@ POSE_STEP = np.array([0.02, 0.1, 0.1])  # m/s, rad/s, rad/s at action +-1 (pose 
 FT_FILTER = 0.5  # first-order low-pass weight of the newest F/T sample per control step
 FT_CLIP = np.array([100.0, 100.0, 100.0, 10.0, 10.0, 10.0])  # N, N m
 FK_TOL = 1e-8  # relative tolerance of the forward kinematics: a few nanometres
-#: m: in free space, the estimated peg tip (forward kinematics of the measured inputs) stays within about
-#: 2.7 mm of the simulated one under the scripted, trained and random policies; beyond this the springs
-#: hold the mechanism away from the rigid model (a jam that the fuzz found at delta = 2 deg)
+#: m: in free space (tip 2 mm above the hole top, no contact) the estimated peg tip (forward kinematics
+#: of the measured inputs) stays within about 2.7 mm of the simulated one under the scripted, trained and
+#: random policies; beyond this the springs hold the mechanism away from the rigid model (a jam the fuzz
+#: found at delta = 2 deg). Not checked lower: a peg in the hole stays deflected between contacts.
 ESTIMATE_TOLERANCE = 0.005
 
 
@@ -85,10 +86,10 @@ class PPSRobot:
         )
         self._reset_state()
 
-    def health(self, in_contact: bool) -> dict[str, Any]:
+    def health(self, free_space: bool) -> dict[str, Any]:
         """The simulation's physics guard (:meth:`~pps_gym.sim.PPSSim.health`), plus the pose estimate
         of the last :meth:`sense`: a fault too when no rigid pose fits the measured inputs (the estimate
-        is stale), or when, out of contact, the estimated peg tip is more than ``ESTIMATE_TOLERANCE``
+        is stale), or when, in free space, the estimated peg tip is more than ``ESTIMATE_TOLERANCE``
         from the simulated one (the springs hold the mechanism away from the rigid model: jammed)."""
         health = self.sim.health()
         if not health["ok"]:
@@ -96,8 +97,8 @@ class PPSRobot:
         if not self.estimate_ok:
             return {**health, "ok": False, "reason": "no rigid pose fits the measured inputs (stale pose estimate)"}
         error = float(np.linalg.norm(self.tracker.tool_point() - self.sim.peg_tip()[0]))
-        if not in_contact and error > ESTIMATE_TOLERANCE:
-            reason = f"estimated peg tip {error * 1e3:.1f} mm from the simulated one out of contact (jammed)"
+        if free_space and error > ESTIMATE_TOLERANCE:
+            reason = f"estimated peg tip {error * 1e3:.1f} mm from the simulated one in free space (jammed)"
             return {**health, "ok": False, "reason": reason}
         return health
 

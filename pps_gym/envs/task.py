@@ -13,11 +13,12 @@ from numpy.typing import NDArray
 
 from .config import Randomisation, RewardWeights
 
-__all__ = ["Scenario", "StepState", "InsertTask"]
+__all__ = ["CONTACT_FORCE", "FREE_SPACE_HEIGHT", "InsertTask", "Scenario", "StepState"]
 
 Array = NDArray[np.float64]
 SUCCESS_DEPTH = 0.015  # m below the hole top along its axis
 CONTACT_FORCE = 0.5  # N: above it the peg is in contact
+FREE_SPACE_HEIGHT = 0.002  # m: a tip this far above the hole top, out of contact, is in free space
 APPROACH_DEPTH = 0.03  # m above the hole top where the depth potential starts
 LATERAL_CAP = 0.01  # m: lateral errors beyond it earn no positioning potential
 

@@ -23,7 +23,7 @@ def test_the_checks_catch_faults_the_guard_would_miss():
     tracker = env.unwrapped.robot.tracker
     z, psi, theta = tracker.q
     tracker._set((z, psi, theta + 0.2))  # an estimate far from the simulated mechanism
-    assert "from the forward kinematics of the measured inputs, out of contact" in independent_fault(env, None)
+    assert "from the forward kinematics of its measured inputs in free space" in independent_fault(env, None)
     tracker._set((z, psi, theta))
     far = env.unwrapped.robot.sim.platform_pose()[:3] + np.array([0.0, 0.0, 0.1])  # 0.1 m in one 40 ms step
     assert "MP speed" in independent_fault(env, far)
