@@ -4,7 +4,7 @@ VENV   := .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
 
-.PHONY: demo test lint bench profile-train fuzz media reproduce validate baselines train ship install clean
+.PHONY: demo test lint bench profile-train fuzz media sweep-seeds sweep-warm-start reproduce validate baselines train ship install clean
 
 # torch first, pinned to the CPU build on disk: a bare `torch` requirement would fetch a CUDA build.
 # Xvfb (Debian's xvfb) is the virtual display of the GUI tests; it is installed when missing (as root).
@@ -12,7 +12,7 @@ $(STAMP): pyproject.toml
 	command -v Xvfb >/dev/null || (apt-get update -qq && apt-get install -y -qq xvfb >/dev/null)
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install --quiet torch==2.13.0
-	$(PY) -m pip install --quiet -e ".[sim,train,dev,zoo]"
+	$(PY) -m pip install --quiet -e ".[sim,train,dev,zoo,sweep]"
 	touch $(STAMP)
 
 install: $(STAMP)
@@ -46,6 +46,14 @@ bench: $(BENCH_STAMP)
 ## profile-train: where the time of a short PPO run goes (env physics, overhead, IPC, updates, ...)
 profile-train: $(STAMP)
 	$(PY) -m benchmarks.profile_train
+
+## sweep-seeds: the default config over 5 training seeds on Ray Tune, into out/sweep_seeds (see the README)
+sweep-seeds: $(STAMP)
+	$(VENV)/bin/pps-sweep configs/sweeps/seeds.yaml --out out/sweep_seeds
+
+## sweep-warm-start: the warm start on and off, 5 seeds each, into out/sweep_warm_start (see the README)
+sweep-warm-start: $(STAMP)
+	$(VENV)/bin/pps-sweep configs/sweeps/warm_start.yaml --out out/sweep_warm_start
 
 ## fuzz: 1 M physics steps of adversarial input in both control modes, every step checked (about 2 min)
 fuzz: $(STAMP)

@@ -32,7 +32,7 @@ MAKE_ID = f"pps_gym:{ENV_ID}"  # the module prefix makes subprocess workers impo
 MONITOR_KEYS = ("is_success", "peak_contact_force")
 
 
-def _callbacks(cfg: dict[str, Any], run: Path, eval_env: Any) -> list[Any]:
+def _callbacks(cfg: dict[str, Any], run: Path, eval_env: Any, on_evaluation: Callable[[Any], None] | None) -> list[Any]:
     from stable_baselines3.common.callbacks import CheckpointCallback
 
     from .callbacks import InsertEvalCallback
@@ -42,6 +42,7 @@ def _callbacks(cfg: dict[str, Any], run: Path, eval_env: Any) -> list[Any]:
         InsertEvalCallback(
             eval_env,
             log_csv=run / "eval_log.csv",
+            on_evaluation=on_evaluation,
             n_eval_episodes=cfg["eval_episodes"],
             eval_freq=max(cfg["eval_freq"] // n_envs, 1),
             best_model_save_path=str(run / "best"),
@@ -127,7 +128,13 @@ def latest_checkpoint(run: Path) -> tuple[Path, Path | None]:
 def _pretrain(model: Any, venv: Any, cfg: dict[str, Any], run: Path, seed: int) -> None:
     pre = cfg["pretrain"]
     t0 = time.perf_counter()
-    demos = collect_demonstrations(pre["policy"], pre["episodes"], DEMO_SEED + 100_000 * seed, cfg["env_kwargs"])
+    from pps_gym.envs.vector import available_cpus
+
+    # in as many processes as step the training envs (a sweep's trial gets only its own CPUs), at most one per CPU
+    workers = max(1, min(_stepping_processes(cfg), len(available_cpus())))
+    demos = collect_demonstrations(
+        pre["policy"], pre["episodes"], DEMO_SEED + 100_000 * seed, cfg["env_kwargs"], workers
+    )
     losses = warm_start(model, venv, demos, pre["epochs"], pre["learning_rate"], seed=seed)
     record = {
         "policy": pre["policy"],
@@ -167,10 +174,12 @@ def prepare(
     seed: int,
     resume: bool = False,
     env_wrapper: Callable[[Any], Any] | None = None,
+    on_evaluation: Callable[[Any], None] | None = None,
 ) -> TrainingRun:
     """Build (or load, with ``resume``) the model, its envs and callbacks, and run the warm start.
 
-    ``env_wrapper`` wraps every training and evaluation env (outermost, after ``Monitor``).
+    ``env_wrapper`` wraps every training and evaluation env (outermost, after ``Monitor``);
+    ``on_evaluation`` gets each evaluation's :class:`~pps_agents.callbacks.EvalRecord`.
     """
     import torch
     from stable_baselines3 import PPO
@@ -202,7 +211,8 @@ def prepare(
         if cfg.get("pretrain"):
             _pretrain(model, venv, cfg, run, seed)
     remaining = max(cfg["n_timesteps"] - demo_steps(run) - model.num_timesteps, 0)
-    return TrainingRun(run, model, venv, eval_env, _callbacks(cfg, run, eval_env), remaining, resume)
+    callbacks = _callbacks(cfg, run, eval_env, on_evaluation)
+    return TrainingRun(run, model, venv, eval_env, callbacks, remaining, resume)
 
 
 def learn(prepared: TrainingRun, progress_bar: bool = True, extra_callbacks: list[Any] | None = None) -> Path:

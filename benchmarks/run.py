@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from benchmarks import bench_core, bench_env, bench_sim, bench_train
+from benchmarks import bench_core, bench_env, bench_sim, bench_sweep, bench_train
 
 
 def main() -> None:
@@ -10,6 +10,7 @@ def main() -> None:
     bench_sim.run()
     bench_env.run()
     bench_train.run()
+    bench_sweep.run()
 
 
 if __name__ == "__main__":

@@ -3,7 +3,6 @@
 import math
 
 import numpy as np
-
 from pps_agents.media import draw_readout, episode_frames, record_video, write_media
 
 

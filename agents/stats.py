@@ -1,0 +1,83 @@
+"""Statistics over training seeds, as rliable computes them (Agarwal et al., 2021), on SciPy.
+
+Scores are one number per run (a seed's final success rate or mean peak force). The interquartile mean
+(IQM) is the mean of the middle 50 % of the runs (``scipy.stats.trim_mean(x, 0.25)``, rliable's
+definition); its 95 % interval is a percentile bootstrap over runs (with one task, rliable's stratified
+bootstrap is this bootstrap). The probability of improvement of X over Y is P(X > Y) + P(X = Y) / 2 over
+all pairs of runs, with a bootstrap that resamples each configuration's runs independently. rliable
+itself is not used: its dependency ``arch`` does not import with pandas 3 (checked 2026-12-15).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy import stats
+
+__all__ = ["Estimate", "iqm", "iqm_estimate", "probability_of_improvement", "improvement_estimate"]
+
+REPS = 2000  # bootstrap resamples
+CONFIDENCE = 0.95
+
+
+@dataclass(frozen=True)
+class Estimate:
+    """A point estimate and its 95 % bootstrap interval (NaN when there are too few runs)."""
+
+    value: float
+    low: float
+    high: float
+
+    def __str__(self) -> str:
+        return f"{self.value:.3g} [{self.low:.3g}, {self.high:.3g}]"
+
+
+def iqm(scores: np.ndarray, axis: int = -1) -> np.ndarray | float:
+    """Interquartile mean: the mean of the middle 50 % (a quarter trimmed from each end)."""
+    return stats.trim_mean(scores, 0.25, axis=axis)
+
+
+def _bootstrap(samples: tuple[np.ndarray, ...], statistic, value: float, seed: int) -> Estimate:
+    if any(len(s) < 2 for s in samples):
+        return Estimate(value, float("nan"), float("nan"))
+    if all(np.ptp(s) == 0 for s in samples):  # constant runs: every resample gives the same value
+        return Estimate(value, value, value)
+    result = stats.bootstrap(
+        samples,
+        statistic,
+        n_resamples=REPS,
+        confidence_level=CONFIDENCE,
+        method="percentile",
+        vectorized=True,
+        paired=False,
+        random_state=np.random.default_rng(seed),
+    )
+    return Estimate(value, float(result.confidence_interval.low), float(result.confidence_interval.high))
+
+
+def iqm_estimate(scores: np.ndarray, seed: int = 0) -> Estimate:
+    """IQM of the runs' scores with its 95 % percentile-bootstrap interval."""
+    x = np.asarray(scores, dtype=float).ravel()
+    return _bootstrap((x,), lambda s, axis=-1: iqm(s, axis=axis), float(iqm(x)), seed)
+
+
+def probability_of_improvement(x: np.ndarray, y: np.ndarray, axis: int = -1) -> np.ndarray | float:
+    """P(X > Y) + P(X = Y) / 2 over all pairs of runs of X and Y (the Mann-Whitney U over n m); the
+    runs lie along ``axis`` (leading axes are batches, as in a vectorised bootstrap)."""
+    a = np.moveaxis(np.asarray(x, dtype=float), axis, -1)[..., :, None]
+    b = np.moveaxis(np.asarray(y, dtype=float), axis, -1)[..., None, :]
+    return ((a > b).mean(axis=(-2, -1)) + 0.5 * (a == b).mean(axis=(-2, -1)))[()]
+
+
+def improvement_estimate(x: np.ndarray, y: np.ndarray, higher_is_better: bool = True, seed: int = 0) -> Estimate:
+    """Probability that a run of X beats a run of Y (lower wins when ``higher_is_better`` is False)."""
+    a, b = (np.asarray(v, dtype=float).ravel() for v in (x, y))
+    if not higher_is_better:
+        a, b = -a, -b
+    return _bootstrap(
+        (a, b),
+        lambda s, t, axis=-1: probability_of_improvement(s, t, axis),
+        float(probability_of_improvement(a, b)),
+        seed,
+    )

@@ -1,0 +1,143 @@
+"""pps-sweep on Ray Tune: the statistics by hand, sweep-file validation, an embedded sweep with a trial
+that fails once, resume, and a two-node cluster on loopback."""
+
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import socket
+import subprocess
+import sys
+from dataclasses import replace
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+from pps_agents.stats import improvement_estimate, iqm, iqm_estimate, probability_of_improvement
+from pps_agents.sweep import load_sweep, run_sweep, run_trial
+from pps_agents.sweep_report import write_summary
+
+REPO = Path(__file__).resolve().parents[2]
+TINY = REPO / "configs" / "sweeps" / "tiny.yaml"
+
+
+def test_iqm_and_probability_of_improvement_match_hand_values():
+    # IQM of 1..8: a quarter (two runs) off each end, the mean of 3, 4, 5, 6
+    assert iqm(np.arange(1.0, 9.0)) == pytest.approx(4.5)
+    estimate = iqm_estimate(np.arange(1.0, 9.0), seed=1)
+    assert estimate.value == pytest.approx(4.5) and 1.0 <= estimate.low < 4.5 < estimate.high <= 8.0
+    assert iqm_estimate(np.arange(1.0, 9.0), seed=1) == estimate  # seeded bootstrap
+    # X = (1, 2, 3) over Y = (2, 2, 0): wins 1>0, 2>0, 3>2, 3>2, 3>0 (5 of 9), ties 2=2 twice (2 of 9)
+    assert probability_of_improvement(np.array([1.0, 2, 3]), np.array([2.0, 2, 0])) == pytest.approx(6 / 9)
+    lower = improvement_estimate([1.0, 2, 3], [2.0, 2, 0], higher_is_better=False)
+    assert lower.value == pytest.approx(3 / 9)  # 1<2 twice, 2=2 twice (half each): (2 + 1) / 9
+    assert improvement_estimate([5.0, 5.0], [1.0, 2.0]).value == 1.0
+    assert np.isnan(iqm_estimate(np.array([0.5])).low)  # one seed has no interval
+
+
+@pytest.mark.parametrize(
+    ("change", "match"),
+    [
+        ({"seedz": [1]}, r"unknown keys \['seedz'\]"),
+        ({"evaluation": {"episodes": 10, "seed": 2_000_000}}, r"overlap the demonstrations \(seed 0\) seeds"),
+        ({"evaluation": {"episodes": 10, "seed": 900_000}}, "overlap the training evaluation seeds"),
+        ({"baseline": "nope"}, r"baseline 'nope' is not one of the configurations \['default'\]"),
+        ({"cpus_per_trial": 0}, r"cpus_per_trial must be an integer in \[1, 1024\]"),
+        ({"grid": {"hyperparameters.learning_rate": [2.0]}}, r"learning_rate must be a number in \(0, 1\]"),
+        ({"random": {"x": {"normal": [0, 1]}}}, "random.x must be one of"),
+    ],
+)
+def test_bad_sweep_files_name_the_key(tmp_path, change, match):
+    data = {**yaml.safe_load(TINY.read_text()), **change}
+    path = tmp_path / "bad.yaml"
+    path.write_text(yaml.safe_dump(data))
+    with pytest.raises(ValueError, match=match):
+        load_sweep(path)
+
+
+def fail_once(config, spec, out):
+    """The trial function, except that seed 1's first attempt raises (as a crashed trial would)."""
+    marker = Path(out) / f"failed_once_s{config['seed']}"
+    if config["seed"] == 1 and not marker.exists():
+        marker.write_text("x")
+        raise RuntimeError("injected failure")
+    run_trial(config, spec, out)
+
+
+def test_embedded_sweep_retries_a_failed_trial_reports_resumes_and_summarises(tmp_path):
+    spec = load_sweep(TINY)
+    results = run_sweep(spec, tmp_path, trainable=fail_once)
+    assert (tmp_path / "failed_once_s1").exists() and not results.errors
+    finals = sorted(r.metrics["configuration"] + str(r.config["seed"]) for r in results)
+    assert finals == ["default0", "default1"] and all(r.metrics["phase"] == "final" for r in results)
+    for seed in (0, 1):  # ordinary pps-train runs, reporting at every evaluation
+        run = tmp_path / "runs" / f"default_s{seed}"
+        for name in ("config.yaml", "model.zip", "vecnormalize.pkl", "eval_log.csv", "final_eval.csv", "tb"):
+            assert (run / name).exists(), name
+        assert len((run / "eval_log.csv").read_text().splitlines()) >= 1 + 2  # evaluations every 1024 steps
+    progress = [json.loads(line) for p in (tmp_path / "tune").glob("*/result.json") for line in p.open()]
+    assert sum(p["phase"] == "training" for p in progress) >= 4 and sum(p["phase"] == "final" for p in progress) == 2
+    assert (tmp_path / "scripted_eval.csv").read_text().count("\n") == 1 + 3 * 4
+    summary = write_summary(spec, tmp_path, "pps-sweep tiny").read_text()
+    assert "`pps-sweep tiny`" in summary and "| default | 0 1 |" in summary and "switch (scripted)" in summary
+    assert (tmp_path / "learning_curves.png").exists() and (tmp_path / "summary.csv").exists()
+    with pytest.raises(ValueError, match="holds a sweep already"):
+        run_sweep(spec, tmp_path)
+    again = run_sweep(spec, tmp_path, resume=True, trainable=fail_once)  # finished trials are kept, not rerun
+    assert len(again) == 2 and not again.errors
+
+
+def _free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def test_sweep_on_a_two_node_cluster_on_loopback(tmp_path):
+    ray = shutil.which("ray", path=str(Path(sys.executable).parent))
+    address = f"127.0.0.1:{_free_port()}"
+    common = ["--num-cpus", "1", "--disable-usage-stats"]
+    env = {**os.environ, "RAY_ADDRESS": ""}
+    try:
+        subprocess.run(
+            [ray, "start", "--head", "--node-ip-address", "127.0.0.1", "--port", address.split(":")[1],
+             "--include-dashboard", "false", *common],
+            check=True, capture_output=True, env=env, timeout=120,
+        )  # fmt: skip
+        subprocess.run(
+            [ray, "start", "--address", address, "--node-ip-address", "127.0.0.1", *common],
+            check=True, capture_output=True, env=env, timeout=120,
+        )  # fmt: skip
+        sweep = tmp_path / "sweep.yaml"
+        data = yaml.safe_load(TINY.read_text())
+        data["evaluation"] = {"episodes": 2, "seed": 3_000_000}
+        sweep.write_text(yaml.safe_dump(data))
+        done = subprocess.run(
+            [str(Path(sys.executable).parent / "pps-sweep"), str(sweep), "--out", str(tmp_path / "out"),
+             "--address", address],
+            capture_output=True, text=True, env=env, timeout=600,
+        )  # fmt: skip
+        assert done.returncode == 0, done.stdout[-3000:] + done.stderr[-3000:]
+        finals = [
+            json.loads(line)
+            for p in (tmp_path / "out" / "tune").glob("*/result.json")
+            for line in p.open()
+            if '"phase": "final"' in line
+        ]
+        assert sorted(f["config"]["seed"] for f in finals) == [0, 1]
+        assert len({f["node"] for f in finals}) == 2  # one CPU per node: the trials ran on both nodes
+        assert (tmp_path / "out" / "summary.md").exists()
+    finally:
+        subprocess.run([ray, "stop", "--force"], capture_output=True, timeout=120)
+
+
+def test_spec_round_trips_for_the_trials():
+    from dataclasses import asdict
+
+    from pps_agents.sweep import _spec_from_dict
+
+    spec = load_sweep(TINY)
+    assert _spec_from_dict(asdict(spec)) == spec
+    assert replace(spec, baseline=None).labels() == ["default"]
