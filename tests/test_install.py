@@ -68,6 +68,7 @@ def test_wheel_holds_the_packages_configs_and_policy_and_no_generic_names(wheel)
         "pps_agents/configs/ppo_insert.yaml",
         "pps_agents/configs/task_insert.yaml",
         "pps_agents/configs/rl_zoo3/ppo.yml",
+        "pps_agents/configs/sweeps/seeds.yaml",
         "pps_agents/pretrained/model.zip",
         "pps_agents/pretrained/vecnormalize.pkl",
     ):
