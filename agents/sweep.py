@@ -29,6 +29,8 @@ from typing import Any
 
 import yaml
 
+from pps_gym.envs.config_io import load_mapping
+
 from .config import apply_overrides, load_train_config
 from .pretrain import DEMO_SEED
 from .resources import package_path
@@ -105,15 +107,7 @@ def _int(name: str, value: Any, low: int, high: int) -> int:
 
 def load_sweep(path: str | Path) -> SweepSpec:
     """Read and validate a sweep file; errors name the key and what is allowed."""
-    data = yaml.safe_load(Path(path).read_text())
-    if not isinstance(data, dict):
-        raise ValueError(f"{path}: a sweep file is a mapping with keys from {sorted(_KEYS)}")
-    unknown = sorted(set(data) - _KEYS)
-    if unknown:
-        raise ValueError(f"{path}: unknown keys {unknown}; allowed: {sorted(_KEYS)}")
-    for key in ("base_config", "n_timesteps", "seeds"):
-        if key not in data:
-            raise ValueError(f"{path}: missing key {key!r}")
+    data = load_mapping(path, _KEYS, required=("base_config", "n_timesteps", "seeds"))
     base = Path(data["base_config"])
     if not base.is_absolute() and not base.exists():
         base = package_path("configs", str(base))

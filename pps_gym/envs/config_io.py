@@ -5,7 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
-__all__ = ["env_overrides", "load_env_config", "parse_value"]
+__all__ = ["env_overrides", "load_env_config", "load_mapping", "parse_value"]
 
 _TOP = {"env_id", "env_kwargs"}
 _KWARGS = {
@@ -24,19 +24,29 @@ _OVERRIDABLE = (_KWARGS - {"render_mode", "render_width", "render_height"}) | {"
 _SECTIONS = {"randomisation", "reward_weights", "sim_config"}
 
 
+def load_mapping(path: str | Path, allowed: set[str], required: tuple[str, ...] = ()) -> dict[str, Any]:
+    """A YAML file's top-level mapping; a non-mapping, unknown keys or missing ``required`` keys raise
+    ``ValueError`` naming them."""
+    import yaml
+
+    data = yaml.safe_load(Path(path).read_text())
+    if not isinstance(data, dict):
+        raise ValueError(f"{path}: expected a mapping with keys from {sorted(allowed)}")
+    unknown = sorted(set(data) - allowed)
+    if unknown:
+        raise ValueError(f"{path}: unknown keys {unknown}; allowed: {sorted(allowed)}")
+    missing = [key for key in required if key not in data]
+    if missing:
+        raise ValueError(f"{path}: missing keys {missing}")
+    return data
+
+
 def load_env_config(path: str | Path) -> tuple[str, dict[str, Any]]:
     """Return ``(env_id, kwargs)`` from a YAML file; unknown keys raise ``ValueError`` naming them.
 
     The values themselves are validated by the environment's constructor.
     """
-    import yaml
-
-    data = yaml.safe_load(Path(path).read_text())
-    if not isinstance(data, dict):
-        raise ValueError(f"{path}: expected a mapping with keys {sorted(_TOP)}")
-    unknown = sorted(set(data) - _TOP)
-    if unknown:
-        raise ValueError(f"{path}: unknown keys {unknown}; allowed: {sorted(_TOP)}")
+    data = load_mapping(path, _TOP)
     kwargs = data.get("env_kwargs") or {}
     bad = sorted(set(kwargs) - _KWARGS)
     if bad:
