@@ -31,7 +31,7 @@ from .core import (
 )
 
 PAPER = {"gci_max": 0.01285, "gpi_max": 1.7321}
-K_ACTUATOR, K_CONSTRAINT = 2e4, 1e5  # N/m, the values of NOTES.md section 4
+K_ACTUATOR, K_CONSTRAINT = 2e4, 1e5  # N/m: actuator and limb-plane constraint springs, as in SimConfig
 RIDGE_RTOL = 1e-9
 
 
@@ -210,7 +210,7 @@ def build(out: Path, a: float = 0.125, n_workspace: int = 11) -> Path:
         f"| point G, eq. (63) (x = 0, z = 300 mm, theta = 1 deg) | {fmt(g_paper)} m from eq. (63) | "
         f"{fmt(axis.point)} m from the null space of Q | {cmd} |",
         f"| G at psi = theta = 0 | sqrt(3)/4 a tan(gamma) = {math.sqrt(3) / 4 * a * math.tan(g) * 1e3:.3f} mm "
-        f"below the MP centre (NOTES.md) | {(ws.z - g_level[2]) * 1e3:.3f} mm below | {cmd} |",
+        f"below the MP centre | {(ws.z - g_level[2]) * 1e3:.3f} mm below | {cmd} |",
         f"| free twist at gamma = 0, eq. (65) | translation along Z0 | {fmt(tw_g0[0])} | {cmd} |",
         "| GSI near delta = 0 (gamma = 45 deg), Fig. 10 | grows near the singular shape | "
         "delta = 1, 5, 15, 45, 90 deg: "
@@ -229,7 +229,7 @@ def build(out: Path, a: float = 0.125, n_workspace: int = 11) -> Path:
         "## Disagreements with the paper, and why",
         "",
         "**The GCI value.** At gamma = 90 deg every actuator is vertical and l_i = z_Ai, so the Jacobian does",
-        "not depend on delta (NOTES.md section 2): GCI and GPI are constant along the whole gamma = 90 deg",
+        "not depend on delta: GCI and GPI are constant along the whole gamma = 90 deg",
         "line, and D1 (T shape) and D2 (star) lie on one ridge rather than being isolated maxima. At the",
         "workspace centre J has orthogonal columns of norms sqrt(3), a/sqrt(2) and a/sqrt(2) (in mm), so",
         f"kappa_2 = a / (sqrt(6) mm) = {kap['2']:.2f} and LCI = {1 / kap['2']:.5f}; the tilts of +-2 deg barely",
@@ -256,7 +256,7 @@ def build(out: Path, a: float = 0.125, n_workspace: int = 11) -> Path:
         "**GSI near delta = 0.** The paper's GSI (eq. 12, K = J^T J on the actuated subspace, rigid",
         f"constraints) grows only mildly as delta -> 0 (gamma = 45 deg: {gsi_at(1, 45)} at 1 deg against",
         f"{gsi_at(45, 45)} at 45 deg) and jumps to infinity at delta = 0: with rigid limb-plane constraints the",
-        "MP is laterally rigid for every delta > 0 (NOTES.md section 3). Near gamma = 0 it does grow smoothly,",
+        "MP is laterally rigid for every delta > 0. Near gamma = 0 it does grow smoothly,",
         "because the actuated subspace itself loses stiffness there. The smooth growth near delta = 0 that",
         "Figure 10 suggests appears only once the constraint compliance is modelled: see the 6x6 plot below.",
         "",
@@ -265,7 +265,7 @@ def build(out: Path, a: float = 0.125, n_workspace: int = 11) -> Path:
         "- Eqs. (36)-(37) carry a stray cos(delta): from the general form (34),",
         "  l_2 = z_A2 sin(gamma) + (x_A2 - sqrt(3)/6 b) cos(gamma) / cos(delta); the printed J1 (45) inherits it.",
         "- Eqs. (39)-(40), delta = 90 deg: the constant is b/2 cos(gamma), not sqrt(3)/2 b cos(gamma)",
-        "  (y_B2 = -b/2). The offset does not change the Jacobian J2 (46). Found while testing; not in NOTES.md.",
+        "  (y_B2 = -b/2). The offset does not change the Jacobian J2 (46). Found while testing.",
         "- The workspace '-2 deg <= psi <= -2 deg' is read as [-2, +2] deg.",
         "- delta = 0 is assemblable only with a = b (psi = phi = 0); it uses (x, z, theta) and J3, eq. (47),",
         "  whose rows 2 and 3 are identical, so LCI = P_min = 0 exactly there.",

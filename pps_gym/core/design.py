@@ -5,30 +5,13 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-__all__ = ["Design", "InfeasiblePoseError", "check_finite", "check_range"]
+from .checks import check_range
+
+__all__ = ["Design", "InfeasiblePoseError"]
 
 
 class InfeasiblePoseError(ValueError):
     """A design or pose that the mechanism cannot assemble (the message says why)."""
-
-
-def check_range(name: str, value: float, low: float, high: float, *, low_open: bool = False) -> float:
-    """Return ``value`` as float, or raise ``ValueError`` naming ``name`` and the allowed range."""
-    value = float(value)
-    bad_low = value <= low if low_open else value < low
-    if not math.isfinite(value) or bad_low or value > high:
-        left = "(" if low_open else "["
-        raise ValueError(f"{name} must be in {left}{low:g}, {high:g}], got {value!r}")
-    return value
-
-
-def check_finite(name: str, value: object) -> None:
-    """Raise ``ValueError`` naming ``name`` when an array-like holds NaN or inf."""
-    import numpy as np
-
-    arr = np.asarray(value, dtype=float)
-    if not np.all(np.isfinite(arr)):
-        raise ValueError(f"{name} must be finite, got {value!r}")
 
 
 @dataclass(frozen=True)

@@ -14,7 +14,8 @@ from typing import Literal, NamedTuple
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .design import Design, check_range
+from .checks import check_range
+from .design import Design
 from .geometry import actuator_axes
 from .kinematics import _pose_rates, actuator_jacobian_from, parasitic_motion
 from .linalg3 import det3, sym3_eigvalsh

@@ -14,7 +14,8 @@ from typing import overload
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .design import Design, InfeasiblePoseError, check_finite
+from .checks import check_finite
+from .design import Design, InfeasiblePoseError
 from .geometry import constraint_normals, limb_axes, triangle_points
 from .linalg3 import cross3, solve3
 from .rotations import euler_rate_matrix, euler_zyx

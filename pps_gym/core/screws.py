@@ -12,7 +12,8 @@ from typing import NamedTuple
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .design import Design, check_finite
+from .checks import check_finite
+from .design import Design
 from .geometry import limb_axes
 from .kinematics import limb_points
 

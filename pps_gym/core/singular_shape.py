@@ -2,7 +2,8 @@
 
 At delta = 0 the planes of limbs 2 and 3 are parallel (y = -b/2 and y = +b/2), y = psi = phi = 0,
 and the independent coordinates become (x, z, theta). The shape is assemblable only when a == b
-(NOTES.md section 2): with a < b it cannot be reached, with a > b the MP would have to tilt.
+(limbs 2 and 3 hold A2 and A3 in planes b apart, while the level MP holds them a apart): with a < b it
+cannot be reached, with a > b the MP would have to tilt.
 """
 
 from __future__ import annotations
@@ -12,7 +13,8 @@ import math
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .design import Design, InfeasiblePoseError, check_finite
+from .checks import check_finite
+from .design import Design, InfeasiblePoseError
 from .geometry import limb_axes, triangle_points
 from .kinematics import _finish, actuator_jacobian_from, limb_points, pose_feasibility
 

@@ -1,4 +1,8 @@
-"""6x6 Cartesian stiffness and compliance with actuator and constraint springs (NOTES.md section 3).
+"""6x6 Cartesian stiffness and compliance with actuator and constraint springs.
+
+The paper's 3x3 J^T K_p J sees only the actuated directions; near the shape singularities what changes
+is in the constraint directions (the limb-plane forces along n_i, eqs. 53-58), so the compliance needs
+both springs.
 
 K = sum_i k_a,i w_f,i w_f,i^T + k_c,i w_n,i w_n,i^T, with w the unit wrench lines of
 :func:`pps_gym.core.screws.wrench_matrix`. K maps a small twist displacement (dp of the body point

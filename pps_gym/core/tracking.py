@@ -16,7 +16,8 @@ import math
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .design import Design, InfeasiblePoseError, check_range
+from .checks import check_range
+from .design import Design, InfeasiblePoseError
 from .stiffness import SingularStiffnessError
 
 __all__ = ["PoseTracker"]

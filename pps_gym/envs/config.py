@@ -6,7 +6,7 @@ import math
 from dataclasses import dataclass, fields
 from typing import Any, TypeVar
 
-from ..core.design import check_range
+from ..core.checks import check_range
 
 __all__ = ["Randomisation", "RewardWeights", "from_mapping"]
 

@@ -12,7 +12,7 @@ from gymnasium import spaces
 from numpy.typing import NDArray
 
 from ..core import Design
-from ..core.design import check_range
+from ..core.checks import check_range
 from ..sim import Camera, SimConfig
 from .config import Randomisation, RewardWeights, from_mapping
 from .robot import CONTROL_PERIOD, SHAPE_RANGE, PPSRobot

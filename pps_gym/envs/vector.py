@@ -31,7 +31,7 @@ from typing import Any
 import gymnasium as gym
 from gymnasium.vector import AsyncVectorEnv
 
-from ..core.design import check_range
+from ..core.checks import check_range
 
 __all__ = ["SPIN_WAIT", "Worker", "make_vec"]
 

@@ -105,10 +105,6 @@ class PyBullet:
             c.configureDebugVisualizer(pybullet.COV_ENABLE_GUI, 0)
             c.configureDebugVisualizer(pybullet.COV_ENABLE_SHADOWS, 0)
 
-    @property
-    def connected(self) -> bool:
-        return self.client is not None
-
     def save(self) -> None:
         """Save the current world as the state that :meth:`restore` returns to."""
         if self._state is not None:

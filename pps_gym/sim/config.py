@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, fields
 
-from ..core.design import check_range
+from ..core.checks import check_range
 
 __all__ = ["LEGACY_SIM_CONFIG", "Camera", "PegSpec", "SimConfig"]
 

@@ -11,7 +11,7 @@ import pybullet
 from numpy.typing import NDArray
 
 from ..core import Design
-from ..core.design import check_range
+from ..core.checks import check_range
 from .config import Camera, PegSpec, SimConfig
 from .pps_sim import PPSSim
 from .scenery import FLOOR_Z, add_floor, pedestal_visual
@@ -155,11 +155,6 @@ class InsertionSim(PPSSim):
         assert self.peg is not None
         axis = rot[:, 2]
         return centre - self.peg.length * axis, axis
-
-    def peg_point(self, height: float) -> Array:
-        """World position of the point on the peg axis ``height`` metres above the tip."""
-        tip, axis = self.peg_tip()
-        return tip + height * axis
 
     def ft_raw(self) -> Array:
         """Raw reaction of the peg joint (Fx, Fy, Fz, Mx, My, Mz), N and N m, in the MP frame.

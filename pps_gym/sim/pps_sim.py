@@ -10,7 +10,7 @@ import pybullet
 from numpy.typing import ArrayLike, NDArray
 
 from ..core import Design, complete_pose, limb_axes, limb_points, pose_delta0, triangle_points
-from ..core.design import check_finite, check_range
+from ..core.checks import check_finite, check_range
 from ..core.rotations import euler_from_matrix
 from .client import PyBullet
 from .config import PegSpec, SimConfig
@@ -265,10 +265,6 @@ class PPSSim:
     def servo_positions(self) -> Array:
         """Positions of the three position servos (3,), m: the actuator inputs with unloaded springs."""
         return np.array([s[0] for s in self._pb.client.getJointStates(self.mech.body, self.mech.driver)])
-
-    def actuator_velocities(self) -> Array:
-        """Measured actuator speeds dl_i/dt (3,), m/s."""
-        return self.actuator_state()[1]
 
     def actuator_state(self) -> tuple[Array, Array]:
         """Measured actuator inputs (3,), m, and speeds (3,), m/s, from one joint-state query."""

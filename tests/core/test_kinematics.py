@@ -79,7 +79,7 @@ def test_limb_plane_constraints_hold(rng):
 
 
 def test_inverse_position_closed_forms(rng):
-    """Eq. (35) and (38) hold as printed; (36)-(37) and (39)-(40) only in corrected form (NOTES.md, docs)."""
+    """Eq. (35) and (38) hold as printed; (36)-(37) and (39)-(40) only corrected (docs/reproduction.md)."""
     for design, q in random_cases(rng, 200):
         a_pts = limb_points(design, complete_pose(design, *q))
         (x1, _, z1), (x2, y2, z2), (x3, y3, z3) = a_pts
