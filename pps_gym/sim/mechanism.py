@@ -23,7 +23,7 @@ from ..core import Design, limb_axes, triangle_points
 from .config import PegSpec, SimConfig
 from .scenery import mechanism_visuals
 
-__all__ = ["Mechanism", "build_mechanism"]
+__all__ = ["Link", "Mechanism", "build_mechanism", "link_table"]
 
 LIMBS = (1, 2, 3)
 
@@ -43,141 +43,139 @@ class Mechanism:
     shape: list[int] = field(default_factory=list)
 
 
-def build_mechanism(
-    client: Any, design: Design, config: SimConfig, peg: PegSpec | None = None, scenery: bool = True
-) -> Mechanism:
-    """Create the multibody in ``client`` (a BulletClient) and return its handles.
+@dataclass(frozen=True)
+class Link:
+    """One link of the multibody and the joint to its parent (None: the fixed base), in the parent's frame."""
 
-    ``scenery`` adds the visual-only rails, rods and shape motors (:mod:`~pps_gym.sim.scenery`).
+    name: str
+    parent: str | None
+    mass: float
+    visual: int  # visual shape id, -1 for none
+    position: np.ndarray  # joint frame origin in the parent's frame, m
+    joint: int  # PyBullet joint type
+    axis: np.ndarray
+    collision: int  # collision shape id: it gives the link its inertia
+    inertial: tuple[float, float, float] = (0.0, 0.0, 0.0)  # COM in the link frame, m
 
-    With ``peg``, a link ``peg`` is fixed under the MP (joint frame at the MP centre, MP axes) with a
-    force/torque sensor on its joint; its collision box is the only collidable part of the mechanism.
-    """
-    c = client
-    a_pts, b_pts = triangle_points(design.a), triangle_points(design.b)
-    f1, g1, n1 = (v[0] for v in limb_axes(design.delta, design.gamma))
-    f0, g0, n0 = (v[1] for v in limb_axes(0.0, design.gamma))  # limbs 2 and 3 in their arm frames
-    r_mp = design.a / np.sqrt(3.0)
 
-    vis = mechanism_visuals(c, design, peg, scenery)
-
-    # Collision shapes give each link its inertia; collisions of the mechanism's links are filtered out.
-    s_small = int(c.createCollisionShape(pybullet.GEOM_SPHERE, radius=0.02))
-    s_arm = int(c.createCollisionShape(pybullet.GEOM_BOX, halfExtents=[0.03, 0.03, 0.01]))
-    s_mp = int(
-        c.createCollisionShape(pybullet.GEOM_CYLINDER, radius=r_mp, height=0.01, collisionFramePosition=list(-a_pts[0]))
-    )
-    names: list[str] = []
-    masses, visuals, shapes, positions, parents, types, axes = [], [], [], [], [], [], []
-
-    def add(
-        name: str,
-        parent: str | None,
-        mass: float,
-        visual: int,
-        pos: np.ndarray,
-        jtype: int,
-        axis: np.ndarray,
-        shape: int,
-    ) -> None:
-        names.append(name)
-        masses.append(mass)
-        visuals.append(visual)
-        shapes.append(shape)
-        positions.append([float(v) for v in pos])
-        parents.append(0 if parent is None else names.index(parent) + 1)
-        types.append(jtype)
-        axes.append([float(v) for v in axis])
-
-    zero3, z_axis = np.zeros(3), np.array([0.0, 0.0, 1.0])
-    add("driver_1", None, config.carriage_mass, -1, b_pts[0], pybullet.JOINT_PRISMATIC, f1, s_small)
-    add("carriage_1", "driver_1", config.carriage_mass, vis["carriage"], zero3, pybullet.JOINT_PRISMATIC, f1, s_small)
-    add(
-        "constraint_1",
-        "carriage_1",
-        config.constraint_link_mass,
-        vis["constraint"],
-        zero3,
-        pybullet.JOINT_PRISMATIC,
-        n1,
-        s_small,
-    )
-    add("slider_1", "constraint_1", config.slider_mass, vis["slider_1"], zero3, pybullet.JOINT_PRISMATIC, g1, s_small)
-    add("platform", "slider_1", config.mp_mass, vis["platform"], zero3, pybullet.JOINT_SPHERICAL, z_axis, s_mp)
-    if peg is not None:  # listed right after its parent: PyBullet stores links depth first
+def _collision_shapes(c: Any, design: Design, peg: PegSpec | None) -> dict[str, int]:
+    """Collision shapes by role; the mechanism's own collisions are filtered out, only the peg collides."""
+    a_pts = triangle_points(design.a)
+    shapes = {
+        "small": int(c.createCollisionShape(pybullet.GEOM_SPHERE, radius=0.02)),
+        "arm": int(c.createCollisionShape(pybullet.GEOM_BOX, halfExtents=[0.03, 0.03, 0.01])),
+        "platform": int(
+            c.createCollisionShape(
+                pybullet.GEOM_CYLINDER,
+                radius=design.a / np.sqrt(3.0),
+                height=0.01,
+                collisionFramePosition=list(-a_pts[0]),
+            )
+        ),
+    }
+    if peg is not None:
         half = [peg.width / 2, peg.width / 2, peg.length / 2]
-        s_peg = int(
+        shapes["peg"] = int(
             c.createCollisionShape(pybullet.GEOM_BOX, halfExtents=half, collisionFramePosition=[0, 0, -peg.length / 2])
         )
-        add("peg", "platform", peg.mass, vis["peg"], -a_pts[0], pybullet.JOINT_FIXED, z_axis, s_peg)
-    for k in (2, 3):
-        add(f"arm_{k}", None, config.arm_mass, vis["arm"], b_pts[k - 1], pybullet.JOINT_REVOLUTE, z_axis, s_arm)
-        add(f"driver_{k}", f"arm_{k}", config.carriage_mass, -1, zero3, pybullet.JOINT_PRISMATIC, f0, s_small)
-        add(
-            f"carriage_{k}",
-            f"driver_{k}",
-            config.carriage_mass,
-            vis["carriage"],
-            zero3,
-            pybullet.JOINT_PRISMATIC,
-            f0,
-            s_small,
-        )
-        add(
+    return shapes
+
+
+def _limb(k: int, axes: tuple[np.ndarray, ...], config: SimConfig, vis: dict[str, int], shape: int) -> list[Link]:
+    """driver_k -P(f)-> carriage_k -P(n)-> constraint_k -P(g)-> slider_k (the driver's parent added by
+    the caller's table: the base for limb 1, arm_k for limbs 2 and 3)."""
+    f, g, n = axes
+    zero3 = np.zeros(3)
+    prismatic = pybullet.JOINT_PRISMATIC
+    slider = vis["slider_1"] if k == 1 else vis["slider_23"]
+    return [
+        Link(f"carriage_{k}", f"driver_{k}", config.carriage_mass, vis["carriage"], zero3, prismatic, f, shape),
+        Link(
             f"constraint_{k}",
             f"carriage_{k}",
             config.constraint_link_mass,
             vis["constraint"],
             zero3,
-            pybullet.JOINT_PRISMATIC,
-            n0,
-            s_small,
-        )
-        add(
-            f"slider_{k}",
-            f"constraint_{k}",
-            config.slider_mass,
-            vis["slider_23"],
-            zero3,
-            pybullet.JOINT_PRISMATIC,
-            g0,
-            s_small,
-        )
+            prismatic,
+            n,
+            shape,
+        ),
+        Link(f"slider_{k}", f"constraint_{k}", config.slider_mass, slider, zero3, prismatic, g, shape),
+    ]
 
-    n = len(names)
-    inertial_pos = [[0.0, 0.0, 0.0]] * n
-    inertial_pos[names.index("platform")] = [float(v) for v in -a_pts[0]]  # COM at the MP centre
-    if peg is not None:
-        inertial_pos[names.index("peg")] = [0.0, 0.0, -peg.length / 2]
+
+def link_table(
+    design: Design, config: SimConfig, peg: PegSpec | None, vis: dict[str, int], shapes: dict[str, int]
+) -> list[Link]:
+    """The links in PyBullet's depth-first order (see the module docstring for the tree)."""
+    a_pts, b_pts = triangle_points(design.a), triangle_points(design.b)
+    f1, g1, n1 = (v[0] for v in limb_axes(design.delta, design.gamma))
+    f0, g0, n0 = (v[1] for v in limb_axes(0.0, design.gamma))  # limbs 2 and 3 in their arm frames
+    zero3, z_axis = np.zeros(3), np.array([0.0, 0.0, 1.0])
+    prismatic, small = pybullet.JOINT_PRISMATIC, shapes["small"]
+    links = [Link("driver_1", None, config.carriage_mass, -1, b_pts[0], prismatic, f1, small)]
+    links += _limb(1, (f1, g1, n1), config, vis, small)
+    centre = tuple(float(v) for v in -a_pts[0])  # the MP's COM, at its centre
+    links.append(
+        Link("platform", "slider_1", config.mp_mass, vis["platform"], zero3, pybullet.JOINT_SPHERICAL, z_axis,
+             shapes["platform"], centre)
+    )  # fmt: skip
+    if peg is not None:  # listed right after its parent: PyBullet stores links depth first
+        links.append(
+            Link("peg", "platform", peg.mass, vis["peg"], -a_pts[0], pybullet.JOINT_FIXED, z_axis, shapes["peg"],
+                 (0.0, 0.0, -peg.length / 2))
+        )  # fmt: skip
+    for k in (2, 3):
+        links.append(
+            Link(f"arm_{k}", None, config.arm_mass, vis["arm"], b_pts[k - 1], pybullet.JOINT_REVOLUTE, z_axis,
+                 shapes["arm"])
+        )  # fmt: skip
+        links.append(Link(f"driver_{k}", f"arm_{k}", config.carriage_mass, -1, zero3, prismatic, f0, small))
+        links += _limb(k, (f0, g0, n0), config, vis, small)
+    return links
+
+
+def _create_body(c: Any, links: list[Link], base_visual: int) -> int:
+    """The multibody of ``links`` on a fixed, massless base; checks that PyBullet kept their order."""
+    names = [link.name for link in links]
+    parents = [0 if link.parent is None else names.index(link.parent) + 1 for link in links]
+    n = len(links)
     body = c.createMultiBody(
         baseMass=0.0,
         baseCollisionShapeIndex=-1,
-        baseVisualShapeIndex=vis["base"],
+        baseVisualShapeIndex=base_visual,
         basePosition=[0.0, 0.0, 0.0],
-        linkMasses=masses,
-        linkCollisionShapeIndices=shapes,
-        linkVisualShapeIndices=visuals,
-        linkPositions=positions,
+        linkMasses=[link.mass for link in links],
+        linkCollisionShapeIndices=[link.collision for link in links],
+        linkVisualShapeIndices=[link.visual for link in links],
+        linkPositions=[[float(v) for v in link.position] for link in links],
         linkOrientations=[[0.0, 0.0, 0.0, 1.0]] * n,
-        linkInertialFramePositions=inertial_pos,
+        linkInertialFramePositions=[list(link.inertial) for link in links],
         linkInertialFrameOrientations=[[0.0, 0.0, 0.0, 1.0]] * n,
         linkParentIndices=parents,
-        linkJointTypes=types,
-        linkJointAxis=axes,
+        linkJointTypes=[link.joint for link in links],
+        linkJointAxis=[[float(v) for v in link.axis] for link in links],
     )
-    links = {name: i for i, name in enumerate(names)}
     for i in range(n):  # the indices above are PyBullet's only if the list is in depth-first order
         if c.getJointInfo(body, i)[16] != parents[i] - 1:
             raise RuntimeError("PyBullet reordered the links: list them depth first")
+    return int(body)
+
+
+def _configure_dynamics(c: Any, body: int, names: list[str], peg: PegSpec | None) -> None:
+    """No sleeping, no damping, no self-collision (only the peg collides), the F/T sensor on the peg."""
     c.changeDynamics(body, -1, activationState=pybullet.ACTIVATION_STATE_DISABLE_SLEEPING)
-    for j in range(-1, n):
+    for j in range(-1, len(names)):
         c.changeDynamics(body, j, linearDamping=0.0, angularDamping=0.0)
         if names[j] != "peg" or j < 0:
             c.setCollisionFilterGroupMask(body, j, 0, 0)
     if peg is not None:
-        c.enableJointForceTorqueSensor(body, links["peg"], True)
-        c.changeDynamics(body, links["peg"], lateralFriction=peg.friction)
+        c.enableJointForceTorqueSensor(body, names.index("peg"), True)
+        c.changeDynamics(body, names.index("peg"), lateralFriction=peg.friction)
 
+
+def _close_loops(c: Any, body: int, links: dict[str, int], a_pts: np.ndarray) -> dict[int, int]:
+    """Point-to-point constraints slider_k <-> platform at A_k for limbs 2 and 3 (spherical joints)."""
     loops = {}
     for k in (2, 3):
         cid = c.createConstraint(
@@ -191,11 +189,31 @@ def build_mechanism(
             [float(v) for v in a_pts[k - 1]],
         )
         loops[k] = int(cid)
+    return loops
 
+
+def build_mechanism(
+    client: Any, design: Design, config: SimConfig, peg: PegSpec | None = None, scenery: bool = True
+) -> Mechanism:
+    """Create the multibody in ``client`` (a BulletClient) and return its handles.
+
+    ``scenery`` adds the visual-only rails, rods and shape motors (:mod:`~pps_gym.sim.scenery`).
+
+    With ``peg``, a link ``peg`` is fixed under the MP (joint frame at the MP centre, MP axes) with a
+    force/torque sensor on its joint; its collision box is the only collidable part of the mechanism.
+    """
+    c = client
+    a_pts = triangle_points(design.a)
+    vis = mechanism_visuals(c, design, peg, scenery)
+    table = link_table(design, config, peg, vis, _collision_shapes(c, design, peg))
+    body = _create_body(c, table, vis["base"])
+    names = [link.name for link in table]
+    links = {name: i for i, name in enumerate(names)}
+    _configure_dynamics(c, body, names, peg)
     mech = Mechanism(
-        body=int(body),
+        body=body,
         links=links,
-        loop_constraints=loops,
+        loop_constraints=_close_loops(c, body, links, a_pts),
         platform_points=a_pts,
         driver=[links[f"driver_{k}"] for k in LIMBS],
         active=[links[f"carriage_{k}"] for k in LIMBS],
