@@ -16,7 +16,15 @@ from typing import Any
 
 import numpy as np
 
-from ..core import Design, cartesian_compliance, forward_position, inverse_position, limb_axes, limb_points
+from ..core import (
+    Design,
+    InfeasiblePoseError,
+    cartesian_compliance,
+    forward_position,
+    inverse_position,
+    limb_axes,
+    limb_points,
+)
 from ..core.rotations import euler_zyx
 from .config import SimConfig
 from .pps_sim import PPSSim
@@ -212,7 +220,7 @@ def check_guard() -> dict[str, Any]:
         def beyond_range() -> bool:
             try:
                 guess[0] = forward_position(design, sim.servo_positions(), guess=guess[0])
-            except Exception:
+            except (InfeasiblePoseError, np.linalg.LinAlgError):  # no assembly for these inputs
                 return True
             return math.acos(min(1.0, float(euler_zyx(*guess[0][3:])[2, 2]))) > sim.config.spherical_range
 
@@ -240,11 +248,11 @@ def check_guard() -> dict[str, Any]:
 
         def no_assembly() -> bool:
             d_now = sim.shape_angle()
+            if d_now <= 0:
+                return True
             try:
-                if d_now <= 0:
-                    raise ValueError("delta reached 0")
                 forward_position(jam.with_shape(delta=d_now), sim.home_inputs, guess=sim.home_pose)
-            except Exception:
+            except (InfeasiblePoseError, np.linalg.LinAlgError):  # no assembly at this shape
                 return True
             return False
 
