@@ -12,7 +12,6 @@ target moves along the measured lateral contact force), and differ only in the b
 
 from __future__ import annotations
 
-import math
 from typing import Any
 
 import numpy as np
@@ -22,16 +21,17 @@ from pps_gym.core import InfeasiblePoseError, inverse_position, tool_inverse
 from pps_gym.core.rotations import euler_zyx
 from pps_gym.envs import OBS_LAYOUT
 from pps_gym.envs.robot import ACTUATOR_SPEED, SHAPE_SPEED
+from pps_gym.envs.thresholds import COMPLIANT_TARGET, STAR_SHAPE
 
 __all__ = ["POLICIES", "ScriptedPolicy"]
 
 Array = NDArray[np.float64]
-STIFF, COMPLIANT = math.radians(60.0), math.radians(3.0)
+STIFF, COMPLIANT = STAR_SHAPE, COMPLIANT_TARGET  # rad: the shapes the scripted policies hold
 POLICIES = ("stiff", "compliant", "switch")
 APPROACH_HEIGHT = 0.004  # m above the hole top before descending
 DESCENT_SPEED = 0.008  # m/s along the hole axis
 FINAL_DEPTH = 0.022  # m
-CONTACT_FORCE = 1.5  # N along the hole axis on the F/T sensor: contact
+SENSED_CONTACT_FORCE = 1.5  # N along the hole axis on the F/T sensor: the scripted policies sense contact
 PUSH_FORCE = 30.0  # N: descend only below it
 RETREAT_FORCE = 40.0  # N: back off above it
 ADMITTANCE = 6e-5  # m per N per control step, lateral
@@ -81,7 +81,8 @@ class ScriptedPolicy:
         hole = _get(obs, "hole_position_estimate")
         tilt = _get(obs, "hole_tilt_estimate")
         axis = euler_zyx(tilt[0], tilt[1], 0.0)[:, 2]
-        touching = float(f_ext @ axis) > CONTACT_FORCE  # the hole pushes back along its axis; disturbances are lateral
+        # the hole pushes back along its axis; disturbances are lateral
+        touching = float(f_ext @ axis) > SENSED_CONTACT_FORCE
         self.contact |= touching
         rel = _get(obs, "tip_to_hole_estimate") - self.shift  # target axis minus estimated tip
         if self.h is None:

@@ -21,6 +21,7 @@ from typing import Any
 import numpy as np
 
 from pps_gym.envs.config_io import env_overrides
+from pps_gym.envs.thresholds import COMPLIANT_SHAPE, CONTACT_FORCE, STIFF_SHAPE
 
 from .baselines import POLICIES
 from .policies import PRETRAINED, TrainedPolicy, find_run, make_policy
@@ -28,8 +29,6 @@ from .policies import PRETRAINED, TrainedPolicy, find_run, make_policy
 __all__ = ["PRETRAINED", "TrainedPolicy", "evaluate", "main", "summary", "targets", "training_steps", "wilson_interval"]
 
 ENV_ID = "PPS-Insert-v0"
-FREE_MAX_DELTA = math.radians(40.0)  # a shape above this counts as stiff, below COMPLIANT_MAX as compliant
-COMPLIANT_MAX = math.radians(20.0)
 CHUNK = 10  # episodes per job: the progress bar advances by one job
 
 
@@ -77,11 +76,12 @@ def _close_cached() -> None:
 
 
 def _switches(deltas: np.ndarray) -> int:
-    """Changes between stiff (delta >= 40 deg) and compliant (<= 20 deg) shapes in a delta trace (rad)."""
+    """Changes between stiff (delta >= STIFF_SHAPE, 40 deg) and compliant (<= COMPLIANT_SHAPE, 20 deg)
+    shapes in a delta trace (rad)."""
     state = 0  # 1 stiff, -1 compliant, 0 not yet either
     switches = 0
     for value in deltas:
-        new = 1 if value >= FREE_MAX_DELTA else (-1 if value <= COMPLIANT_MAX else state)
+        new = 1 if value >= STIFF_SHAPE else (-1 if value <= COMPLIANT_SHAPE else state)
         switches += int(state != 0 and new != state)
         state = new
     return switches
@@ -96,7 +96,7 @@ def _episode(env: Any, policy: Any, spec: str, seed: int, keep_trace: bool) -> d
         obs, _, terminated, truncated, info = env.step(policy(obs))
         forces.append(info["contact_force"])
         deltas.append(info["delta"])
-        touched.append(info["peak_contact_force"] >= 0.5)
+        touched.append(info["peak_contact_force"] >= CONTACT_FORCE)
         if terminated or truncated:
             break
     f, d, t = np.array(forces), np.array(deltas), np.array(touched)
@@ -105,7 +105,7 @@ def _episode(env: Any, policy: Any, spec: str, seed: int, keep_trace: bool) -> d
         "seed": seed,
         "success": bool(info["is_success"]),
         "peak_force": float(f.max()),
-        "mean_contact_force": float(f[f >= 0.5].mean()) if (f >= 0.5).any() else 0.0,
+        "mean_contact_force": float(f[f >= CONTACT_FORCE].mean()) if (f >= CONTACT_FORCE).any() else 0.0,
         "positioning_error": float(info["positioning_error"]),
         "time_to_insertion": len(f) * env.unwrapped.dt if info["is_success"] else float("nan"),
         "delta_free": float(np.degrees(d[~t].mean())) if (~t).any() else float("nan"),

@@ -30,7 +30,7 @@ from typing import Any
 
 import numpy as np
 
-from pps_gym.envs.task import CONTACT_FORCE, FREE_SPACE_HEIGHT
+from pps_gym.envs.thresholds import CONTACT_FORCE, FREE_SPACE_HEIGHT
 
 __all__ = ["FuzzReport", "fuzz", "main"]
 
@@ -118,7 +118,7 @@ def independent_fault(env: Any, previous_position: np.ndarray | None) -> str:
     if not np.all(np.isfinite(pose)):
         return "non-finite MP pose"
     tip, _ = sim.peg_tip()
-    lateral, depth = unwrapped._hole_state(tip)
+    lateral, depth = unwrapped.task.hole_state(tip)
     # compared at the tip: the compliant shapes swing the MP about the remote centre of compliance there
     # (free-space MP rotations of 0.1-0.2 rad at delta = 2 deg), which the measured inputs cannot show.
     # In free space only: in or near the hole at delta = 2 deg a 6-10 N contact moved the tip 4-10 mm

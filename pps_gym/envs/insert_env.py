@@ -3,20 +3,18 @@
 from __future__ import annotations
 
 import math
-import time
-from typing import Any, ClassVar
+from typing import Any
 
-import gymnasium as gym
 import numpy as np
-from gymnasium import spaces
 from numpy.typing import NDArray
 
 from ..core import Design
 from ..core.checks import check_range
 from ..sim import Camera, SimConfig
 from .config import Randomisation, RewardWeights, from_mapping
-from .robot import CONTROL_PERIOD, SHAPE_RANGE, PPSRobot
-from .task import CONTACT_FORCE, FREE_SPACE_HEIGHT, InsertTask, Scenario, StepState
+from .core import RobotTaskEnv
+from .robot import SHAPE_RANGE, PPSRobot
+from .task import INFO_KEYS, REWARD_TERMS, InsertTask
 
 __all__ = ["PPSInsertEnv", "DEFAULT_DESIGN", "INFO_KEYS", "OBS_LAYOUT", "REWARD_TERMS"]
 
@@ -43,27 +41,6 @@ OBS_LAYOUT: dict[str, tuple[slice, float, float, str]] = {
 }
 OBS_SIZE = 33
 
-#: reward term names, in the order of ``info["reward_terms"]``; each also appears flat as ``reward_<term>``
-REWARD_TERMS = ("positioning", "force", "insertion", "success", "failure", "action")
-
-#: info key -> meaning and unit; every step's info and the reset info carry exactly these keys (reset adds
-#: ``scenario``); values are floats, bools or str, so ``Monitor(info_keywords=...)`` can log any of them
-INFO_KEYS: dict[str, str] = {
-    "is_success": "bool: the peg is inserted (tip 15 mm below the hole top, on the axis within the clearance)",
-    "contact_force": "N: magnitude of the peg's contact force with the fixture after this step",
-    "peak_contact_force": "N: largest contact force so far in the episode",
-    "positioning_error": "m: free-space tracking error of the peg (tip or top against the commanded ones), "
-    "last value before the first contact",
-    "tip_lateral_error": "m: true distance of the peg tip from the hole axis",
-    "depth": "m: true depth of the peg tip below the hole top along the hole axis (negative above)",
-    "delta": "rad: measured base shape angle",
-    "stiffness": "N m/rad: rotational stiffness about y at the estimated tip (1 / the compliance observed)",
-    "physics_ok": "bool: the physics guard found no fault (a fault ends the episode as a failure)",
-    "physics_reason": "str: what the guard flagged, empty when physics_ok",
-    "reward_terms": "dict term -> reward part; the reward is their sum",
-    **{f"reward_{t}": f"float: the {t} part of the reward (as in reward_terms)" for t in REWARD_TERMS},
-}
-
 
 def _camera(
     target: tuple[float, float, float] | None,
@@ -77,7 +54,7 @@ def _camera(
     return Camera(**{k: v for k, v in given.items() if v is not None})
 
 
-class PPSInsertEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
+class PPSInsertEnv(RobotTaskEnv):
     """Peg-in-hole insertion with a reconfigurable 3-PPS parallel manipulator.
 
     Description
@@ -166,12 +143,6 @@ class PPSInsertEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
     v0: initial release.
     """
 
-    #: ``render_fps`` is one frame per env step: 1 / ``CONTROL_PERIOD``
-    metadata: ClassVar[dict[str, Any]] = {
-        "render_modes": ["human", "rgb_array"],
-        "render_fps": round(1 / CONTROL_PERIOD),
-    }
-
     def __init__(
         self,
         design: Design | None = None,
@@ -210,22 +181,11 @@ class PPSInsertEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
         for name, v in (("render_width", render_width), ("render_height", render_height)):
             if not isinstance(v, int) or not 16 <= v <= 2048:
                 raise ValueError(f"{name} must be an integer in [16, 2048] pixels, got {v!r}")
-        self.render_mode = render_mode
-        self.render_size = (render_width, render_height)
-        self.camera = _camera(render_target_position, render_distance, render_yaw, render_pitch, render_roll)
+        camera = _camera(render_target_position, render_distance, render_yaw, render_pitch, render_roll)
         if not isinstance(scenery, bool):
             raise ValueError(f"scenery must be True or False, got {scenery!r}")
-        self._last_frame = 0.0  # time.perf_counter() of the last human-mode frame
-
-        self.action_space = spaces.Box(-1.0, 1.0, (4,), np.float32)
-        low = np.empty(OBS_SIZE, np.float32)
-        high = np.empty(OBS_SIZE, np.float32)
-        for sl, lo, hi, _ in OBS_LAYOUT.values():
-            low[sl], high[sl] = lo, hi
-        self.observation_space = spaces.Box(low, high, (OBS_SIZE,), np.float32)
-
         physics = from_mapping(SimConfig, sim_config, "sim_config")
-        self.robot = PPSRobot(
+        robot = PPSRobot(
             self.design,
             self.clearance,
             control_mode,
@@ -234,176 +194,8 @@ class PPSInsertEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
             physics=physics,
             scenery=scenery,
         )
-        if render_mode == "human":
-            self.robot.sim.show_camera(self.camera)
-        self.task = InsertTask(self.randomisation, self.reward_weights, self.clearance, self.damage_force)
-        self.tip_home = self.robot.sim.peg_tip()[0]
-        self._closed = False
-        self._prev_action = np.zeros(4)
-        self._scenario: Scenario | None = None
-
-    @property
-    def dt(self) -> float:
-        """Duration of one env step, s (the control period: ``CONTROL_PERIOD`` = 40 ms)."""
-        return self.robot.dt
-
-    # --------------------------------------------------------------- helpers
-    def _hole_state(self, tip: Array) -> tuple[float, float]:
-        """True (tip lateral distance to the hole axis, depth below the hole top along the axis), m."""
-        v = tip - self._hole_pos
-        along = float(v @ self._hole_axis)
-        return float(np.linalg.norm(v - along * self._hole_axis)), -along
-
-    def _observe(self, m: dict[str, Any]) -> NDArray[np.float32]:
-        parts = [
-            m["l"],
-            m["l_dot"],
-            [m["delta"]],
-            m["ft"][:3],
-            m["ft"][3:],
-            m["pose_est"][:3],
-            m["pose_est"][3:],
-            self._hole_est_pos,
-            self._hole_est_tilt,
-            self._hole_est_pos - m["tip_est"],
-            [math.log10(max(m["compliance_x"], 1e-12)), math.log10(max(m["compliance_ry"], 1e-12))],
-            self._prev_action,
-        ]
-        obs = np.concatenate([np.asarray(p, dtype=float).ravel() for p in parts]).astype(np.float32)
-        return np.clip(obs, self.observation_space.low, self.observation_space.high)
-
-    # ------------------------------------------------------------------- API
-    def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):
-        super().reset(seed=seed)
-        if options and "scenario" in options:
-            scenario = Scenario.from_dict(options["scenario"])
-        else:
-            scenario = self.task.sample(self.np_random)
-        self._scenario = scenario
-        robot = self.robot
-        robot.reset()
-        sim = robot.sim
-        top = self.tip_home + np.array([scenario.hole_offset[0], scenario.hole_offset[1], -scenario.start_height])
-        sim.place_hole(top, (float(scenario.hole_tilt[0]), float(scenario.hole_tilt[1])))
-        sim.set_friction(scenario.friction)
-        sim.refresh_contacts()
-        self._hole_pos, hole_rot = sim.hole_frame()  # the fixture does not move during an episode
-        self._hole_axis = hole_rot[:, 2]
-        self._hole_est_pos = top + scenario.position_error
-        self._hole_est_tilt = scenario.hole_tilt + scenario.angle_error
-        self._prev_action = np.zeros(4)
-        self._disturbance = np.zeros(3)
-        self._next_disturbance = 0
-        self._steps = 0
-        self._peak_force = 0.0
-        self._positioning_error = 0.0
-        self._touched = False
-        self._tip, self._peg_axis = sim.peg_tip()
-        lateral, depth = self._hole_state(self._tip)
-        self._depth, self._force = depth, 0.0  # the state the next step starts from
-        self.task.start(depth, lateral)
-        m = robot.sense(
-            self.np_random, (self.randomisation.ft_noise_force, self.randomisation.ft_noise_torque), stepped=False
-        )
-        health = {"ok": True, "reason": ""}
-        info = self._info(StepState(lateral, depth, 0.0, m["delta"], np.zeros(4), True), m, health, False, None)
-        info["scenario"] = scenario
-        if self.render_mode == "human":
-            self.render()
-        return self._observe(m), info
-
-    def _check_action(self, action: Any) -> Array:
-        a = np.asarray(action, dtype=float)
-        if a.shape != (4,):
-            raise ValueError(f"action must have shape (4,), got {a.shape}")
-        if not np.all(np.isfinite(a)):
-            raise ValueError(f"action must be finite, got {a}")
-        return np.clip(a, -1.0, 1.0)
-
-    def step(self, action: Any):
-        if self._scenario is None:
-            raise RuntimeError("call reset() before step()")
-        a = self._check_action(action)
-        robot, sim = self.robot, self.robot.sim
-        free = self._depth < -FREE_SPACE_HEIGHT and self._force < CONTACT_FORCE
-        if free and self.randomisation.disturbance_force > 0:
-            if self._steps >= self._next_disturbance:
-                self._disturbance = self.task.disturbance(self.np_random)
-                self._next_disturbance = self._steps + max(1, round(self.randomisation.disturbance_period / robot.dt))
-            # the peg's mid point from the last step (the point is fixed to the peg)
-            mid = self._tip + 0.5 * robot.peg.length * self._peg_axis
-            sim.apply_external_wrench(self._disturbance, point=mid)
-        else:
-            sim.clear_external_wrench()
-        robot.apply(a)
-        sim.control_step()
-        self._steps += 1
-        force = float(np.linalg.norm(sim.contact_wrench()))
-        self._peak_force = max(self._peak_force, force)
-        tip, axis = sim.peg_tip()
-        self._tip, self._peg_axis = tip, axis
-        lateral, depth = self._hole_state(tip)
-        self._depth, self._force = depth, force
-        self._touched |= force >= CONTACT_FORCE
-        m = robot.sense(self.np_random, (self.randomisation.ft_noise_force, self.randomisation.ft_noise_torque))
-        # after sensing: the health includes the pose estimate
-        health = robot.health(free_space=depth < -FREE_SPACE_HEIGHT and force < CONTACT_FORCE)
-        if not self._touched and depth < -FREE_SPACE_HEIGHT:
-            tip_cmd, top_cmd = robot.commanded_peg_points(m["l"])
-            top = tip + robot.peg.length * axis
-            self._positioning_error = float(max(np.linalg.norm(tip - tip_cmd), np.linalg.norm(top - top_cmd)))
-        state = StepState(lateral, depth, force, m["delta"], a, bool(health["ok"]))
-        success = self.task.is_success(state)
-        failure = self.task.is_failure(state)
-        reward, terms = self.task.reward(state, success, failure)
-        self._prev_action = a
-        info = self._info(state, m, health, success, terms)
-        if self.render_mode == "human":
-            self.render()
-        return self._observe(m), reward, bool(success or failure), False, info
-
-    def _info(
-        self,
-        state: StepState,
-        m: dict[str, Any],
-        health: dict[str, Any],
-        success: bool,
-        terms: dict[str, float] | None,
-    ) -> dict[str, Any]:
-        """The step info (``INFO_KEYS``); ``terms`` None (at reset) gives zero reward terms."""
-        terms = dict(terms) if terms is not None else dict.fromkeys(REWARD_TERMS, 0.0)
-        return {
-            "is_success": bool(success),
-            "contact_force": state.contact_force,
-            "peak_contact_force": self._peak_force,
-            "positioning_error": self._positioning_error,
-            "tip_lateral_error": state.tip_lateral,
-            "depth": state.depth,
-            "delta": float(m["delta"]),
-            "stiffness": 1.0 / float(m["compliance_ry"]),
-            "physics_ok": bool(health["ok"]),
-            "physics_reason": str(health["reason"]),
-            "reward_terms": terms,
-            **{f"reward_{name}": float(value) for name, value in terms.items()},
-        }
-
-    def render(self) -> NDArray[np.uint8] | None:
-        """``rgb_array``: the frame (height, width, 3) seen by the camera. ``human``: the GUI shows the
-        scene; this waits so that frames come at ``render_fps`` (real time), and returns None. Human mode
-        renders on every ``step`` and ``reset`` by itself, as Gymnasium specifies."""
-        if self.render_mode == "rgb_array":
-            return self.robot.sim.render(*self.render_size, self.camera)
-        if self.render_mode == "human":
-            wait = self._last_frame + 1.0 / self.metadata["render_fps"] - time.perf_counter()
-            if wait > 0:
-                time.sleep(wait)
-            self._last_frame = time.perf_counter()
-        return None
-
-    def close(self) -> None:
-        if not self._closed:
-            self.robot.close()
-            self._closed = True
+        task = InsertTask(robot.sim, self.randomisation, self.reward_weights, self.clearance, self.damage_force)
+        super().__init__(robot, task, OBS_LAYOUT, render_mode, (render_width, render_height), camera)
 
     def __getstate__(self) -> dict[str, Any]:
         return {"kwargs": self._kwargs}

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from typing import Any
+from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import NDArray
@@ -18,7 +18,16 @@ from ..core import Design, InfeasiblePoseError, inverse_position
 from ..core.tracking import PoseTracker
 from ..sim import HoleSpec, InsertionSim, PegSpec, SimConfig
 
-__all__ = ["PPSRobot", "CONTROL_PERIOD", "ACTUATOR_SPEED", "SHAPE_SPEED", "SHAPE_RANGE", "POSE_STEP"]
+__all__ = [
+    "ACTUATOR_SPEED",
+    "CONTROL_PERIOD",
+    "POSE_STEP",
+    "SHAPE_RANGE",
+    "SHAPE_SPEED",
+    "Health",
+    "Measurement",
+    "PPSRobot",
+]
 
 Array = NDArray[np.float64]
 CONTROL_PERIOD = 0.04  # s per env step; the physics steps per env step are CONTROL_PERIOD / dt
@@ -47,6 +56,35 @@ def control_config(physics: SimConfig | None = None) -> SimConfig:
             f"got {physics.dt!r}"
         )
     return dataclasses.replace(physics, substeps=substeps, shape_speed_limit=SHAPE_SPEED)
+
+
+@dataclass(frozen=True)
+class Measurement:
+    """What the robot measures after a control step (SI units; estimates from the core's model).
+
+    ``l``, ``l_dot``: actuator positions (m) and speeds (m/s) (3,); ``delta``: shape (rad); ``ft``:
+    tared, filtered force/torque at the peg in the MP frame (N, N m) (6,); ``pose_estimate``: MP pose
+    [x, y, z, psi, theta, phi] (m, rad) from the forward kinematics of ``l`` and ``delta``;
+    ``tip_estimate``: the peg tip of that pose (m) (3,); ``compliance_x`` (m/N) and ``compliance_ry``
+    (rad/(N m)): the core's compliance at the estimated tip, lateral x and about y.
+    """
+
+    l: Array
+    l_dot: Array
+    delta: float
+    ft: Array
+    pose_estimate: Array
+    tip_estimate: Array
+    compliance_x: float
+    compliance_ry: float
+
+
+@dataclass(frozen=True)
+class Health:
+    """The physics guard's verdict for the latest step: ``ok``, and what was wrong (``reason``, '' if ok)."""
+
+    ok: bool
+    reason: str = ""
 
 
 def _shape(delta: float) -> float:
@@ -86,24 +124,26 @@ class PPSRobot:
         )
         self._reset_state()
 
-    def health(self, free_space: bool) -> dict[str, Any]:
+    def health(self, free_space: bool) -> Health:
         """The simulation's physics guard (:meth:`~pps_gym.sim.PPSSim.health`), plus the pose estimate
         of the last :meth:`sense`: a fault too when no rigid pose fits the measured inputs (the estimate
         is stale), or when, in free space, the estimated peg tip is more than ``ESTIMATE_TOLERANCE``
         from the simulated one (the springs hold the mechanism away from the rigid model: jammed)."""
-        health = self.sim.health()
-        if not health["ok"]:
-            return health
+        guard = self.sim.health()
+        if not guard["ok"]:
+            return Health(False, guard["reason"])
         if not self.estimate_ok:
-            return {**health, "ok": False, "reason": "no rigid pose fits the measured inputs (stale pose estimate)"}
+            return Health(False, "no rigid pose fits the measured inputs (stale pose estimate)")
         error = float(np.linalg.norm(self.tracker.tool_point() - self.sim.peg_tip()[0]))
         if free_space and error > ESTIMATE_TOLERANCE:
-            reason = f"estimated peg tip {error * 1e3:.1f} mm from the simulated one in free space (jammed)"
-            return {**health, "ok": False, "reason": reason}
-        return health
+            return Health(
+                False, f"estimated peg tip {error * 1e3:.1f} mm from the simulated one in free space (jammed)"
+            )
+        return Health(True)
 
     def _reset_state(self) -> None:
         self.estimate_ok = True
+        self.previous_action = np.zeros(4)
         self.l_cmd = self.sim.home_inputs.copy()
         self.q_cmd = self.sim.home_pose[2:5].copy()
         self.delta_cmd = self.sim.design.delta
@@ -120,7 +160,8 @@ class PPSRobot:
         return self.sim.design.with_shape(delta=_shape(delta))
 
     def apply(self, action: Array) -> None:
-        """Set targets from an action in [-1, 1]^4 (already validated and clipped)."""
+        """Set targets from an action in [-1, 1]^4 (already checked: :meth:`check_action`)."""
+        self.previous_action = np.array(action, dtype=float)
         delta_now = self.sim.shape_angle()
         if self.control_mode == "pose":
             q = self.q_cmd + action[:3] * POSE_STEP * self.dt
@@ -138,9 +179,7 @@ class PPSRobot:
             self.delta_cmd = float(np.clip(self.delta_cmd + action[3] * SHAPE_SPEED * self.dt, *SHAPE_RANGE))
             self.sim.set_shape(self.delta_cmd)
 
-    def sense(
-        self, rng: np.random.Generator, ft_noise: tuple[float, float], stepped: bool = True
-    ) -> dict[str, Array | float]:
+    def sense(self, rng: np.random.Generator, ft_noise: tuple[float, float], stepped: bool = True) -> Measurement:
         """Measurements after a control step (the F/T filter advances by one sample).
 
         ``stepped=False`` right after a reset: the sensor still holds the value of the last step before
@@ -160,16 +199,40 @@ class PPSRobot:
         self.ft = (1 - FT_FILTER) * self.ft + FT_FILTER * (raw - self.ft_bias + noise)
         self.ft = np.clip(self.ft, -FT_CLIP, FT_CLIP)
         comp = tracker.tool_compliance()
+        return Measurement(
+            l=l,
+            l_dot=l_dot,
+            delta=delta,
+            ft=self.ft.copy(),
+            pose_estimate=tracker.pose,  # a fresh array
+            tip_estimate=tracker.tool_point(),
+            compliance_x=float(comp[0, 0]),
+            compliance_ry=float(comp[4, 4]),
+        )
+
+    def observation(self, m: Measurement) -> dict[str, Array]:
+        """The robot's entries of the observation layout (``OBS_LAYOUT``), by name."""
+        log_compliance = [math.log10(max(m.compliance_x, 1e-12)), math.log10(max(m.compliance_ry, 1e-12))]
         return {
-            "l": l,
-            "l_dot": l_dot,
-            "delta": delta,
-            "ft": self.ft.copy(),
-            "pose_est": tracker.pose,  # a fresh array
-            "tip_est": tracker.tool_point(),
-            "compliance_x": float(comp[0, 0]),
-            "compliance_ry": float(comp[4, 4]),
+            "actuator_position": m.l,
+            "actuator_velocity": m.l_dot,
+            "delta": np.array([m.delta]),
+            "force": m.ft[:3],
+            "torque": m.ft[3:],
+            "mp_position_estimate": m.pose_estimate[:3],
+            "mp_orientation_estimate": m.pose_estimate[3:],
+            "log10_compliance": np.array(log_compliance),
+            "previous_action": self.previous_action,
         }
+
+    def check_action(self, action: object) -> Array:
+        """``action`` as a float array clipped to [-1, 1]; a wrong shape, NaN or inf raise ValueError."""
+        a = np.asarray(action, dtype=float)
+        if a.shape != (4,):
+            raise ValueError(f"action must have shape (4,), got {a.shape}")
+        if not np.all(np.isfinite(a)):
+            raise ValueError(f"action must be finite, got {a}")
+        return np.clip(a, -1.0, 1.0)
 
     def commanded_peg_points(self, l_meas: Array) -> tuple[Array, Array]:
         """Tip and top of the peg where the rigid model puts them for the commanded inputs.

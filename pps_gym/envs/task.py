@@ -1,24 +1,39 @@
-"""Task logic of PPS-Insert-v0: scenario sampling, reward, success and termination.
+"""The task of PPS-Insert-v0: its scene, scenarios, disturbances, observation entries, reward and ends.
 
-Knows nothing of the simulator: it works on the measured and true quantities the environment hands it.
+:class:`InsertRules` is the pure logic (scenario sampling, disturbance draws, reward, success, failure) on
+the quantities it is handed. :class:`InsertTask` owns the scene in the shared simulation (the hole
+fixture: where it stands, its friction), the episode's scenario and estimates, the disturbance schedule,
+the task's part of the observation and the episode's bookkeeping (peak force, positioning error), and
+builds each step's info.
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
+from ..sim import InsertionSim
 from .config import Randomisation, RewardWeights
+from .thresholds import COMPLIANT_SHAPE_DEG, CONTACT_FORCE, FREE_SPACE_HEIGHT, STAR_SHAPE_DEG
 
-__all__ = ["CONTACT_FORCE", "FREE_SPACE_HEIGHT", "InsertTask", "Scenario", "StepState"]
+__all__ = [
+    "CONTACT_FORCE",
+    "FREE_SPACE_HEIGHT",
+    "INFO_KEYS",
+    "REWARD_TERMS",
+    "InsertRules",
+    "InsertTask",
+    "Scenario",
+    "StepResult",
+    "StepState",
+]
 
 Array = NDArray[np.float64]
 SUCCESS_DEPTH = 0.015  # m below the hole top along its axis
-CONTACT_FORCE = 0.5  # N: above it the peg is in contact
-FREE_SPACE_HEIGHT = 0.002  # m: a tip this far above the hole top, out of contact, is in free space
 APPROACH_DEPTH = 0.03  # m above the hole top where the depth potential starts
 LATERAL_CAP = 0.01  # m: lateral errors beyond it earn no positioning potential
 
@@ -74,8 +89,9 @@ class StepState:
     physics_ok: bool
 
 
-class InsertTask:
-    """Goal sampling, reward, success and failure for peg-in-hole with shape switching."""
+class InsertRules:
+    """Scenario sampling, disturbance draws, reward, success and failure for peg-in-hole with shape
+    switching; knows nothing of the simulator."""
 
     def __init__(
         self, randomisation: Randomisation, weights: RewardWeights, clearance: float, damage_force: float
@@ -125,7 +141,8 @@ class InsertTask:
         # lateral potential -e / 1 mm (capped at 10 mm): getting closer is credited in proportion to the
         # shape's stiffness, drifting away always costs, so compliant wandering cannot farm it
         gain = min(self._prev_lateral, LATERAL_CAP) - min(s.tip_lateral, LATERAL_CAP)
-        credit = min(1.0, max(0.0, (math.degrees(s.delta) - 20.0) / 40.0))
+        span = STAR_SHAPE_DEG - COMPLIANT_SHAPE_DEG
+        credit = min(1.0, max(0.0, (math.degrees(s.delta) - COMPLIANT_SHAPE_DEG) / span))
         positioning = w.positioning * (gain * credit if gain > 0 else gain) / 1e-3 if free else 0.0
         # depth potential from APPROACH_DEPTH above the hole top down to the success depth
         depth_now = min(max(s.depth, -APPROACH_DEPTH), SUCCESS_DEPTH)
@@ -141,3 +158,164 @@ class InsertTask:
         self._prev_depth = s.depth
         self._prev_lateral = s.tip_lateral
         return float(sum(terms.values())), terms
+
+
+#: reward term names, in the order of ``info["reward_terms"]``; each also appears flat as ``reward_<term>``
+REWARD_TERMS = ("positioning", "force", "insertion", "success", "failure", "action")
+
+#: info key -> meaning and unit; every step's info and the reset info carry exactly these keys (reset adds
+#: ``scenario``); values are floats, bools or str, so ``Monitor(info_keywords=...)`` can log any of them
+INFO_KEYS: dict[str, str] = {
+    "is_success": "bool: the peg is inserted (tip 15 mm below the hole top, on the axis within the clearance)",
+    "contact_force": "N: magnitude of the peg's contact force with the fixture after this step",
+    "peak_contact_force": "N: largest contact force so far in the episode",
+    "positioning_error": "m: free-space tracking error of the peg (tip or top against the commanded ones), "
+    "last value before the first contact",
+    "tip_lateral_error": "m: true distance of the peg tip from the hole axis",
+    "depth": "m: true depth of the peg tip below the hole top along the hole axis (negative above)",
+    "delta": "rad: measured base shape angle",
+    "stiffness": "N m/rad: rotational stiffness about y at the estimated tip (1 / the compliance observed)",
+    "physics_ok": "bool: the physics guard found no fault (a fault ends the episode as a failure)",
+    "physics_reason": "str: what the guard flagged, empty when physics_ok",
+    "reward_terms": "dict term -> reward part; the reward is their sum",
+    **{f"reward_{t}": f"float: the {t} part of the reward (as in reward_terms)" for t in REWARD_TERMS},
+}
+
+
+@dataclass(frozen=True)
+class StepResult:
+    """A step's outcome for the env: the reward, whether the episode ends, and the step's info."""
+
+    reward: float
+    terminated: bool
+    info: dict[str, Any]
+
+
+class InsertTask:
+    """The peg-in-hole task on an :class:`~pps_gym.sim.InsertionSim` shared with the robot.
+
+    ``reset`` draws (or takes) the scenario and places the fixture; ``before_step`` applies the free-space
+    disturbance; ``after_physics`` reads the true tip and contact force; ``evaluate`` scores the step.
+    """
+
+    def __init__(
+        self, sim: InsertionSim, rand: Randomisation, weights: RewardWeights, clearance: float, damage_force: float
+    ) -> None:
+        self.sim = sim
+        self.rand = rand
+        self.rules = InsertRules(rand, weights, clearance, damage_force)
+        self.damage_force = damage_force
+        self.tip_home = sim.peg_tip()[0]  # the sim is at its settled home state here
+        self.scenario: Scenario | None = None
+
+    @property
+    def ft_noise(self) -> tuple[float, float]:
+        """White noise of the F/T sensor (N, N m) that the robot's sensing adds."""
+        return (self.rand.ft_noise_force, self.rand.ft_noise_torque)
+
+    # ------------------------------------------------------------------ episode
+    def reset(self, rng: np.random.Generator, options: dict[str, Any] | None) -> None:
+        """Draw the scenario from ``rng`` (or take ``options["scenario"]``) and place the fixture."""
+        if options and "scenario" in options:
+            scenario = Scenario.from_dict(options["scenario"])
+        else:
+            scenario = self.rules.sample(rng)
+        self.scenario = scenario
+        sim = self.sim
+        top = self.tip_home + np.array([scenario.hole_offset[0], scenario.hole_offset[1], -scenario.start_height])
+        sim.place_hole(top, (float(scenario.hole_tilt[0]), float(scenario.hole_tilt[1])))
+        sim.set_friction(scenario.friction)
+        sim.refresh_contacts()
+        self._hole_pos, hole_rot = sim.hole_frame()  # the fixture does not move during an episode
+        self._hole_axis = hole_rot[:, 2]
+        self._hole_est_pos = top + scenario.position_error
+        self._hole_est_tilt = scenario.hole_tilt + scenario.angle_error
+        self._disturbance = np.zeros(3)
+        self._next_disturbance = 0
+        self.steps = 0
+        self.peak_force = 0.0
+        self.positioning_error = 0.0
+        self._touched = False
+        self._tip, self._peg_axis = sim.peg_tip()
+        self.lateral, self.depth = self.hole_state(self._tip)
+        self.force = 0.0
+        self.rules.start(self.depth, self.lateral)
+
+    def hole_state(self, tip: Array) -> tuple[float, float]:
+        """True (tip lateral distance to the hole axis, depth below the hole top along the axis), m."""
+        v = tip - self._hole_pos
+        along = float(v @ self._hole_axis)
+        return float(np.linalg.norm(v - along * self._hole_axis)), -along
+
+    @property
+    def in_free_space(self) -> bool:
+        """The tip ``FREE_SPACE_HEIGHT`` above the hole top and out of contact, after the last step."""
+        return self.depth < -FREE_SPACE_HEIGHT and self.force < CONTACT_FORCE
+
+    # --------------------------------------------------------------------- step
+    def before_step(self, rng: np.random.Generator, peg_length: float) -> None:
+        """In free space, push the peg's middle with the current disturbance (a new one every period)."""
+        sim = self.sim
+        if self.in_free_space and self.rand.disturbance_force > 0:
+            if self.steps >= self._next_disturbance:
+                self._disturbance = self.rules.disturbance(rng)
+                self._next_disturbance = self.steps + max(1, round(self.rand.disturbance_period / sim.control_dt))
+            # the peg's mid point from the last step (the point is fixed to the peg)
+            sim.apply_external_wrench(self._disturbance, point=self._tip + 0.5 * peg_length * self._peg_axis)
+        else:
+            sim.clear_external_wrench()
+
+    def after_physics(self) -> None:
+        """Read the true contact force and tip after the control step."""
+        self.steps += 1
+        self.force = float(np.linalg.norm(self.sim.contact_wrench()))
+        self.peak_force = max(self.peak_force, self.force)
+        self._tip, self._peg_axis = self.sim.peg_tip()
+        self.lateral, self.depth = self.hole_state(self._tip)
+        self._touched |= self.force >= CONTACT_FORCE
+
+    def evaluate(self, robot: Any, m: Any, action: Array) -> StepResult:
+        """Score the step from the robot's health and measurement ``m`` and the applied ``action``."""
+        health = robot.health(free_space=self.in_free_space)  # after sensing: it checks the pose estimate
+        if not self._touched and self.depth < -FREE_SPACE_HEIGHT:
+            tip_cmd, top_cmd = robot.commanded_peg_points(m.l)
+            top = self._tip + robot.peg.length * self._peg_axis
+            self.positioning_error = float(max(np.linalg.norm(self._tip - tip_cmd), np.linalg.norm(top - top_cmd)))
+        state = StepState(self.lateral, self.depth, self.force, m.delta, action, health.ok)
+        success = self.rules.is_success(state)
+        failure = self.rules.is_failure(state)
+        reward, terms = self.rules.reward(state, success, failure)
+        info = self.info(state, m, health, success, terms)
+        return StepResult(reward, bool(success or failure), info)
+
+    # ------------------------------------------------------------ observation
+    def observation(self, m: Any) -> dict[str, Array]:
+        """The task's entries of the observation layout: the hole pose estimate and the tip-to-hole vector."""
+        return {
+            "hole_position_estimate": self._hole_est_pos,
+            "hole_tilt_estimate": self._hole_est_tilt,
+            "tip_to_hole_estimate": self._hole_est_pos - m.tip_estimate,
+        }
+
+    def info(self, state: StepState, m: Any, health: Any, success: bool, terms: dict[str, float] | None) -> dict:
+        """The step info (``INFO_KEYS``); ``terms`` None (at reset) gives zero reward terms."""
+        terms = dict(terms) if terms is not None else dict.fromkeys(REWARD_TERMS, 0.0)
+        return {
+            "is_success": bool(success),
+            "contact_force": state.contact_force,
+            "peak_contact_force": self.peak_force,
+            "positioning_error": self.positioning_error,
+            "tip_lateral_error": state.tip_lateral,
+            "depth": state.depth,
+            "delta": float(m.delta),
+            "stiffness": 1.0 / float(m.compliance_ry),
+            "physics_ok": bool(health.ok),
+            "physics_reason": str(health.reason),
+            "reward_terms": terms,
+            **{f"reward_{name}": float(value) for name, value in terms.items()},
+        }
+
+    def reset_info(self, m: Any, health: Any) -> dict[str, Any]:
+        """The reset info: the step info's keys at the start state, and ``scenario``."""
+        state = StepState(self.lateral, self.depth, 0.0, m.delta, np.zeros(4), True)
+        return {**self.info(state, m, health, False, None), "scenario": self.scenario}

@@ -84,7 +84,9 @@ class PyBullet:
             )
         mode = pybullet.GUI if gui else pybullet.DIRECT
         with _quiet_stdout():
-            self.client: Any = bullet_client.BulletClient(connection_mode=mode)
+            # a 640x480 window: software OpenGL (Xvfb, llvmpipe) renders it in a fraction of the default 1024x768
+            options = "--width=640 --height=480" if gui else ""
+            self.client: Any = bullet_client.BulletClient(connection_mode=mode, options=options)
         self.dt = dt
         self.substeps = substeps
         self.gui = gui

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from pps_gym.envs.config import Randomisation, RewardWeights
-from pps_gym.envs.task import SUCCESS_DEPTH, InsertTask, StepState
+from pps_gym.envs.task import SUCCESS_DEPTH, InsertRules, StepState
 
 STIFF, COMPLIANT = math.radians(60.0), math.radians(3.0)
 
@@ -25,7 +25,7 @@ def run(task, states):
 
 @pytest.fixture
 def task():
-    return InsertTask(Randomisation(), RewardWeights(), 5e-4, 50.0)
+    return InsertRules(Randomisation(), RewardWeights(), 5e-4, 50.0)
 
 
 def test_hovering_earns_nothing(task, rng):
