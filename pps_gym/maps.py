@@ -11,7 +11,9 @@ import math
 import sys
 import time
 from collections.abc import Sequence
+from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -87,16 +89,19 @@ def _kappas(jac: np.ndarray, length: float) -> dict[str, float]:
     }
 
 
-def _compliance_plot(path: Path, a: float, z: float) -> list[tuple[float, float, float]]:
-    import matplotlib
+@dataclass(frozen=True)
+class ComplianceCurves:
+    """Lateral compliance against delta (6x6 model, a = b, level MP at height z), m/N: per gamma (deg),
+    x and y at the MP centre and x 0.1 m below it, at the shapes ``deltas`` (rad)."""
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    deltas: np.ndarray
+    curves: dict[float, tuple[np.ndarray, np.ndarray, np.ndarray]]  # gamma -> (x centre, y centre, x below)
 
+
+def _compliance_curves(a: float, z: float) -> ComplianceCurves:
     deltas = np.radians(np.geomspace(0.5, 90.0, 80))
-    fig, ax = plt.subplots(figsize=(6.0, 4.2), dpi=110)
-    table = []
-    for gamma_deg, colour in ((90.0, "C0"), (60.0, "C1")):
+    curves = {}
+    for gamma_deg in (90.0, 60.0):
         cx, cy, ctip = [], [], []
         for dl in deltas:
             design = Design(a, a, float(dl), math.radians(gamma_deg))
@@ -106,14 +111,25 @@ def _compliance_plot(path: Path, a: float, z: float) -> list[tuple[float, float,
             cx.append(c[0, 0])
             cy.append(c[1, 1])
             ctip.append(tip[0, 0])
-        dd = np.degrees(deltas)
-        ax.loglog(dd, np.array(cx) * 1e6, color=colour, label=f"x at MP centre, gamma={gamma_deg:g}")
-        ax.loglog(dd, np.array(ctip) * 1e6, "--", color=colour, label=f"x 0.1 m below centre, gamma={gamma_deg:g}")
-        ax.loglog(dd, np.array(cy) * 1e6, ":", color=colour, label=f"y at MP centre, gamma={gamma_deg:g}")
-        if gamma_deg == 90.0:
-            table = [(float(d), float(x), float(y)) for d, x, y in zip(dd, cx, cy, strict=True)]
-    ref = 1.0 / (K_CONSTRAINT * np.sin(deltas) ** 2) * 1e6 * (table[0][1] * K_CONSTRAINT * np.sin(deltas[0]) ** 2)
-    ax.loglog(np.degrees(deltas), ref, color="0.5", lw=0.8, label="~ 1 / (k_c sin^2 delta)")
+        curves[gamma_deg] = (np.array(cx), np.array(cy), np.array(ctip))
+    return ComplianceCurves(deltas, curves)
+
+
+def _compliance_plot(path: Path, comp: ComplianceCurves, a: float) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    deltas, dd = comp.deltas, np.degrees(comp.deltas)
+    fig, ax = plt.subplots(figsize=(6.0, 4.2), dpi=110)
+    for (gamma_deg, (cx, cy, ctip)), colour in zip(comp.curves.items(), ("C0", "C1"), strict=True):
+        ax.loglog(dd, cx * 1e6, color=colour, label=f"x at MP centre, gamma={gamma_deg:g}")
+        ax.loglog(dd, ctip * 1e6, "--", color=colour, label=f"x 0.1 m below centre, gamma={gamma_deg:g}")
+        ax.loglog(dd, cy * 1e6, ":", color=colour, label=f"y at MP centre, gamma={gamma_deg:g}")
+    first = comp.curves[90.0][0][0]
+    ref = 1.0 / (K_CONSTRAINT * np.sin(deltas) ** 2) * 1e6 * (first * K_CONSTRAINT * np.sin(deltas[0]) ** 2)
+    ax.loglog(dd, ref, color="0.5", lw=0.8, label="~ 1 / (k_c sin^2 delta)")
     ax.set_xlabel("delta (deg)")
     ax.set_ylabel("lateral compliance (um/N)")
     ax.set_title(f"6x6 model, k_a = {K_ACTUATOR:g} N/m, k_c = {K_CONSTRAINT:g} N/m, a = b = {a * 1e3:g} mm", fontsize=8)
@@ -122,21 +138,92 @@ def _compliance_plot(path: Path, a: float, z: float) -> list[tuple[float, float,
     fig.tight_layout()
     fig.savefig(path)
     plt.close(fig)
-    return table
 
 
-def build(out: Path, a: float = 0.125, n_workspace: int = 11) -> Path:
-    """Compute everything, write figures, CSVs and the report into ``out``; return the report path."""
-    figures, data = out / "figures", out / "data"
-    figures.mkdir(parents=True, exist_ok=True)
-    data.mkdir(parents=True, exist_ok=True)
+@dataclass(frozen=True)
+class Reproduction:
+    """Everything the report states, computed (no files written): the index maps (2-norm and Frobenius
+    in mm units, 2-norm in SI), their ridges, the condition numbers at D1, the wrench ranks and free
+    twists at the singular shapes, the point G, and the lateral compliance curves."""
+
+    a: float
+    z: float
+    n_workspace: int
+    seconds: float
+    maps: dict[str, IndexMaps]  # "2", "fro" (1 mm), "si" (2-norm, 1 m)
+    ridges: dict[str, tuple[float, str]]  # "gci", "gpi", "fro", "si" -> (maximum, where)
+    ridge_spread: float
+    kappas: dict[str, float]
+    ranks: dict[str, int]  # "star", "delta0", "gamma0"
+    twist_delta0: np.ndarray
+    twist_gamma0: np.ndarray
+    axis: Any  # the screw axis of the free twist at delta = 0
+    g_paper: np.ndarray
+    g_level_depth: float  # m below the MP centre, level MP
+    gamma_delta0: float
+    compliance: ComplianceCurves
+
+
+def compute(a: float = 0.125, n_workspace: int = 11) -> Reproduction:
+    """Compute the paper's results and this project's additions for MP side ``a`` (m)."""
     ws = Workspace(n_psi=n_workspace, n_theta=n_workspace)
     length = 1e-3
     t0 = time.perf_counter()
     maps = {norm: index_maps(a, workspace=ws, norm=norm, characteristic_length=length) for norm in ("2", "fro")}
-    maps_si = index_maps(a, workspace=ws, norm="2", characteristic_length=1.0)
-    t_maps = time.perf_counter() - t0
+    maps["si"] = index_maps(a, workspace=ws, norm="2", characteristic_length=1.0)
+    seconds = time.perf_counter() - t0
     main = maps["2"]
+    ridges = {
+        "gci": _ridge(main, main.gci),
+        "gpi": _ridge(main, main.gpi),
+        "fro": _ridge(maps["fro"], maps["fro"].gci),
+        "si": _ridge(maps["si"], maps["si"].gci),
+    }
+    i90 = int(np.argmin(np.abs(main.gammas - np.pi / 2)))
+    t_shape = Design(a, a, math.pi / 2, math.pi / 2)
+    star = Design(a, a, math.pi / 3, math.pi / 2)
+    d0 = Design(a, a, 0.0, math.radians(60))
+    g0 = Design(a, a, math.pi / 3, 0.0)
+    d0_pose = pose_delta0(d0, 0.0, ws.z, math.radians(1))
+    g0_pose = complete_pose(g0, ws.z, math.radians(1), math.radians(-1))
+    tw_d0 = free_twists(d0, d0_pose)
+    axis = screw_axis(tw_d0[0])
+    assert axis.point is not None
+    (x1, _, z1), (x2, _, z2), _ = limb_points(d0, d0_pose)
+    g = d0.gamma
+    g_paper = np.array([(z1 - z2) / 2 / math.tan(g) + (x1 + x2) / 2, 0.0, (x1 - x2) / 2 * math.tan(g) + (z1 + z2) / 2])
+    g_level = screw_axis(free_twists(d0, pose_delta0(d0, 0.0, ws.z, 0.0))[0]).point
+    assert g_level is not None
+    return Reproduction(
+        a=a,
+        z=ws.z,
+        n_workspace=n_workspace,
+        seconds=seconds,
+        maps=maps,
+        ridges=ridges,
+        ridge_spread=float(np.ptp(main.gci[1:, i90])),
+        kappas=_kappas(np.asarray(jacobian(t_shape, ws.z, 0.0, 0.0)), length),
+        ranks={
+            "star": wrench_rank(star, complete_pose(star, ws.z, math.radians(1), math.radians(-1))),
+            "delta0": wrench_rank(d0, d0_pose),
+            "gamma0": wrench_rank(g0, g0_pose),
+        },
+        twist_delta0=tw_d0[0],
+        twist_gamma0=free_twists(g0, g0_pose)[0],
+        axis=axis,
+        g_paper=g_paper,
+        g_level_depth=float(ws.z - g_level[2]),
+        gamma_delta0=g,
+        compliance=_compliance_curves(a, ws.z),
+    )
+
+
+def write_figures_and_data(r: Reproduction, out: Path) -> None:
+    """The PNG maps and compliance plot into ``out/figures``, the CSV maps into ``out/data``."""
+    figures, data = out / "figures", out / "data"
+    figures.mkdir(parents=True, exist_ok=True)
+    data.mkdir(parents=True, exist_ok=True)
+    main = r.maps["2"]
     for key, title, log in (
         ("gci", "GCI (Fig. 3): 2-norm, characteristic length 1 mm", False),
         ("gpi", "GPI (Fig. 6): characteristic length 1 mm", False),
@@ -144,45 +231,43 @@ def build(out: Path, a: float = 0.125, n_workspace: int = 11) -> Path:
     ):
         _heatmap(figures / f"{key}.png", main, getattr(main, key), title, log)
         _write_csv(data / f"{key}.csv", main, getattr(main, key))
-    _heatmap(figures / "gci_fro.png", maps["fro"], maps["fro"].gci, "GCI, Frobenius norm / 3, 1 mm")
-    _heatmap(figures / "gci_si.png", maps_si, maps_si.gci, "GCI, 2-norm, SI units (characteristic length 1 m)")
-    comp = _compliance_plot(figures / "lateral_compliance.png", a, ws.z)
+    _heatmap(figures / "gci_fro.png", r.maps["fro"], r.maps["fro"].gci, "GCI, Frobenius norm / 3, 1 mm")
+    _heatmap(
+        figures / "gci_si.png", r.maps["si"], r.maps["si"].gci, "GCI, 2-norm, SI units (characteristic length 1 m)"
+    )
+    _compliance_plot(figures / "lateral_compliance.png", r.compliance, r.a)
 
-    gci_max, gci_where = _ridge(main, main.gci)
-    gpi_max, gpi_where = _ridge(main, main.gpi)
-    fro_max, fro_where = _ridge(maps["fro"], maps["fro"].gci)
-    si_max, si_where = _ridge(maps_si, maps_si.gci)
-    i90 = int(np.argmin(np.abs(main.gammas - np.pi / 2)))
-    ridge_spread = float(np.ptp(main.gci[1:, i90]))
-    t_shape = Design(a, a, math.pi / 2, math.pi / 2)
-    kap = _kappas(np.asarray(jacobian(t_shape, ws.z, 0.0, 0.0)), length)
-    kappa_paper = 1.0 / PAPER["gci_max"]
 
-    star = Design(a, a, math.pi / 3, math.pi / 2)
-    star_pose = complete_pose(star, ws.z, math.radians(1), math.radians(-1))
-    d0 = Design(a, a, 0.0, math.radians(60))
-    d0_pose = pose_delta0(d0, 0.0, ws.z, math.radians(1))
-    g0 = Design(a, a, math.pi / 3, 0.0)
-    g0_pose = complete_pose(g0, ws.z, math.radians(1), math.radians(-1))
-    tw_d0 = free_twists(d0, d0_pose)
-    tw_g0 = free_twists(g0, g0_pose)
-    axis = screw_axis(tw_d0[0])
-    assert axis.point is not None
-    (x1, _, z1), (x2, _, z2), _ = limb_points(d0, d0_pose)
-    g = d0.gamma
-    g_paper = np.array([(z1 - z2) / 2 / math.tan(g) + (x1 + x2) / 2, 0.0, (x1 - x2) / 2 * math.tan(g) + (z1 + z2) / 2])
-    lev = pose_delta0(d0, 0.0, ws.z, 0.0)
-    g_level = screw_axis(free_twists(d0, lev)[0]).point
-    assert g_level is not None
+def _fmt(v: np.ndarray) -> str:
+    return "(" + ", ".join(f"{x:+.4f}" for x in v) + ")"
 
-    def gsi_at(di: int, gi: int) -> str:
-        return f"{main.gsi[di, gi]:.4g}"
 
-    def fmt(v: np.ndarray) -> str:
-        return "(" + ", ".join(f"{x:+.4f}" for x in v) + ")"
+def _values(r: Reproduction) -> dict[str, Any]:
+    """The report's numbers by name (shared by its sections)."""
+    main = r.maps["2"]
+    return {
+        "main": main,
+        "gsi_at": lambda di, gi: f"{main.gsi[di, gi]:.4g}",
+        "kappa_paper": 1.0 / PAPER["gci_max"],
+        **{f"{k}_max": v[0] for k, v in r.ridges.items()},
+        **{f"{k}_where": v[1] for k, v in r.ridges.items()},
+    }
 
-    cmd = "`pps-maps --out docs`"
-    lines = [
+
+def _results_table(r: Reproduction) -> list[str]:
+    """The header and the table comparing every result with the paper."""
+    v = _values(r)
+    main, gsi_at, fmt, cmd = v["main"], v["gsi_at"], _fmt, "`pps-maps --out docs`"
+    a, n_workspace, t_maps, g, axis, g_paper = r.a, r.n_workspace, r.seconds, r.gamma_delta0, r.axis, r.g_paper
+    gci_max, gci_where, gpi_max, gpi_where = v["gci_max"], v["gci_where"], v["gpi_max"], v["gpi_where"]
+    fro_max, fro_where, si_max, si_where, ridge_spread = (
+        v["fro_max"],
+        v["fro_where"],
+        v["si_max"],
+        v["si_where"],
+        r.ridge_spread,
+    )
+    return [
         "# Reproduction of the paper's results",
         "",
         "Generated by `pps-maps --out docs` (also `python -m pps_gym.maps`, `make reproduce`); every number",
@@ -202,16 +287,16 @@ def build(out: Path, a: float = 0.125, n_workspace: int = 11) -> Path:
         f"{gpi_where} | {cmd} |",
         f"| GCI, GPI at delta = 0 | 0 | max GCI {main.gci[0].max():g}, max GPI {main.gpi[0].max():g} | {cmd} |",
         f"| GCI, GPI at gamma = 0 | 0 | max GCI {main.gci[:, 0].max():g}, max GPI {main.gpi[:, 0].max():g} | {cmd} |",
-        f"| rank Q, star shape (ordinary) | 6 | {wrench_rank(star, star_pose)} | {cmd} |",
-        f"| rank Q, delta = 0 (gamma = 60 deg) | < 6 | {wrench_rank(d0, d0_pose)} | {cmd} |",
-        f"| rank Q, gamma = 0 (delta = 60 deg) | < 6 | {wrench_rank(g0, g0_pose)} | {cmd} |",
+        f"| rank Q, star shape (ordinary) | 6 | {r.ranks['star']} | {cmd} |",
+        f"| rank Q, delta = 0 (gamma = 60 deg) | < 6 | {r.ranks['delta0']} | {cmd} |",
+        f"| rank Q, gamma = 0 (delta = 60 deg) | < 6 | {r.ranks['gamma0']} | {cmd} |",
         f"| free twist (v; w) at delta = 0, eq. (62) | rotation about an axis parallel to Y0 through G | "
-        f"{fmt(tw_d0[0])}: axis direction {fmt(axis.direction)}, pitch {axis.pitch:.1e} m | {cmd} |",
+        f"{fmt(r.twist_delta0)}: axis direction {fmt(axis.direction)}, pitch {axis.pitch:.1e} m | {cmd} |",
         f"| point G, eq. (63) (x = 0, z = 300 mm, theta = 1 deg) | {fmt(g_paper)} m from eq. (63) | "
         f"{fmt(axis.point)} m from the null space of Q | {cmd} |",
         f"| G at psi = theta = 0 | sqrt(3)/4 a tan(gamma) = {math.sqrt(3) / 4 * a * math.tan(g) * 1e3:.3f} mm "
-        f"below the MP centre | {(ws.z - g_level[2]) * 1e3:.3f} mm below | {cmd} |",
-        f"| free twist at gamma = 0, eq. (65) | translation along Z0 | {fmt(tw_g0[0])} | {cmd} |",
+        f"below the MP centre | {r.g_level_depth * 1e3:.3f} mm below | {cmd} |",
+        f"| free twist at gamma = 0, eq. (65) | translation along Z0 | {fmt(r.twist_gamma0)} | {cmd} |",
         "| GSI near delta = 0 (gamma = 45 deg), Fig. 10 | grows near the singular shape | "
         "delta = 1, 5, 15, 45, 90 deg: "
         f"{gsi_at(1, 45)}, {gsi_at(5, 45)}, {gsi_at(15, 45)}, {gsi_at(45, 45)}, {gsi_at(90, 45)}; inf at 0 | {cmd} |",
@@ -226,6 +311,15 @@ def build(out: Path, a: float = 0.125, n_workspace: int = 11) -> Path:
         "",
         "![GCI](figures/gci.png) ![GPI](figures/gpi.png) ![GSI](figures/gsi.png)",
         "",
+    ]
+
+
+def _disagreements(r: Reproduction) -> list[str]:
+    """Where the reproduction and the paper differ, and why; the errata used."""
+    v = _values(r)
+    gsi_at, kap, a, kappa_paper = v["gsi_at"], r.kappas, r.a, v["kappa_paper"]
+    gci_max, si_max, si_where = v["gci_max"], v["si_max"], v["si_where"]
+    return [
         "## Disagreements with the paper, and why",
         "",
         "**The GCI value.** At gamma = 90 deg every actuator is vertical and l_i = z_Ai, so the Jacobian does",
@@ -270,6 +364,12 @@ def build(out: Path, a: float = 0.125, n_workspace: int = 11) -> Path:
         "- delta = 0 is assemblable only with a = b (psi = phi = 0); it uses (x, z, theta) and J3, eq. (47),",
         "  whose rows 2 and 3 are identical, so LCI = P_min = 0 exactly there.",
         "",
+    ]
+
+
+def _compliance_section(r: Reproduction) -> list[str]:
+    """The lateral compliance against delta, with a table at chosen shapes."""
+    lines = [
         "## A plot the paper lacks: lateral compliance versus delta (6x6 model)",
         "",
         f"k_a = {K_ACTUATOR:g} N/m per actuator, k_c = {K_CONSTRAINT:g} N/m per limb-plane constraint,",
@@ -282,12 +382,26 @@ def build(out: Path, a: float = 0.125, n_workspace: int = 11) -> Path:
         "|---|---|---|",
     ]
     picks = [0.5, 1.0, 2.0, 5.0, 10.0, 30.0, 60.0, 90.0]
+    cx, cy, _ = r.compliance.curves[90.0]
+    dd = np.degrees(r.compliance.deltas)
     for target in picks:
-        d, cx, cy = min(comp, key=lambda row: abs(row[0] - target))
-        lines.append(f"| {d:.2f} | {cx * 1e6:.4g} | {cy * 1e6:.4g} |")
+        i = int(np.argmin(np.abs(dd - target)))
+        lines.append(f"| {dd[i]:.2f} | {cx[i] * 1e6:.4g} | {cy[i] * 1e6:.4g} |")
     lines.append("")
+    return lines
+
+
+def report_text(r: Reproduction) -> str:
+    """The report (Markdown): the comparison table, the disagreements and the compliance section."""
+    return "\n".join([*_results_table(r), *_disagreements(r), *_compliance_section(r)])
+
+
+def build(out: Path, a: float = 0.125, n_workspace: int = 11) -> Path:
+    """Compute everything, write figures, CSVs and the report into ``out``; return the report path."""
+    r = compute(a, n_workspace)
+    write_figures_and_data(r, out)
     report = out / "reproduction.md"
-    report.write_text("\n".join(lines))
+    report.write_text(report_text(r))
     return report
 
 
