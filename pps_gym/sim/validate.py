@@ -11,6 +11,7 @@ import math
 import sys
 import time
 from collections.abc import Sequence
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -359,32 +360,47 @@ def _plot_sweep(path: Path, sweep: dict[str, Any]) -> None:
     plt.close(fig)
 
 
-def main(argv: Sequence[str] | None = None) -> int:
-    """Run every experiment and write ``OUT/validation.md`` with its plots."""
-    parser = argparse.ArgumentParser(prog="python -m pps_gym.sim.validate", description=__doc__.splitlines()[0])
-    parser.add_argument("--out", type=Path, default=Path("out/validation"), help="output folder")
-    parser.add_argument("--cases", type=int, default=50, help="random cases of the pose experiment")
-    args = parser.parse_args(argv)
-    if args.cases < 1:
-        parser.error(f"--cases must be >= 1, got {args.cases}")
-    args.out.mkdir(parents=True, exist_ok=True)
+@dataclass(frozen=True)
+class Validation:
+    """The experiments' results: poses per gamma (deg), compliance rows, the shape sweep, the guard
+    runs, the determinism checks, and the run's wall time (s)."""
+
+    cases: int
+    poses: dict[int, dict[str, Any]]
+    compliance: list[dict[str, Any]]
+    sweep: dict[str, Any]
+    guard: dict[str, Any]
+    determinism: dict[str, bool]
+    seconds: float
+
+    @property
+    def worst_compliance_error(self) -> float:
+        """Largest relative error of a compared diagonal compliance term, sim against model."""
+        rows = self.compliance
+        return max(float(np.max(np.abs(r["sim"][compared_terms(r)] / r["model"][compared_terms(r)] - 1))) for r in rows)
+
+
+def run_experiments(cases: int = 50) -> Validation:
+    """Every experiment (pose with ``cases`` random inputs per gamma, compliance, sweep, guard, determinism)."""
     t0 = time.perf_counter()
-    poses = {g: check_pose(args.cases, gamma=math.radians(g)) for g in (90, 60)}
+    poses = {g: check_pose(cases, gamma=math.radians(g)) for g in (90, 60)}
     comp = check_compliance()
     sweep = check_shape_sweep()
     guard = check_guard()
     det = check_determinism()
-    _plot_compliance(args.out / "compliance.png", comp)
-    _plot_sweep(args.out / "shape_sweep.png", sweep)
-    worst = max(float(np.max(np.abs(r["sim"][compared_terms(r)] / r["model"][compared_terms(r)] - 1))) for r in comp)
+    return Validation(cases, poses, comp, sweep, guard, det, time.perf_counter() - t0)
+
+
+def _pose_and_compliance_sections(v: Validation, out: Path) -> list[str]:
+    worst = v.worst_compliance_error
     lines = [
         "# PyBullet model versus the analytic core",
         "",
-        f"`python -m pps_gym.sim.validate --out {args.out}` ({time.perf_counter() - t0:.0f} s). Default SimConfig:",
+        f"`python -m pps_gym.sim.validate --out {out}` ({v.seconds:.0f} s). Default SimConfig:",
         f"{SimConfig()}.",
         "",
         "## 1. Pose",
-        f"{args.cases} random actuator inputs (z in [0.28, 0.32] m, tilts within +-2 deg) and shapes",
+        f"{v.cases} random actuator inputs (z in [0.28, 0.32] m, tilts within +-2 deg) and shapes",
         "delta in [5, 90] deg reached through the shape actuator, per gamma:",
         "",
         "| gamma (deg) | no gravity: worst position error (mm) | worst angle error (deg) | gravity: worst error"
@@ -393,7 +409,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         *[
             f"| {g} | {max(p['pos_err']) * 1e3:.2e} | {max(p['ang_err']):.2e} | {max(p['grav_err']) * 1e3:.2e} |"
             f" {max(p['grav_disp']) * 1e3:.3f} |"
-            for g, p in poses.items()
+            for g, p in v.poses.items()
         ],
         "",
         "Targets: 0.1 mm and 0.01 deg without gravity, 0.2 mm with gravity (w: the MP and limb-link weights).",
@@ -405,11 +421,16 @@ def main(argv: Sequence[str] | None = None) -> int:
         "| gamma | delta | point | sim / model (x, y, z, rx, ry, rz; - = not compared) |",
         "|---|---|---|---|",
     ]
-    for r in comp:
+    for r in v.compliance:
         mask = compared_terms(r)
         ratio = ", ".join(f"{s / m:.4f}" if k else "-" for s, m, k in zip(r["sim"], r["model"], mask, strict=True))
         lines.append(f"| {r['gamma']} | {r['delta']} | {r['point']} | {ratio} |")
-    lines += [
+    return lines
+
+
+def _sweep_guard_determinism_sections(v: Validation) -> list[str]:
+    sweep, guard, det = v.sweep, v.guard, v.determinism
+    return [
         "",
         "![compliance](compliance.png)",
         "",
@@ -434,7 +455,26 @@ def main(argv: Sequence[str] | None = None) -> int:
         *[f"- {k.replace('_', ' ')}: {v}" for k, v in det.items()],
         "",
     ]
-    (args.out / "validation.md").write_text("\n".join(lines))
+
+
+def report_text(v: Validation, out: Path) -> str:
+    """``validation.md`` for the results ``v`` written into ``out``."""
+    return "\n".join([*_pose_and_compliance_sections(v, out), *_sweep_guard_determinism_sections(v)])
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run every experiment and write ``OUT/validation.md`` with its plots."""
+    parser = argparse.ArgumentParser(prog="python -m pps_gym.sim.validate", description=__doc__.splitlines()[0])
+    parser.add_argument("--out", type=Path, default=Path("out/validation"), help="output folder")
+    parser.add_argument("--cases", type=int, default=50, help="random cases of the pose experiment")
+    args = parser.parse_args(argv)
+    if args.cases < 1:
+        parser.error(f"--cases must be >= 1, got {args.cases}")
+    args.out.mkdir(parents=True, exist_ok=True)
+    v = run_experiments(args.cases)
+    _plot_compliance(args.out / "compliance.png", v.compliance)
+    _plot_sweep(args.out / "shape_sweep.png", v.sweep)
+    (args.out / "validation.md").write_text(report_text(v, args.out))
     print(f"wrote {args.out / 'validation.md'}")
     return 0
 
