@@ -57,11 +57,11 @@ HUMAN = """
     env = gym.make("PPS-Insert-v0", render_mode="human", render_distance=0.6, render_yaw=50.0, render_pitch=-25.0,
                    render_target_position=(0.0, 0.0, 0.15))
     env.reset(seed=0)
-    intervals = []
+    frames = [env.unwrapped._last_frame]  # when each frame was shown (time.perf_counter())
     for _ in range(25):
-        start = time.perf_counter()
         env.step(np.zeros(4, np.float32))
-        intervals.append(time.perf_counter() - start)
+        frames.append(env.unwrapped._last_frame)
+    intervals = np.diff(frames).tolist()
     camera = env.unwrapped.robot.sim._pb.client.getDebugVisualizerCamera()
     shot = np.asarray(ImageGrab.grab(xdisplay=os.environ["DISPLAY"]).convert("RGB"))
     env.close()
@@ -77,10 +77,10 @@ def test_human_mode_opens_paces_to_render_fps_shows_the_scene_and_closes(display
     done = _python(HUMAN, display)
     assert done.returncode == 0, done.stderr[-3000:]
     result = json.loads(done.stdout.strip().splitlines()[-1])
-    # paced to render_fps = 25: no step returns before its 40 ms frame period (real time); software
-    # OpenGL on Xvfb sometimes stalls a frame, so only the median is held near the period from above
-    intervals = np.array(result["intervals"][1:])  # the first frame comes right after reset's
-    assert intervals.min() >= 0.04 - 0.002 and np.median(intervals) < 0.06, intervals
+    # paced to render_fps = 25: no frame comes sooner than 40 ms after the one before (real time);
+    # software OpenGL on Xvfb sometimes stalls a frame, so only the median is held near the period
+    intervals = np.array(result["intervals"])
+    assert intervals.min() >= 0.04 and np.median(intervals) < 0.06, intervals
     assert result["yaw"] == pytest.approx(50.0) and result["pitch"] == pytest.approx(-25.0)
     assert result["distance"] == pytest.approx(0.6) and result["target"] == pytest.approx([0.0, 0.0, 0.15])
     # Xvfb's root window is black: the GUI window with the lit, shaded scene covers much of the screen
