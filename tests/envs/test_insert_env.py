@@ -1,11 +1,9 @@
 import pathlib
 import pickle
-import warnings
 
 import gymnasium as gym
 import numpy as np
 import pytest
-from gymnasium.utils.env_checker import check_env
 
 import pps_gym
 from pps_gym.envs import OBS_LAYOUT, PPSInsertEnv, load_env_config
@@ -19,15 +17,6 @@ ROOT = pathlib.Path(__file__).resolve().parents[2]
 def env():
     e = gym.make("PPS-Insert-v0")
     yield e
-    e.close()
-
-
-@pytest.mark.parametrize("env_id", ENV_IDS)
-def test_check_env_passes_without_warnings(env_id):
-    e = gym.make(env_id)
-    with warnings.catch_warnings():
-        warnings.simplefilter("error")
-        check_env(e.unwrapped, skip_render_check=True)
     e.close()
 
 
@@ -227,14 +216,3 @@ def test_config_loader_rejects_unknown_keys(tmp_path):
     bad.write_text("env_id: PPS-Insert-v0\nenv_kwargs:\n  clearence: 0.001\n")
     with pytest.raises(ValueError, match=r"unknown env_kwargs \['clearence'\]"):
         load_env_config(bad)
-
-
-@pytest.mark.parametrize("env_id", ENV_IDS)
-def test_stable_baselines3_check_env(env_id):
-    from stable_baselines3.common import env_checker as sb3_checker  # the train extra is part of `make test`
-
-    e = gym.make(env_id)
-    with warnings.catch_warnings():
-        warnings.simplefilter("error")
-        sb3_checker.check_env(e.unwrapped, warn=True)
-    e.close()

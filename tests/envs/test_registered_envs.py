@@ -1,0 +1,95 @@
+"""Every registered env id: both env checkers, determinism, bad actions, pickling, closing twice, and the
+conventions shared by the suite (reset info with the step keys, ``dt``, the Robot/Task delegation)."""
+
+import pickle
+import warnings
+
+import gymnasium as gym
+import numpy as np
+import pytest
+from gymnasium.utils.env_checker import check_env
+
+import pps_gym
+from pps_gym.envs import RobotTaskEnv
+
+ENV_IDS = sorted(pps_gym.ENVIRONMENTS)
+
+
+def _rollout(env, seed: int, n: int = 20) -> list[np.ndarray]:
+    rng = np.random.default_rng(seed)
+    obs, _ = env.reset(seed=seed)
+    out = [obs]
+    for _ in range(n):
+        obs, reward, terminated, truncated, _ = env.step(rng.uniform(-1, 1, 4).astype(np.float32))
+        out.append(np.append(obs, reward))
+        if terminated or truncated:
+            break
+    return out
+
+
+@pytest.mark.parametrize("env_id", ENV_IDS)
+def test_gymnasium_check_env_passes_without_warnings(env_id):
+    env = gym.make(env_id)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        check_env(env.unwrapped, skip_render_check=True)
+    env.close()
+
+
+@pytest.mark.parametrize("env_id", ENV_IDS)
+def test_stable_baselines3_check_env_passes(env_id):
+    from stable_baselines3.common import env_checker as sb3_checker  # the train extra is part of `make test`
+
+    env = gym.make(env_id)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        sb3_checker.check_env(env.unwrapped, warn=True)
+    env.close()
+
+
+@pytest.mark.parametrize("env_id", ENV_IDS)
+def test_two_instances_are_bit_identical_for_equal_seeds(env_id):
+    a, b = gym.make(env_id), gym.make(env_id)
+    ra, rb = _rollout(a, 11), _rollout(b, 11)
+    assert len(ra) == len(rb) and all(np.array_equal(x, y) for x, y in zip(ra, rb, strict=True))
+    a.close()
+    b.close()
+
+
+@pytest.mark.parametrize("env_id", ENV_IDS)
+@pytest.mark.parametrize("bad", [np.zeros(3), np.array([0.0, np.nan, 0.0, 0.0]), np.array([np.inf, 0, 0, 0])])
+def test_bad_actions_raise_and_change_nothing(env_id, bad):
+    env = gym.make(env_id)
+    env.reset(seed=2)
+    before = env.unwrapped.robot.sim.platform_pose()
+    with pytest.raises(ValueError, match="action must"):
+        env.step(bad)
+    np.testing.assert_array_equal(env.unwrapped.robot.sim.platform_pose(), before)
+    env.close()
+
+
+@pytest.mark.parametrize("env_id", ENV_IDS)
+def test_pickled_copy_replays_and_close_is_idempotent(env_id):
+    env = gym.make(env_id)
+    clone = pickle.loads(pickle.dumps(env.unwrapped))
+    np.testing.assert_array_equal(clone.reset(seed=4)[0], env.unwrapped.reset(seed=4)[0])
+    clone.close()
+    clone.close()
+    env.close()
+    env.close()
+
+
+@pytest.mark.parametrize("env_id", ENV_IDS)
+def test_conventions_reset_info_dt_and_delegation(env_id):
+    env = gym.make(env_id)
+    unwrapped = env.unwrapped
+    assert isinstance(unwrapped, RobotTaskEnv) and unwrapped.task.sim is unwrapped.robot.sim
+    assert unwrapped.dt == pytest.approx(1.0 / env.metadata["render_fps"])
+    _, reset_info = env.reset(seed=5)
+    _, _, _, _, info = env.step(np.zeros(4, np.float32))
+    assert set(info) <= set(reset_info)
+    fresh = gym.make(env_id)
+    with pytest.raises(RuntimeError, match="call reset"):
+        fresh.unwrapped.step(np.zeros(4, np.float32))
+    fresh.close()
+    env.close()
