@@ -187,7 +187,6 @@ class PPSInsertEnv(RobotTaskEnv):
         physics = from_mapping(SimConfig, sim_config, "sim_config")
         robot = PPSRobot(
             self.design,
-            self.clearance,
             control_mode,
             fixed_shape,
             gui=render_mode == "human",

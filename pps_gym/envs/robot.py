@@ -16,7 +16,7 @@ from numpy.typing import NDArray
 
 from ..core import Design, InfeasiblePoseError, inverse_position
 from ..core.tracking import PoseTracker
-from ..sim import HoleSpec, InsertionSim, PegSpec, SimConfig
+from ..sim import InsertionSim, PegSpec, SimConfig
 
 __all__ = [
     "ACTUATOR_SPEED",
@@ -98,7 +98,6 @@ class PPSRobot:
     def __init__(
         self,
         design: Design,
-        clearance: float,
         control_mode: str,
         fixed_shape: float | None,
         gui: bool = False,
@@ -111,9 +110,7 @@ class PPSRobot:
         self.peg = PegSpec()
         start = design if fixed_shape is None else design.with_shape(delta=fixed_shape)
         self.config = control_config(physics)
-        self.sim = InsertionSim(
-            start, self.config, gui, peg=self.peg, hole=HoleSpec(clearance=clearance), scenery=scenery
-        )
+        self.sim = InsertionSim(start, self.config, gui, peg=self.peg, scenery=scenery)
         self.tool = np.array([0.0, 0.0, -self.peg.length])
         self.dt = self.sim.control_dt
         # The saved state is the settled home state, whose sensor reading is the bias; read it now:

@@ -16,7 +16,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from ..sim import InsertionSim
+from ..sim import HoleSpec, InsertionSim
 from .config import Randomisation, RewardWeights
 from .thresholds import COMPLIANT_SHAPE_DEG, CONTACT_FORCE, FREE_SPACE_HEIGHT, STAR_SHAPE_DEG
 
@@ -202,6 +202,7 @@ class InsertTask:
         self, sim: InsertionSim, rand: Randomisation, weights: RewardWeights, clearance: float, damage_force: float
     ) -> None:
         self.sim = sim
+        self.hole = sim.add_hole(HoleSpec(clearance=clearance))  # the task's scene object
         self.rand = rand
         self.rules = InsertRules(rand, weights, clearance, damage_force)
         self.damage_force = damage_force

@@ -88,13 +88,27 @@ class InsertionSim(PPSSim):
         settle_steps: int = 1000,
         scenery: bool = True,
     ) -> None:
-        self.hole_spec = hole or HoleSpec()
+        self.hole_spec = hole
         super().__init__(design, config, gui, home, peg or PegSpec(), settle_steps, scenery)
 
     def _build_extras(self) -> None:
+        if self.hole_spec is not None:  # a hole given to the constructor is there while the mechanism settles
+            self._build_hole(self.hole_spec)
+
+    def add_hole(self, spec: HoleSpec) -> int:
+        """Build the hole fixture ``spec`` (a task's scene object) and save it into the state that
+        :meth:`reset` restores; returns its body id. One hole per simulation."""
+        if "hole" in self._pb.bodies:
+            raise RuntimeError("this simulation has its hole fixture already")
+        self.hole_spec = spec
+        body = self._build_hole(spec)
+        self._pb.save()
+        return body
+
+    def _build_hole(self, spec: HoleSpec) -> int:
         c = self._pb.client
         assert self.peg is not None
-        half, pos, orn = _hole_shapes(self.peg.width, self.hole_spec)
+        half, pos, orn = _hole_shapes(self.peg.width, spec)
         col = c.createCollisionShapeArray(
             [pybullet.GEOM_BOX] * len(half),
             halfExtents=half,
@@ -104,7 +118,6 @@ class InsertionSim(PPSSim):
         colours = [[0.45, 0.55, 0.6, 1.0]] * len(half)
         vis_half, vis_pos, vis_orn = list(half), list(pos), list(orn)
         if self.scenery:  # a pedestal from under the fixture down to the floor, and the floor
-            spec = self.hole_spec
             height = float(self.home_pose[2]) - self.peg.length - spec.depth - 0.005 - FLOOR_Z
             box_half, box_pos = pedestal_visual(-spec.depth - 0.005, max(height, 0.0), spec.outer / 3)
             vis_half.append(box_half)
@@ -122,8 +135,9 @@ class InsertionSim(PPSSim):
         body = c.createMultiBody(
             baseMass=0.0, baseCollisionShapeIndex=col, baseVisualShapeIndex=vis, basePosition=[0.0, 0.0, -1.0]
         )
-        c.changeDynamics(body, -1, lateralFriction=self.hole_spec.friction)
+        c.changeDynamics(body, -1, lateralFriction=spec.friction)
         self._pb.bodies["hole"] = int(body)
+        return int(body)
 
     @property
     def hole_body(self) -> int:

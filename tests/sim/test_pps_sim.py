@@ -137,3 +137,20 @@ def test_display_problem_names_the_missing_display(monkeypatch):
         pytest.skip("libX11 is not installed: a set DISPLAY cannot be probed")
     monkeypatch.setenv("DISPLAY", ":97")  # no X server there
     assert display_problem() == "cannot connect to the X display ':97'"
+
+
+def test_a_task_adds_its_hole_after_construction_and_reset_keeps_it():
+    from pps_gym.envs.insert_env import DEFAULT_DESIGN
+    from pps_gym.envs.robot import control_config
+    from pps_gym.sim import HoleSpec, InsertionSim
+
+    sim = InsertionSim(DEFAULT_DESIGN, control_config())
+    assert "hole" not in sim._pb.bodies
+    body = sim.add_hole(HoleSpec(clearance=3e-4))
+    assert sim.hole_body == body and sim.hole_spec.clearance == 3e-4
+    sim.place_hole(np.array([0.0, 0.0, 0.15]))
+    sim.reset()  # the saved state includes the fixture, back at its build position
+    assert sim.hole_frame()[0][2] == pytest.approx(-1.0)
+    with pytest.raises(RuntimeError, match="has its hole fixture already"):
+        sim.add_hole(HoleSpec())
+    sim.close()
