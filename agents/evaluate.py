@@ -25,10 +25,20 @@ from pps_gym.envs.thresholds import COMPLIANT_SHAPE, CONTACT_FORCE, STIFF_SHAPE
 
 from .baselines import POLICIES
 from .policies import PRETRAINED, TrainedPolicy, find_run, make_policy
+from .train import ENV_ID
 
-__all__ = ["PRETRAINED", "TrainedPolicy", "evaluate", "main", "summary", "targets", "training_steps", "wilson_interval"]
+__all__ = [
+    "PRETRAINED",
+    "TrainedPolicy",
+    "evaluate",
+    "main",
+    "summary",
+    "targets",
+    "training_steps",
+    "wilson_interval",
+    "write_episodes",
+]
 
-ENV_ID = "PPS-Insert-v0"
 CHUNK = 10  # episodes per job: the progress bar advances by one job
 
 
@@ -334,7 +344,8 @@ def _check_env_kwargs(env_kwargs: dict[str, Any]) -> None:
     gym.make(ENV_ID, **env_kwargs).close()
 
 
-def _write_episodes(rows: list[dict[str, Any]], path: Path) -> None:
+def write_episodes(rows: list[dict[str, Any]], path: Path) -> None:
+    """The rows of :func:`evaluate` as a CSV file, one episode per line (without the traces)."""
     fields = [k for k in rows[0] if k != "trace"]
     with open(path, "w", newline="") as fh:
         writer = csv.DictWriter(fh, fieldnames=fields)
@@ -350,7 +361,7 @@ def main(argv: list[str] | None = None) -> int:
     rows = evaluate(
         args.policies, args.episodes, args.seed, args.workers, env_kwargs=env_kwargs, progress=not args.no_progress
     )
-    _write_episodes(rows, args.out / "episodes.csv")
+    write_episodes(rows, args.out / "episodes.csv")
     table = f"{args.episodes} episodes per policy, seeds {args.seed}-{args.seed + args.episodes - 1}; "
     table += conditions(env_kwargs) + ".\n\n" + summary(rows)
     trained = [p for p in args.policies if p not in POLICIES]

@@ -15,10 +15,10 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .policies import make_policy
+from .train import ENV_ID
 
 __all__ = ["InfoOverlay", "episode_frames", "record_video", "main"]
 
-ENV_ID = "PPS-Insert-v0"
 VIDEO_SIZE = (640, 480)  # pixels, width x height
 FORCE_SCALE = 20.0  # N at the full length of the force bar
 

@@ -15,12 +15,12 @@ import numpy as np
 
 from .baselines import POLICIES, ScriptedPolicy
 from .resources import package_path
+from .train import ENV_ID
 
 __all__ = ["PRETRAINED", "SavedRun", "TrainedPolicy", "find_run", "make_policy"]
 
 #: the shipped policy, a pps-train run directory; spec "pretrained"
 PRETRAINED = package_path("pretrained")
-ENV_ID = "PPS-Insert-v0"
 
 
 @dataclass(frozen=True)

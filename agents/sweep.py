@@ -37,7 +37,6 @@ from .resources import package_path
 
 __all__ = ["SweepSpec", "FinalEvaluation", "load_sweep", "run_trial", "run_sweep", "main"]
 
-ENV_ID = "PPS-Insert-v0"
 SCRIPTED = ("stiff", "compliant", "switch")
 _KEYS = {
     "base_config",
@@ -203,7 +202,7 @@ def run_trial(config: dict[str, Any], spec: dict[str, Any], out: str) -> None:
     import ray
     from ray import tune
 
-    from .evaluate import evaluate
+    from .evaluate import evaluate, write_episodes
     from .train import latest_checkpoint, learn, prepare
 
     sweep = _spec_from_dict(spec)
@@ -224,11 +223,7 @@ def run_trial(config: dict[str, Any], spec: dict[str, Any], out: str) -> None:
         prepared = prepare(cfg, run, config["seed"], resume=resume, on_evaluation=_report_evaluation)
         learn(prepared, progress_bar=False)
         rows = evaluate([str(run)], sweep.evaluation.episodes, sweep.evaluation.seed, workers=sweep.cpus_per_trial)
-        fields = [k for k in rows[0] if k != "trace"]
-        with open(final, "w", newline="") as fh:
-            writer = csv.DictWriter(fh, fieldnames=fields)
-            writer.writeheader()
-            writer.writerows({k: r[k] for k in fields} for r in rows)
+        write_episodes(rows, final)
     with open(final) as fh:
         rows = list(csv.DictReader(fh))
     tune.report(
@@ -296,7 +291,7 @@ def _scripted(spec: SweepSpec, out: Path) -> Path:
     """The scripted policies on the held-out seeds, once per sweep, as a Ray task (kept on resume)."""
     import ray
 
-    from .evaluate import evaluate
+    from .evaluate import evaluate, write_episodes
 
     path = out / "scripted_eval.csv"
     if path.exists():
@@ -305,13 +300,7 @@ def _scripted(spec: SweepSpec, out: Path) -> Path:
     rows = ray.get(
         task.remote(list(SCRIPTED), spec.evaluation.episodes, spec.evaluation.seed, workers=spec.cpus_per_trial)
     )
-    import csv
-
-    fields = [k for k in rows[0] if k != "trace"]
-    with open(path, "w", newline="") as fh:
-        writer = csv.DictWriter(fh, fieldnames=fields)
-        writer.writeheader()
-        writer.writerows({k: r[k] for k in fields} for r in rows)
+    write_episodes(rows, path)
     return path
 
 

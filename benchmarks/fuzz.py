@@ -29,12 +29,12 @@ from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
+from pps_agents.train import ENV_ID
 
 from pps_gym.envs.thresholds import CONTACT_FORCE, FREE_SPACE_HEIGHT
 
 __all__ = ["FuzzReport", "fuzz", "main"]
 
-ENV_ID = "PPS-Insert-v0"
 TIP_MISMATCH = 0.01  # m: in free space, the forward kinematics of the measured inputs against the simulated tip
 WALL_MARGIN = 0.001  # m: how far the tip may pass a wall or the floor before it counts as through it
 MAX_MP_SPEED = 1.0  # m/s: far above anything the 0.02 m/s actuators can drive

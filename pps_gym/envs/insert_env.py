@@ -5,9 +5,6 @@ from __future__ import annotations
 import math
 from typing import Any
 
-import numpy as np
-from numpy.typing import NDArray
-
 from ..core import Design
 from ..core.checks import check_range
 from ..sim import Camera, SimConfig
@@ -18,7 +15,6 @@ from .task import INFO_KEYS, REWARD_TERMS, InsertTask
 
 __all__ = ["PPSInsertEnv", "DEFAULT_DESIGN", "INFO_KEYS", "OBS_LAYOUT", "REWARD_TERMS"]
 
-Array = NDArray[np.float64]
 
 #: a = b = 125 mm, star shape, gamma = 60 deg: G = sqrt(3)/4 a tan(gamma) = 93.75 mm below the MP
 #: centre, where the default 94 mm peg has its tip (the remote centre of compliance at the tip).
@@ -39,7 +35,6 @@ OBS_LAYOUT: dict[str, tuple[slice, float, float, str]] = {
     "log10_compliance": (slice(27, 29), -12.0, 4.0, "log10 m/N (tip lateral x), log10 rad/(N m) (about y)"),
     "previous_action": (slice(29, 33), -1.0, 1.0, "-"),
 }
-OBS_SIZE = 33
 
 
 def _camera(

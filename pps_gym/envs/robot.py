@@ -131,8 +131,10 @@ class PPSRobot:
             return Health(False, guard["reason"])
         if not self.estimate_ok:
             return Health(False, "no rigid pose fits the measured inputs (stale pose estimate)")
+        if not free_space:
+            return Health(True)
         error = float(np.linalg.norm(self.tracker.tool_point() - self.sim.peg_tip()[0]))
-        if free_space and error > ESTIMATE_TOLERANCE:
+        if error > ESTIMATE_TOLERANCE:
             return Health(
                 False, f"estimated peg tip {error * 1e3:.1f} mm from the simulated one in free space (jammed)"
             )

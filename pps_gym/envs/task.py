@@ -205,7 +205,6 @@ class InsertTask:
         self.hole = sim.add_hole(HoleSpec(clearance=clearance))  # the task's scene object
         self.rand = rand
         self.rules = InsertRules(rand, weights, clearance, damage_force)
-        self.damage_force = damage_force
         self.tip_home = sim.peg_tip()[0]  # the sim is at its settled home state here
         self.scenario: Scenario | None = None
 
