@@ -4,7 +4,7 @@ VENV   := .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
 
-.PHONY: demo test lint bench profile-train fuzz media sweep-seeds sweep-warm-start reproduce validate baselines train ship install clean
+.PHONY: demo test lint bench profile-train fuzz media sweep-seeds sweep-warm-start reproduce validate baselines suite-baselines train ship install clean
 
 # torch first, pinned to the CPU build on disk: a bare `torch` requirement would fetch a CUDA build.
 # Xvfb (Debian's xvfb) is the virtual display of the GUI tests; it is installed when missing (as root).
@@ -74,6 +74,11 @@ validate: $(STAMP)
 ## baselines: the three scripted shape policies on 200 seeded episodes (about 10 min)
 baselines: $(STAMP)
 	$(PY) -m pps_agents.baselines --episodes 200
+
+## suite-baselines: the 200-episode baseline tables of PPS-Track-v0 and PPS-Flush-v0 in the README (about 4 min)
+suite-baselines: $(STAMP)
+	$(PY) -m pps_agents.evaluate stiff compliant --env-id PPS-Track-v0 --episodes 200 --seed 600000 --out out/baselines_track
+	$(PY) -m pps_agents.evaluate stiff compliant switch --env-id PPS-Flush-v0 --episodes 200 --seed 610000 --out out/baselines_flush
 
 ## train: the shipped policy from configs/ppo_insert.yaml into runs/ppo_insert (see the README for the time)
 train: $(STAMP)

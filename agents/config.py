@@ -12,7 +12,14 @@ from pps_gym.envs.config_io import parse_value
 
 from .resources import package_path
 
-__all__ = ["DEFAULT_CONFIG", "VEC_ENVS", "load_train_config", "apply_overrides", "validate_train_config"]
+__all__ = [
+    "DEFAULT_CONFIG",
+    "VEC_ENVS",
+    "config_env_id",
+    "load_train_config",
+    "apply_overrides",
+    "validate_train_config",
+]
 
 DEFAULT_CONFIG = package_path("configs", "ppo_insert.yaml")
 
@@ -126,6 +133,19 @@ def _validate_pretrain(pre: Any) -> None:
     lr = pre["learning_rate"]
     if isinstance(lr, bool) or not isinstance(lr, int | float) or not 0 < lr <= 1:
         raise ValueError(f"pretrain.learning_rate must be a number in (0, 1], got {lr!r}")
+
+
+def config_env_id(path: str | Path) -> str:
+    """The env id a YAML training config is keyed by (its one top-level key, a registered id)."""
+    import pps_gym
+
+    data = yaml.safe_load(Path(path).read_text())
+    keys = sorted(set(data) - {"seed"}) if isinstance(data, dict) else []
+    if len(keys) != 1 or keys[0] not in pps_gym.ENVIRONMENTS:
+        raise ValueError(
+            f"{path}: expected one top-level key, a registered env id ({sorted(pps_gym.ENVIRONMENTS)}), got {keys}"
+        )
+    return keys[0]
 
 
 def load_train_config(path: str | Path = DEFAULT_CONFIG, env_id: str = "PPS-Insert-v0") -> dict[str, Any]:

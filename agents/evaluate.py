@@ -23,9 +23,8 @@ import numpy as np
 from pps_gym.envs.config_io import env_overrides
 from pps_gym.envs.thresholds import COMPLIANT_SHAPE, CONTACT_FORCE, STIFF_SHAPE
 
-from .baselines import POLICIES
 from .policies import PRETRAINED, TrainedPolicy, find_run, make_policy
-from .train import ENV_ID
+from .tasks import INSERT_ID, task
 
 __all__ = [
     "PRETRAINED",
@@ -60,22 +59,23 @@ class Job:
     seeds: tuple[int, ...]
     env_kwargs: dict[str, Any]
     keep_traces: int
+    env_id: str = INSERT_ID
 
 
 #: the env and policy of this process's last job: a worker reuses them for the next job of the same policy
 _CACHED: dict[str, Any] = {}
 
 
-def _env_and_policy(spec: str, env_kwargs: dict[str, Any]) -> tuple[Any, Any]:
-    key = repr((spec, sorted(env_kwargs.items())))
+def _env_and_policy(spec: str, env_kwargs: dict[str, Any], env_id: str) -> tuple[Any, Any]:
+    key = repr((env_id, spec, sorted(env_kwargs.items())))
     if _CACHED.get("key") != key:
         _close_cached()
         import gymnasium as gym
 
         import pps_gym  # noqa: F401
 
-        env = gym.make(ENV_ID, **env_kwargs)
-        _CACHED.update(key=key, env=env, policy=make_policy(spec, env))
+        env = gym.make(env_id, **env_kwargs)
+        _CACHED.update(key=key, env=env, policy=make_policy(spec, env, env_id))
     return _CACHED["env"], _CACHED["policy"]
 
 
@@ -125,14 +125,37 @@ def _episode(env: Any, policy: Any, spec: str, seed: int, keep_trace: bool) -> d
     }
 
 
+def _task_episode(env: Any, policy: Any, spec: str, seed: int, env_id: str) -> dict[str, Any]:
+    """One seeded episode of a task other than PPS-Insert-v0: success, steps, mean delta (deg) and the
+    task's metrics (:class:`~pps_agents.tasks.Metric`) from the final info."""
+    obs, info = env.reset(seed=seed)
+    policy.reset(obs)
+    deltas = []
+    while True:
+        obs, _, terminated, truncated, info = env.step(policy(obs))
+        deltas.append(info["delta"])
+        if terminated or truncated:
+            break
+    row: dict[str, Any] = {"policy": spec, "seed": seed, "success": bool(info["is_success"]), "steps": len(deltas)}
+    row.update({m.key: float(info[m.key]) * m.scale for m in task(env_id).metrics})
+    row["mean_delta"] = float(np.degrees(np.mean(deltas)))
+    row["physics_ok"] = bool(info["physics_ok"])
+    row["trace"] = None
+    return row
+
+
 def _run_job(job: Job) -> list[dict[str, Any]]:
-    env, policy = _env_and_policy(job.spec, job.env_kwargs)
+    env, policy = _env_and_policy(job.spec, job.env_kwargs, job.env_id)
+    if job.env_id != INSERT_ID:
+        return [_task_episode(env, policy, job.spec, seed, job.env_id) for seed in job.seeds]
     return [_episode(env, policy, job.spec, seed, i < job.keep_traces) for i, seed in enumerate(job.seeds)]
 
 
-def _jobs(specs: list[str], seeds: list[int], env_kwargs: dict[str, Any], keep_traces: int) -> list[Job]:
+def _jobs(
+    specs: list[str], seeds: list[int], env_kwargs: dict[str, Any], keep_traces: int, env_id: str = INSERT_ID
+) -> list[Job]:
     return [
-        Job(spec, tuple(seeds[i : i + CHUNK]), env_kwargs, keep_traces if i == 0 else 0)
+        Job(spec, tuple(seeds[i : i + CHUNK]), env_kwargs, keep_traces if i == 0 else 0, env_id)
         for spec in specs
         for i in range(0, len(seeds), CHUNK)
     ]
@@ -146,13 +169,15 @@ def evaluate(
     env_kwargs: dict[str, Any] | None = None,
     keep_traces: int = 3,
     progress: bool = False,
+    env_id: str = INSERT_ID,
 ) -> list[dict[str, Any]]:
-    """Run every policy on the seeds ``seed .. seed + episodes - 1`` in ``workers`` processes, under the
-    env kwargs ``env_kwargs`` (default conditions when None); ``progress`` shows a bar with an ETA."""
+    """Run every policy on the seeds ``seed .. seed + episodes - 1`` of task ``env_id`` in ``workers``
+    processes, under the env kwargs ``env_kwargs`` (default conditions when None); ``progress`` shows a
+    bar with an ETA."""
     from tqdm import tqdm
 
     seeds = list(range(seed, seed + episodes))
-    jobs = _jobs(specs, seeds, dict(env_kwargs or {}), keep_traces)
+    jobs = _jobs(specs, seeds, dict(env_kwargs or {}), keep_traces, env_id)
     rows: list[dict[str, Any]] = []
     with tqdm(total=len(specs) * episodes, unit="episode", disable=not progress, desc="pps-eval") as bar:
         if workers <= 1:
@@ -175,8 +200,35 @@ def _nanmean(values: np.ndarray) -> float:
     return float(finite.mean()) if finite.size else float("nan")
 
 
-def summary(rows: list[dict[str, Any]]) -> str:
+def _name(spec: str, env_id: str) -> str:
+    return spec if spec in task(env_id).policies else Path(spec).name
+
+
+def task_summary(rows: list[dict[str, Any]], env_id: str) -> str:
+    """Markdown table of a task's metrics per policy (mean over episodes), with success intervals."""
+    metrics = task(env_id).metrics
+    lines = [
+        "| policy | episodes | success (95 % CI) | " + " | ".join(m.label for m in metrics) + " | mean delta (deg) "
+        "| physics faults |",
+        "|---|---|---|" + "---|" * (len(metrics) + 2),
+    ]
+    for spec in dict.fromkeys(r["policy"] for r in rows):
+        sel = [r for r in rows if r["policy"] == spec]
+        n, k = len(sel), sum(r["success"] for r in sel)
+        lo, hi = wilson_interval(k, n)
+        values = " | ".join(f"{np.mean([r[m.key] for r in sel]):.2f}" for m in metrics)
+        faults = sum(not r["physics_ok"] for r in sel)
+        lines.append(
+            f"| {_name(spec, env_id)} | {n} | {k / n:.1%} ({lo:.1%}-{hi:.1%}) | {values} | "
+            f"{np.mean([r['mean_delta'] for r in sel]):.1f} | {faults} |"
+        )
+    return "\n".join(lines)
+
+
+def summary(rows: list[dict[str, Any]], env_id: str = INSERT_ID) -> str:
     """Markdown table of the metrics per policy."""
+    if env_id != INSERT_ID:
+        return task_summary(rows, env_id)
     lines = [
         "| policy | episodes | success (95 % CI) | mean / peak contact force (N) | free-space positioning error (mm) "
         "| time to insertion (s) | mean delta free / contact (deg) | switches |",
@@ -187,7 +239,7 @@ def summary(rows: list[dict[str, Any]]) -> str:
         n, k = len(sel), sum(r["success"] for r in sel)
         lo, hi = wilson_interval(k, n)
         col = {key: np.array([r[key] for r in sel], dtype=float) for key in sel[0] if key not in ("policy", "trace")}
-        name = Path(spec).name if spec not in POLICIES else spec
+        name = _name(spec, env_id)
         lines.append(
             f"| {name} | {n} | {k / n:.1%} ({lo:.1%}-{hi:.1%}) | {np.mean(col['mean_contact_force']):.1f} / "
             f"{np.mean(col['peak_force']):.1f} | {np.mean(col['positioning_error']) * 1e3:.2f} | "
@@ -261,7 +313,7 @@ def _plots(rows: list[dict[str, Any]], out: Path, dt: float) -> None:
             continue
         force, delta = rep["trace"]
         t = np.arange(1, len(force) + 1) * dt
-        label = Path(spec).name if spec not in POLICIES else spec
+        label = _name(spec, INSERT_ID)
         axes[0].plot(t, force, color=f"C{i}", label=f"{label} (seed {rep['seed']})")
         axes[1].plot(t, delta, color=f"C{i}")
     axes[0].set_ylabel("contact force (N)")
@@ -276,7 +328,7 @@ def _plots(rows: list[dict[str, Any]], out: Path, dt: float) -> None:
         sel = [r for r in rows if r["policy"] == spec]
         rate = np.mean([r["success"] for r in sel])
         force = np.mean([r["peak_force"] for r in sel])
-        ax.scatter(force, rate, color=f"C{i}", s=40, label=Path(spec).name if spec not in POLICIES else spec)
+        ax.scatter(force, rate, color=f"C{i}", s=40, label=_name(spec, INSERT_ID))
     ax.set_xlabel("mean peak contact force (N)")
     ax.set_ylabel("success rate")
     ax.set_ylim(0, 1.05)
@@ -301,13 +353,15 @@ def conditions(env_kwargs: dict[str, Any]) -> str:
 
 
 def _parse(argv: list[str] | None) -> tuple[argparse.Namespace, dict[str, Any]]:
-    parser = argparse.ArgumentParser(prog="pps-eval", description="evaluate shape policies on PPS-Insert-v0")
+    parser = argparse.ArgumentParser(prog="pps-eval", description="evaluate shape policies on a PPS task")
     parser.add_argument(
         "policies",
         nargs="+",
-        help=f"any of {list(POLICIES)}, 'pretrained' (the shipped policy), pps-train run directories and "
+        help="the task's scripted policies (PPS-Insert-v0, PPS-Flush-v0: stiff, compliant, switch; PPS-Track-v0: "
+        "stiff, compliant), 'pretrained' (the shipped PPS-Insert-v0 policy), pps-train run directories and "
         "rl-zoo3 experiment folders",
     )
+    parser.add_argument("--env-id", default=INSERT_ID, help=f"the task (default {INSERT_ID})")
     parser.add_argument("--episodes", type=int, default=200)
     parser.add_argument("--seed", type=int, default=500_000, help="first seed (default 500000)")
     parser.add_argument("--workers", type=int, default=2)
@@ -325,23 +379,27 @@ def _parse(argv: list[str] | None) -> tuple[argparse.Namespace, dict[str, Any]]:
     if args.episodes < 1 or args.workers < 1:
         parser.error("--episodes and --workers must be >= 1")
     try:
+        spec_of_task = task(args.env_id)
         for spec in args.policies:
-            if spec not in POLICIES:
+            if spec not in spec_of_task.policies:
                 find_run(spec)
         env_kwargs = env_overrides(args.env_set)
-        _check_env_kwargs(env_kwargs)
+        _check_env_kwargs(env_kwargs, args.env_id)
     except ValueError as exc:
         parser.error(str(exc))
     return args, env_kwargs
 
 
-def _check_env_kwargs(env_kwargs: dict[str, Any]) -> None:
+def _check_env_kwargs(env_kwargs: dict[str, Any], env_id: str) -> None:
     """Build the env once here so that a bad value is reported before any worker starts."""
     import gymnasium as gym
 
     import pps_gym  # noqa: F401
 
-    gym.make(ENV_ID, **env_kwargs).close()
+    try:
+        gym.make(env_id, **env_kwargs).close()
+    except TypeError as exc:  # a keyword the task does not take
+        raise ValueError(f"{env_id}: {exc}") from None
 
 
 def write_episodes(rows: list[dict[str, Any]], path: Path) -> None:
@@ -358,22 +416,28 @@ def main(argv: list[str] | None = None) -> int:
     """Console entry point ``pps-eval``."""
     args, env_kwargs = _parse(argv)
     args.out.mkdir(parents=True, exist_ok=True)
+    env_id = args.env_id
     rows = evaluate(
-        args.policies, args.episodes, args.seed, args.workers, env_kwargs=env_kwargs, progress=not args.no_progress
+        args.policies,
+        args.episodes,
+        args.seed,
+        args.workers,
+        env_kwargs=env_kwargs,
+        progress=not args.no_progress,
+        env_id=env_id,
     )
     write_episodes(rows, args.out / "episodes.csv")
-    table = f"{args.episodes} episodes per policy, seeds {args.seed}-{args.seed + args.episodes - 1}; "
-    table += conditions(env_kwargs) + ".\n\n" + summary(rows)
-    trained = [p for p in args.policies if p not in POLICIES]
-    if trained and {"stiff", "switch"} <= set(args.policies):
+    table = f"{env_id}: {args.episodes} episodes per policy, seeds {args.seed}-{args.seed + args.episodes - 1}; "
+    table += conditions(env_kwargs) + ".\n\n" + summary(rows, env_id)
+    trained = [p for p in args.policies if p not in task(env_id).policies]
+    if env_id == INSERT_ID and trained and {"stiff", "switch"} <= set(args.policies):
         table += "\n\n" + "\n\n".join(targets(rows, spec) for spec in trained)
     command = " ".join(["pps-eval", *(argv if argv is not None else sys.argv[1:])])
-    (args.out / "summary.md").write_text(
-        f"# PPS-Insert-v0 evaluation\n\n`{command}`\n\n{table}\n\n"
-        "![traces](traces.png) ![success vs force](success_vs_force.png)\n"
-    )
-    _plots(rows, args.out, 0.04)
-    if args.video:
+    figures = "![traces](traces.png) ![success vs force](success_vs_force.png)\n" if env_id == INSERT_ID else ""
+    (args.out / "summary.md").write_text(f"# {env_id} evaluation\n\n`{command}`\n\n{table}\n\n{figures}")
+    if env_id == INSERT_ID:
+        _plots(rows, args.out, 0.04)
+    if args.video and env_id == INSERT_ID:
         from .media import record_video
 
         for spec in args.policies:

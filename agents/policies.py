@@ -13,7 +13,7 @@ from typing import Any
 
 import numpy as np
 
-from .baselines import POLICIES, ScriptedPolicy
+from .baselines import POLICIES
 from .resources import package_path
 from .train import ENV_ID
 
@@ -74,8 +74,12 @@ class TrainedPolicy:
         return action
 
 
-def make_policy(spec: str, env: Any) -> ScriptedPolicy | TrainedPolicy:
-    """A scripted policy (one of ``POLICIES``) or a saved run (see :func:`find_run`) acting in ``env``."""
-    if spec in POLICIES:
-        return ScriptedPolicy(spec, env)
+def make_policy(spec: str, env: Any, env_id: str = ENV_ID) -> Any:
+    """A scripted policy of task ``env_id`` (:data:`~pps_agents.tasks.TASKS`) or a saved run (see
+    :func:`find_run`) acting in ``env``."""
+    from .tasks import task
+
+    scripted = task(env_id)
+    if spec in scripted.policies:
+        return scripted.scripted(spec, env)
     return TrainedPolicy(find_run(spec), env)

@@ -1,4 +1,7 @@
-"""PPO training on PPS-Insert-v0 (stable-baselines3): ``pps-train`` or ``python -m pps_agents.train``.
+"""PPO training on the PPS tasks (stable-baselines3): ``pps-train`` or ``python -m pps_agents.train``.
+
+The config file's top-level key is the env id it trains (``configs/ppo_insert.yaml``: PPS-Insert-v0,
+``ppo_track.yaml``, ``ppo_flush.yaml``).
 
 Each run directory holds ``config.yaml`` (the resolved configuration), ``checkpoints/``, ``model.zip``,
 ``vecnormalize.pkl``, ``eval_log.csv`` (success rate, contact forces and the evaluation's wall time on
@@ -22,14 +25,17 @@ from typing import Any
 
 import yaml
 
-from .config import DEFAULT_CONFIG, VEC_ENVS, apply_overrides, load_train_config, validate_train_config
+from .config import DEFAULT_CONFIG, VEC_ENVS, apply_overrides, config_env_id, load_train_config, validate_train_config
 from .pretrain import DEMO_SEED, RECORD, collect_demonstrations, demo_steps, warm_start
 
 __all__ = ["TrainingRun", "prepare", "learn", "train", "main", "latest_checkpoint"]
 
-ENV_ID = "PPS-Insert-v0"
-MAKE_ID = f"pps_gym:{ENV_ID}"  # the module prefix makes subprocess workers import pps_gym (registration)
-MONITOR_KEYS = ("is_success", "peak_contact_force")
+ENV_ID = "PPS-Insert-v0"  # the default task
+
+
+def make_id(env_id: str) -> str:
+    """``env_id`` with the module prefix that makes subprocess workers import pps_gym (registration)."""
+    return f"pps_gym:{env_id}"
 
 
 def _callbacks(cfg: dict[str, Any], run: Path, eval_env: Any, on_evaluation: Callable[[Any], None] | None) -> list[Any]:
@@ -78,25 +84,30 @@ def _stepping_processes(cfg: dict[str, Any]) -> int:
     return (cfg.get("vec_env_kwargs") or {}).get("n_workers") or default_workers(cfg["n_envs"])
 
 
-def _vec_envs(cfg: dict[str, Any], seed: int, env_wrapper: Callable[[Any], Any] | None = None) -> tuple[Any, Any]:
+def _vec_envs(
+    cfg: dict[str, Any], seed: int, env_wrapper: Callable[[Any], Any] | None = None, env_id: str = ENV_ID
+) -> tuple[Any, Any]:
     """The training VecEnv (``n_envs`` envs in ``vec_env``) and the evaluation VecEnv (one env per
     training worker process, of the same kind, so that an evaluation uses the cores the paused training
     workers leave), both under ``VecNormalize`` when the config normalises."""
     from stable_baselines3.common.env_util import make_vec_env
     from stable_baselines3.common.vec_env import VecNormalize
 
+    from .tasks import task
+
     cls = _vec_env_cls(cfg["vec_env"])
     kwargs = cfg.get("vec_env_kwargs") or {}
+    monitor_keys = task(env_id).monitor_keys
 
     def make(n_envs: int, first_seed: int, vec_env_kwargs: dict[str, Any]) -> Any:
         return make_vec_env(
-            MAKE_ID,
+            make_id(env_id),
             n_envs=n_envs,
             seed=first_seed,
             vec_env_cls=cls,
             vec_env_kwargs=vec_env_kwargs,
             env_kwargs=cfg["env_kwargs"],
-            monitor_kwargs={"info_keywords": MONITOR_KEYS},
+            monitor_kwargs={"info_keywords": monitor_keys},
             wrapper_class=env_wrapper,
         )
 
@@ -175,11 +186,13 @@ def prepare(
     resume: bool = False,
     env_wrapper: Callable[[Any], Any] | None = None,
     on_evaluation: Callable[[Any], None] | None = None,
+    env_id: str = ENV_ID,
 ) -> TrainingRun:
     """Build (or load, with ``resume``) the model, its envs and callbacks, and run the warm start.
 
     ``env_wrapper`` wraps every training and evaluation env (outermost, after ``Monitor``);
-    ``on_evaluation`` gets each evaluation's :class:`~pps_agents.callbacks.EvalRecord`.
+    ``on_evaluation`` gets each evaluation's :class:`~pps_agents.callbacks.EvalRecord`; ``env_id`` is
+    the task trained (a warm start exists for PPS-Insert-v0 only).
     """
     import torch
     from stable_baselines3 import PPO
@@ -188,16 +201,18 @@ def prepare(
     from .vec_env import learner_threads
 
     cfg = validate_train_config(cfg)
+    if cfg.get("pretrain") and env_id != ENV_ID:
+        raise ValueError(f"pretrain must be null for {env_id}: the warm start's demonstrations are {ENV_ID}'s")
     torch.set_num_threads(cfg.get("torch_threads") or learner_threads(_stepping_processes(cfg)))
     run.mkdir(parents=True, exist_ok=True)
-    venv, eval_env = _vec_envs(cfg, seed, env_wrapper)
+    venv, eval_env = _vec_envs(cfg, seed, env_wrapper, env_id)
     if resume:
         ckpt, stats = latest_checkpoint(run)
         if stats is not None and isinstance(venv, VecNormalize):
             venv = VecNormalize.load(str(stats), venv.venv)
         model = PPO.load(str(ckpt), env=venv, tensorboard_log=str(run / "tb"), seed=seed)
     else:
-        (run / "config.yaml").write_text(yaml.safe_dump({ENV_ID: cfg, "seed": seed}, sort_keys=False))
+        (run / "config.yaml").write_text(yaml.safe_dump({env_id: cfg, "seed": seed}, sort_keys=False))
         model = PPO(
             cfg["policy"],
             venv,
@@ -243,14 +258,16 @@ def learn(prepared: TrainingRun, progress_bar: bool = True, extra_callbacks: lis
     return run / "model.zip"
 
 
-def train(cfg: dict[str, Any], run: Path, seed: int, resume: bool = False, progress_bar: bool = True) -> Path:
-    """Train (or resume) into ``run``; returns the path of the saved model."""
-    return learn(prepare(cfg, run, seed, resume), progress_bar)
+def train(
+    cfg: dict[str, Any], run: Path, seed: int, resume: bool = False, progress_bar: bool = True, env_id: str = ENV_ID
+) -> Path:
+    """Train (or resume) ``env_id`` into ``run``; returns the path of the saved model."""
+    return learn(prepare(cfg, run, seed, resume, env_id=env_id), progress_bar)
 
 
 def main(argv: list[str] | None = None) -> int:
     """Console entry point ``pps-train``."""
-    parser = argparse.ArgumentParser(prog="pps-train", description="PPO on PPS-Insert-v0")
+    parser = argparse.ArgumentParser(prog="pps-train", description="PPO on a PPS task (the config's env id)")
     parser.add_argument("--config", type=Path, default=DEFAULT_CONFIG, help="rl-zoo3 style YAML")
     parser.add_argument("--run-dir", type=Path, help="output folder (default runs/ppo_insert_<time>_s<seed>)")
     parser.add_argument("--seed", type=int, default=0)
@@ -263,11 +280,14 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     try:
         if args.resume:
+            env_id = config_env_id(args.resume / "config.yaml")
             saved = yaml.safe_load((args.resume / "config.yaml").read_text())
-            cfg, seed, run = saved[ENV_ID], int(saved.get("seed", args.seed)), args.resume
+            cfg, seed, run = saved[env_id], int(saved.get("seed", args.seed)), args.resume
         else:
-            cfg, seed = load_train_config(args.config), args.seed
-            run = args.run_dir or Path("runs") / f"ppo_insert_{time.strftime('%Y%m%d-%H%M%S')}_s{seed}"
+            env_id = config_env_id(args.config)
+            cfg, seed = load_train_config(args.config, env_id), args.seed
+            name = env_id.split("-")[1].lower()
+            run = args.run_dir or Path("runs") / f"ppo_{name}_{time.strftime('%Y%m%d-%H%M%S')}_s{seed}"
         overrides = list(args.set)
         for key, value in (("n_timesteps", args.n_timesteps), ("n_envs", args.n_envs), ("vec_env", args.vec_env)):
             if value is not None:
@@ -276,9 +296,12 @@ def main(argv: list[str] | None = None) -> int:
     except (ValueError, FileNotFoundError) as exc:
         parser.error(str(exc))
     if args.resume:
-        (run / "config.yaml").write_text(yaml.safe_dump({ENV_ID: cfg, "seed": seed}, sort_keys=False))
+        (run / "config.yaml").write_text(yaml.safe_dump({env_id: cfg, "seed": seed}, sort_keys=False))
     t0 = time.perf_counter()
-    path = train(cfg, run, seed, resume=bool(args.resume), progress_bar=not args.no_progress)
+    try:
+        path = train(cfg, run, seed, resume=bool(args.resume), progress_bar=not args.no_progress, env_id=env_id)
+    except ValueError as exc:
+        parser.error(str(exc))
     print(f"saved {path} ({time.perf_counter() - t0:.0f} s)")
     return 0
 

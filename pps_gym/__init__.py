@@ -8,6 +8,8 @@ __version__ = "0.1.0"
 #: id -> (entry point, max_episode_steps, kwargs)
 ENVIRONMENTS: dict[str, tuple[str, int, dict[str, object]]] = {
     "PPS-Insert-v0": ("pps_gym.envs.insert_env:PPSInsertEnv", 200, {}),
+    "PPS-Track-v0": ("pps_gym.envs.track_env:PPSTrackEnv", 160, {}),
+    "PPS-Flush-v0": ("pps_gym.envs.flush_env:PPSFlushEnv", 150, {}),
 }
 
 

@@ -1,4 +1,5 @@
-"""Settings of PPS-Insert-v0: scene randomisation and reward weights (SI units)."""
+"""Settings of PPS-Insert-v0 (scene randomisation, reward weights) and the helpers every task's settings
+use (SI units)."""
 
 from __future__ import annotations
 
@@ -6,9 +7,12 @@ import math
 from dataclasses import dataclass, fields
 from typing import Any, TypeVar
 
+import numpy as np
+from numpy.typing import NDArray
+
 from ..core.checks import check_range
 
-__all__ = ["Randomisation", "RewardWeights", "from_mapping"]
+__all__ = ["Randomisation", "RewardWeights", "from_mapping", "pair", "scenario_vector"]
 
 T = TypeVar("T")
 
@@ -28,7 +32,16 @@ def from_mapping(cls: type[T], value: T | dict[str, Any] | None, name: str) -> T
     return cls(**{k: (tuple(v) if isinstance(v, list) else v) for k, v in value.items()})
 
 
-def _pair(name: str, value: tuple[float, float], low: float, high: float) -> None:
+def scenario_vector(d: dict[str, object], key: str, n: int, default: float = 0.0) -> NDArray[np.float64]:
+    """``d[key]`` as a flat float array of ``n`` finite numbers (all ``default`` when missing); anything
+    else raises ``ValueError`` naming the scenario key."""
+    v = np.asarray(d.get(key, [default] * n), dtype=float).reshape(-1)
+    if v.shape != (n,) or not np.all(np.isfinite(v)):
+        raise ValueError(f"scenario[{key!r}] must be {n} finite numbers, got {d.get(key)!r}")
+    return v
+
+
+def pair(name: str, value: tuple[float, float], low: float, high: float) -> None:
     if len(value) != 2:
         raise ValueError(f"{name} must be a (min, max) pair, got {value!r}")
     lo, hi = (check_range(name, v, low, high) for v in value)
@@ -69,8 +82,8 @@ class Randomisation:
         check_range("hole_offset_x", self.hole_offset_x, 0.0, 0.02)
         check_range("hole_offset_y", self.hole_offset_y, 0.0, 0.02)
         check_range("hole_tilt", self.hole_tilt, 0.0, math.radians(10))
-        _pair("start_height", self.start_height, 0.0, 0.1)
-        _pair("friction", self.friction, 0.0, 2.0)
+        pair("start_height", self.start_height, 0.0, 0.1)
+        pair("friction", self.friction, 0.0, 2.0)
         check_range("hole_noise_position", self.hole_noise_position, 0.0, 0.01)
         check_range("hole_noise_angle", self.hole_noise_angle, 0.0, math.radians(5))
         check_range("ft_noise_force", self.ft_noise_force, 0.0, 10.0)

@@ -8,19 +8,24 @@ from typing import Any
 __all__ = ["env_overrides", "load_env_config", "load_mapping", "parse_value"]
 
 _TOP = {"env_id", "env_kwargs"}
-_KWARGS = {
-    "clearance",
+_COMMON = {
     "control_mode",
     "fixed_shape",
-    "damage_force",
     "randomisation",
     "reward_weights",
     "render_mode",
     "render_width",
     "render_height",
 }
-#: keys that ``env_overrides`` accepts: the env kwargs that change the task's conditions (the physics too)
-_OVERRIDABLE = (_KWARGS - {"render_mode", "render_width", "render_height"}) | {"sim_config"}
+#: the env kwargs a config file may set, per task (the values are validated by the env's constructor)
+_KWARGS = {
+    "PPS-Insert-v0": _COMMON | {"clearance", "damage_force"},
+    "PPS-Track-v0": _COMMON | {"success_error"},
+    "PPS-Flush-v0": _COMMON | {"damage_force"},
+}
+#: keys that ``env_overrides`` accepts: the env kwargs that change a task's conditions (the physics too);
+#: a key the task does not take is reported when the env is built
+_OVERRIDABLE = (set().union(*_KWARGS.values()) - {"render_mode", "render_width", "render_height"}) | {"sim_config"}
 _SECTIONS = {"randomisation", "reward_weights", "sim_config"}
 
 
@@ -47,11 +52,14 @@ def load_env_config(path: str | Path) -> tuple[str, dict[str, Any]]:
     The values themselves are validated by the environment's constructor.
     """
     data = load_mapping(path, _TOP)
+    env_id = str(data.get("env_id", "PPS-Insert-v0"))
+    if env_id not in _KWARGS:
+        raise ValueError(f"{path}: env_id must be one of {sorted(_KWARGS)}, got {env_id!r}")
     kwargs = data.get("env_kwargs") or {}
-    bad = sorted(set(kwargs) - _KWARGS)
+    bad = sorted(set(kwargs) - _KWARGS[env_id])
     if bad:
-        raise ValueError(f"{path}: unknown env_kwargs {bad}; allowed: {sorted(_KWARGS)}")
-    return str(data.get("env_id", "PPS-Insert-v0")), dict(kwargs)
+        raise ValueError(f"{path}: unknown env_kwargs {bad} for {env_id}; allowed: {sorted(_KWARGS[env_id])}")
+    return env_id, dict(kwargs)
 
 
 def _numbers(value: Any) -> Any:

@@ -2,54 +2,29 @@
 
 from __future__ import annotations
 
-import math
 from typing import Any
 
 from ..core import Design
 from ..core.checks import check_range
-from ..sim import Camera, SimConfig
+from ..sim import InsertionSim, SimConfig
 from .config import Randomisation, RewardWeights, from_mapping
-from .core import RobotTaskEnv
-from .robot import SHAPE_RANGE, PPSRobot
+from .pps_env import DEFAULT_DESIGN, PPSTaskEnv, task_layout
 from .task import INFO_KEYS, REWARD_TERMS, InsertTask
 
 __all__ = ["PPSInsertEnv", "DEFAULT_DESIGN", "INFO_KEYS", "OBS_LAYOUT", "REWARD_TERMS"]
 
 
-#: a = b = 125 mm, star shape, gamma = 60 deg: G = sqrt(3)/4 a tan(gamma) = 93.75 mm below the MP
-#: centre, where the default 94 mm peg has its tip (the remote centre of compliance at the tip).
-DEFAULT_DESIGN = Design(0.125, 0.125, math.radians(60.0), math.radians(60.0))
-
 #: name -> (slice, low, high, unit); the observation is their concatenation, in this order.
-OBS_LAYOUT: dict[str, tuple[slice, float, float, str]] = {
-    "actuator_position": (slice(0, 3), 0.0, 0.8, "m"),
-    "actuator_velocity": (slice(3, 6), -1.0, 1.0, "m/s"),
-    "delta": (slice(6, 7), 0.0, math.pi / 2, "rad"),
-    "force": (slice(7, 10), -100.0, 100.0, "N, MP frame, tared, filtered"),
-    "torque": (slice(10, 13), -10.0, 10.0, "N m, MP frame, tared, filtered"),
-    "mp_position_estimate": (slice(13, 16), -1.0, 1.0, "m, forward kinematics of measured inputs"),
-    "mp_orientation_estimate": (slice(16, 19), -math.pi / 2, math.pi / 2, "rad, psi, theta, phi"),
-    "hole_position_estimate": (slice(19, 22), -1.0, 1.0, "m, top centre, with estimation noise"),
-    "hole_tilt_estimate": (slice(22, 24), -0.5, 0.5, "rad, about x and y"),
-    "tip_to_hole_estimate": (slice(24, 27), -0.1, 0.1, "m, hole top minus estimated tip"),
-    "log10_compliance": (slice(27, 29), -12.0, 4.0, "log10 m/N (tip lateral x), log10 rad/(N m) (about y)"),
-    "previous_action": (slice(29, 33), -1.0, 1.0, "-"),
-}
+OBS_LAYOUT = task_layout(
+    {
+        "hole_position_estimate": (3, -1.0, 1.0, "m, top centre, with estimation noise"),
+        "hole_tilt_estimate": (2, -0.5, 0.5, "rad, about x and y"),
+        "tip_to_hole_estimate": (3, -0.1, 0.1, "m, hole top minus estimated tip"),
+    }
+)
 
 
-def _camera(
-    target: tuple[float, float, float] | None,
-    distance: float | None,
-    yaw: float | None,
-    pitch: float | None,
-    roll: float | None,
-) -> Camera:
-    """The render camera from the env's ``render_*`` kwargs (None: the default view of the whole robot)."""
-    given = {"target": target, "distance": distance, "yaw": yaw, "pitch": pitch, "roll": roll}
-    return Camera(**{k: v for k, v in given.items() if v is not None})
-
-
-class PPSInsertEnv(RobotTaskEnv):
+class PPSInsertEnv(PPSTaskEnv):
     """Peg-in-hole insertion with a reconfigurable 3-PPS parallel manipulator.
 
     Description
@@ -159,40 +134,26 @@ class PPSInsertEnv(RobotTaskEnv):
         scenery: bool = True,
     ) -> None:
         self._kwargs = {k: v for k, v in locals().items() if k not in ("self", "__class__")}
-        if design is not None and not isinstance(design, Design):
-            raise ValueError(f"design must be a pps_gym.core.Design, got {type(design).__name__}")
-        self.design = design or DEFAULT_DESIGN
         self.clearance = check_range("clearance", clearance, 1e-4, 2e-3)
         self.randomisation = from_mapping(Randomisation, randomisation, "randomisation")
         self.reward_weights = from_mapping(RewardWeights, reward_weights, "reward_weights")
-        if control_mode not in ("actuator", "pose"):
-            raise ValueError(f"control_mode must be 'actuator' or 'pose', got {control_mode!r}")
-        if fixed_shape is not None:
-            fixed_shape = check_range("fixed_shape", fixed_shape, *SHAPE_RANGE)
-        self.fixed_shape = fixed_shape
         self.damage_force = check_range("damage_force", damage_force, 0.0, 1e4, low_open=True)
-        if render_mode not in (None, *self.metadata["render_modes"]):
-            raise ValueError(f"render_mode must be None, 'rgb_array' or 'human', got {render_mode!r}")
-        for name, v in (("render_width", render_width), ("render_height", render_height)):
-            if not isinstance(v, int) or not 16 <= v <= 2048:
-                raise ValueError(f"{name} must be an integer in [16, 2048] pixels, got {v!r}")
-        camera = _camera(render_target_position, render_distance, render_yaw, render_pitch, render_roll)
-        if not isinstance(scenery, bool):
-            raise ValueError(f"scenery must be True or False, got {scenery!r}")
-        physics = from_mapping(SimConfig, sim_config, "sim_config")
-        robot = PPSRobot(
-            self.design,
+        self.layout = OBS_LAYOUT
+        super().__init__(
+            design,
             control_mode,
             fixed_shape,
-            gui=render_mode == "human",
-            physics=physics,
-            scenery=scenery,
+            render_mode,
+            render_width,
+            render_height,
+            sim_config,
+            render_target_position,
+            render_distance,
+            render_yaw,
+            render_pitch,
+            render_roll,
+            scenery,
         )
-        task = InsertTask(robot.sim, self.randomisation, self.reward_weights, self.clearance, self.damage_force)
-        super().__init__(robot, task, OBS_LAYOUT, render_mode, (render_width, render_height), camera)
 
-    def __getstate__(self) -> dict[str, Any]:
-        return {"kwargs": self._kwargs}
-
-    def __setstate__(self, state: dict[str, Any]) -> None:
-        self.__init__(**state["kwargs"])  # type: ignore[misc]
+    def make_task(self, sim: InsertionSim) -> InsertTask:
+        return InsertTask(sim, self.randomisation, self.reward_weights, self.clearance, self.damage_force)

@@ -103,11 +103,12 @@ class PPSRobot:
         gui: bool = False,
         physics: SimConfig | None = None,
         scenery: bool = True,
+        tool: PegSpec | None = None,
     ) -> None:
         self.design = design
         self.control_mode = control_mode
         self.fixed_shape = fixed_shape
-        self.peg = PegSpec()
+        self.peg = tool or PegSpec()  # the tool under the MP, on the F/T sensor
         start = design if fixed_shape is None else design.with_shape(delta=fixed_shape)
         self.config = control_config(physics)
         self.sim = InsertionSim(start, self.config, gui, peg=self.peg, scenery=scenery)

@@ -17,7 +17,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..sim import HoleSpec, InsertionSim
-from .config import Randomisation, RewardWeights
+from .config import Randomisation, RewardWeights, scenario_vector
 from .thresholds import COMPLIANT_SHAPE_DEG, CONTACT_FORCE, FREE_SPACE_HEIGHT, STAR_SHAPE_DEG
 
 __all__ = [
@@ -57,23 +57,17 @@ class Scenario:
         if unknown:
             raise ValueError(f"scenario has unknown keys {unknown}; allowed: {sorted(allowed)}")
 
-        def vec(key: str, n: int, default: float = 0.0) -> Array:
-            v = np.asarray(d.get(key, [default] * n), dtype=float).reshape(-1)
-            if v.shape != (n,) or not np.all(np.isfinite(v)):
-                raise ValueError(f"scenario[{key!r}] must be {n} finite numbers, got {d.get(key)!r}")
-            return v
-
         height = float(d.get("start_height", 0.012))  # type: ignore[arg-type]
         friction = float(d.get("friction", 0.3))  # type: ignore[arg-type]
         if not (0.0 <= height <= 0.1 and 0.0 <= friction <= 2.0):
             raise ValueError("scenario start_height must be in [0, 0.1] m and friction in [0, 2]")
         return cls(
-            vec("hole_offset", 2),
+            scenario_vector(d, "hole_offset", 2),
             height,
-            vec("hole_tilt", 2),
+            scenario_vector(d, "hole_tilt", 2),
             friction,
-            vec("position_error", 3),
-            vec("angle_error", 2),
+            scenario_vector(d, "position_error", 3),
+            scenario_vector(d, "angle_error", 2),
         )
 
 

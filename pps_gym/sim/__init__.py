@@ -1,7 +1,7 @@
 """PyBullet model of the 3-PPS: the only package that imports pybullet."""
 
 from .config import LEGACY_SIM_CONFIG, Camera, PegSpec, SimConfig
-from .insertion import HoleSpec, InsertionSim
+from .insertion import FixtureSpec, HoleSpec, InsertionSim
 from .pps_sim import PPSSim
 
-__all__ = ["LEGACY_SIM_CONFIG", "Camera", "HoleSpec", "InsertionSim", "PPSSim", "PegSpec", "SimConfig"]
+__all__ = ["LEGACY_SIM_CONFIG", "Camera", "FixtureSpec", "HoleSpec", "InsertionSim", "PPSSim", "PegSpec", "SimConfig"]

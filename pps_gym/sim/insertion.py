@@ -1,4 +1,5 @@
-"""The peg-in-hole scene: PPSSim with a peg on an F/T sensor and a chamfered hole of compound boxes."""
+"""The contact scene: PPSSim with a peg on an F/T sensor and the static fixtures of a task (the hole of
+compound boxes, a plate, ...)."""
 
 from __future__ import annotations
 
@@ -16,7 +17,7 @@ from .config import Camera, PegSpec, SimConfig
 from .pps_sim import PPSSim
 from .scenery import FLOOR_Z, add_floor, pedestal_visual
 
-__all__ = ["HoleSpec", "InsertionSim"]
+__all__ = ["FixtureSpec", "HoleSpec", "InsertionSim"]
 
 Array = NDArray[np.float64]
 
@@ -71,9 +72,56 @@ def _hole_shapes(peg_width: float, spec: HoleSpec) -> tuple[list[Any], ...]:
     return half, pos, orn
 
 
-class InsertionSim(PPSSim):
-    """PPSSim plus a peg on a six-axis F/T sensor and a hole fixture placed per episode.
+@dataclass(frozen=True)
+class FixtureSpec:
+    """A static scene object of boxes, in its own frame (m): what a task adds to the simulation.
 
+    ``half_extents``, ``positions`` (x, y, z) and ``orientations`` (quaternions x, y, z, w) of the
+    boxes, one row per box; ``colour`` RGBA; ``friction`` its lateral friction coefficient;
+    ``pedestal_top`` the z (fixture frame) from which, with scenery, a visual pedestal of half width
+    ``pedestal_half_width`` reaches down to the floor (None: no pedestal).
+    """
+
+    half_extents: tuple[tuple[float, float, float], ...]
+    positions: tuple[tuple[float, float, float], ...]
+    orientations: tuple[tuple[float, float, float, float], ...]
+    colour: tuple[float, float, float, float] = (0.45, 0.55, 0.6, 1.0)
+    friction: float = 0.3
+    pedestal_top: float | None = None
+    pedestal_half_width: float = 0.02
+
+    def __post_init__(self) -> None:
+        n = len(self.half_extents)
+        if n == 0 or len(self.positions) != n or len(self.orientations) != n:
+            raise ValueError(
+                f"half_extents, positions and orientations must have one row per box (>= 1), got "
+                f"{n}, {len(self.positions)} and {len(self.orientations)}"
+            )
+        for row in self.half_extents:
+            if len(row) != 3 or not all(0.0 < float(v) <= 1.0 for v in row):
+                raise ValueError(f"half_extents rows must be 3 lengths in (0, 1] m, got {row!r}")
+        check_range("friction", self.friction, 0.0, 10.0)
+
+    @classmethod
+    def of_hole(cls, peg_width: float, spec: HoleSpec) -> FixtureSpec:
+        """The chamfered square hole ``spec`` for a peg of side ``peg_width`` (m): top centre at z = 0."""
+        half, pos, orn = _hole_shapes(peg_width, spec)
+        rows = [tuple(float(v) for v in r) for r in half], [tuple(float(v) for v in r) for r in pos]
+        return cls(
+            tuple(rows[0]),  # type: ignore[arg-type]
+            tuple(rows[1]),  # type: ignore[arg-type]
+            tuple(tuple(float(v) for v in r) for r in orn),  # type: ignore[arg-type]
+            friction=spec.friction,
+            pedestal_top=-spec.depth - 0.005,
+            pedestal_half_width=spec.outer / 3,
+        )
+
+
+class InsertionSim(PPSSim):
+    """PPSSim plus a peg (the tool) on a six-axis F/T sensor and the static fixtures a task adds.
+
+    A task builds its scene objects with :meth:`add_fixture` (the hole: :meth:`add_hole`), each saved
+    into the state that :meth:`reset` restores, and places them per episode with :meth:`place_fixture`.
     All quantities are in the world frame, metres, newtons and radians.
     """
 
@@ -89,42 +137,52 @@ class InsertionSim(PPSSim):
         scenery: bool = True,
     ) -> None:
         self.hole_spec = hole
+        self.fixtures: dict[str, int] = {}  # name -> body id, in the order added
         super().__init__(design, config, gui, home, peg or PegSpec(), settle_steps, scenery)
 
     def _build_extras(self) -> None:
         if self.hole_spec is not None:  # a hole given to the constructor is there while the mechanism settles
-            self._build_hole(self.hole_spec)
+            self._build_fixture("hole", FixtureSpec.of_hole(self.peg.width, self.hole_spec))  # type: ignore[union-attr]
 
-    def add_hole(self, spec: HoleSpec) -> int:
-        """Build the hole fixture ``spec`` (a task's scene object) and save it into the state that
-        :meth:`reset` restores; returns its body id. One hole per simulation."""
-        if "hole" in self._pb.bodies:
-            raise RuntimeError("this simulation has its hole fixture already")
-        self.hole_spec = spec
-        body = self._build_hole(spec)
+    # ------------------------------------------------------------- fixtures
+    def add_fixture(self, name: str, spec: FixtureSpec) -> int:
+        """Build the static fixture ``spec`` (a task's scene object) under ``name`` and save it into the
+        state that :meth:`reset` restores; it waits 1 m below the origin until placed. Returns its body id."""
+        if name in self.fixtures:
+            raise RuntimeError(f"this simulation has its {name} fixture already")
+        body = self._build_fixture(name, spec)
         self._pb.save()
         return body
 
-    def _build_hole(self, spec: HoleSpec) -> int:
+    def add_hole(self, spec: HoleSpec) -> int:
+        """Build the hole fixture ``spec`` (:meth:`add_fixture` under the name ``"hole"``); one per simulation."""
+        if "hole" in self.fixtures:
+            raise RuntimeError("this simulation has its hole fixture already")
+        self.hole_spec = spec
+        assert self.peg is not None
+        return self.add_fixture("hole", FixtureSpec.of_hole(self.peg.width, spec))
+
+    def _build_fixture(self, name: str, spec: FixtureSpec) -> int:
         c = self._pb.client
         assert self.peg is not None
-        half, pos, orn = _hole_shapes(self.peg.width, spec)
+        half, pos, orn = [list(r) for r in spec.half_extents], [list(r) for r in spec.positions], spec.orientations
         col = c.createCollisionShapeArray(
             [pybullet.GEOM_BOX] * len(half),
             halfExtents=half,
             collisionFramePositions=pos,
-            collisionFrameOrientations=orn,
+            collisionFrameOrientations=[list(r) for r in orn],
         )
-        colours = [[0.45, 0.55, 0.6, 1.0]] * len(half)
-        vis_half, vis_pos, vis_orn = list(half), list(pos), list(orn)
-        if self.scenery:  # a pedestal from under the fixture down to the floor, and the floor
-            height = float(self.home_pose[2]) - self.peg.length - spec.depth - 0.005 - FLOOR_Z
-            box_half, box_pos = pedestal_visual(-spec.depth - 0.005, max(height, 0.0), spec.outer / 3)
+        colours = [list(spec.colour)] * len(half)
+        vis_half, vis_pos, vis_orn = list(half), list(pos), [list(r) for r in orn]
+        if self.scenery and spec.pedestal_top is not None:  # a pedestal down to the floor, and the floor
+            height = float(self.home_pose[2]) - self.peg.length + spec.pedestal_top - FLOOR_Z
+            box_half, box_pos = pedestal_visual(spec.pedestal_top, max(height, 0.0), spec.pedestal_half_width)
             vis_half.append(box_half)
             vis_pos.append(box_pos)
             vis_orn.append([0.0, 0.0, 0.0, 1.0])
             colours = [*colours, [0.55, 0.55, 0.58, 1.0]]
-            self._pb.bodies["floor"] = add_floor(c)
+            if "floor" not in self._pb.bodies:
+                self._pb.bodies["floor"] = add_floor(c)
         vis = c.createVisualShapeArray(
             [pybullet.GEOM_BOX] * len(vis_half),
             halfExtents=vis_half,
@@ -136,32 +194,57 @@ class InsertionSim(PPSSim):
             baseMass=0.0, baseCollisionShapeIndex=col, baseVisualShapeIndex=vis, basePosition=[0.0, 0.0, -1.0]
         )
         c.changeDynamics(body, -1, lateralFriction=spec.friction)
-        self._pb.bodies["hole"] = int(body)
+        self._pb.bodies[name] = int(body)
+        self.fixtures[name] = int(body)
         return int(body)
 
+    def place_fixture(self, name: str, position: Array, tilt: tuple[float, float] = (0.0, 0.0)) -> None:
+        """Put fixture ``name``'s frame origin at ``position`` with its z axis tilted by (about x, about y) rad."""
+        quat = self._pb.client.getQuaternionFromEuler([float(tilt[0]), float(tilt[1]), 0.0])
+        self._pb.client.resetBasePositionAndOrientation(self.fixtures[name], [float(v) for v in position], quat)
+
+    def fixture_frame(self, name: str) -> tuple[Array, Array]:
+        """World position of fixture ``name``'s frame origin and its rotation matrix (z axis = third column)."""
+        pos, quat = self._pb.client.getBasePositionAndOrientation(self.fixtures[name])
+        return np.array(pos), np.array(self._pb.client.getMatrixFromQuaternion(quat)).reshape(3, 3)
+
+    def contact_wrench(self, name: str = "hole") -> Array:
+        """Total contact force on the peg from fixture ``name`` (3,), N (normal plus friction)."""
+        total = np.zeros(3)
+        for pt in self._pb.client.getContactPoints(bodyA=self.mech.body, bodyB=self.fixtures[name]):
+            # normal on B points from B to A: the force on the peg (A) is +normal
+            total += pt[9] * np.array(pt[7]) + pt[10] * np.array(pt[11]) + pt[12] * np.array(pt[13])
+        return total
+
+    def contact_points(self, name: str) -> list[tuple[Array, float]]:
+        """(world position on the peg, normal force N) of each contact between the peg and fixture ``name``."""
+        return [
+            (np.array(pt[5]), float(pt[9]))
+            for pt in self._pb.client.getContactPoints(bodyA=self.mech.body, bodyB=self.fixtures[name])
+        ]
+
+    def set_friction(self, mu: float, name: str = "hole") -> None:
+        """Lateral friction coefficient of the peg and fixture ``name``."""
+        c = self._pb.client
+        c.changeDynamics(self.mech.body, self.mech.links["peg"], lateralFriction=float(mu))
+        c.changeDynamics(self.fixtures[name], -1, lateralFriction=float(mu))
+
+    # ----------------------------------------------------- the hole by name
     @property
     def hole_body(self) -> int:
-        return self._pb.bodies["hole"]
+        return self.fixtures["hole"]
 
     def place_hole(self, position: Array, tilt: tuple[float, float] = (0.0, 0.0)) -> None:
         """Put the hole's top centre at ``position`` with its axis tilted by (about x, about y) rad."""
-        quat = self._pb.client.getQuaternionFromEuler([float(tilt[0]), float(tilt[1]), 0.0])
-        self._pb.client.resetBasePositionAndOrientation(self.hole_body, [float(v) for v in position], quat)
+        self.place_fixture("hole", position, tilt)
+
+    def hole_frame(self) -> tuple[Array, Array]:
+        """World position of the hole's top centre and its rotation matrix (axis = third column)."""
+        return self.fixture_frame("hole")
 
     def refresh_contacts(self) -> None:
         """Recompute contacts for the current poses (after a reset or a moved fixture)."""
         self._pb.client.performCollisionDetection()
-
-    def hole_frame(self) -> tuple[Array, Array]:
-        """World position of the hole's top centre and its rotation matrix (axis = third column)."""
-        pos, quat = self._pb.client.getBasePositionAndOrientation(self.hole_body)
-        return np.array(pos), np.array(self._pb.client.getMatrixFromQuaternion(quat)).reshape(3, 3)
-
-    def set_friction(self, mu: float) -> None:
-        """Lateral friction coefficient of the peg and the hole."""
-        c = self._pb.client
-        c.changeDynamics(self.mech.body, self.mech.links["peg"], lateralFriction=float(mu))
-        c.changeDynamics(self.hole_body, -1, lateralFriction=float(mu))
 
     def peg_tip(self) -> tuple[Array, Array]:
         """World position of the peg tip and the unit peg axis (pointing from the tip up)."""
@@ -176,14 +259,6 @@ class InsertionSim(PPSSim):
         It includes the peg's weight and inertia; the environment removes the bias.
         """
         return np.array(self._pb.client.getJointState(self.mech.body, self.mech.links["peg"])[2])
-
-    def contact_wrench(self) -> Array:
-        """Total contact force on the peg from the hole (3,), N (normal plus friction)."""
-        total = np.zeros(3)
-        for pt in self._pb.client.getContactPoints(bodyA=self.mech.body, bodyB=self.hole_body):
-            # normal on B points from B to A: the force on the peg (A) is +normal
-            total += pt[9] * np.array(pt[7]) + pt[10] * np.array(pt[11]) + pt[12] * np.array(pt[13])
-        return total
 
     def render(self, width: int, height: int, camera: Camera) -> NDArray[np.uint8]:
         """RGB image (height, width, 3) seen by ``camera``: TinyRenderer headless, OpenGL in the GUI."""

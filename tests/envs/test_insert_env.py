@@ -5,11 +5,10 @@ import gymnasium as gym
 import numpy as np
 import pytest
 
-import pps_gym
+import pps_gym  # noqa: F401
 from pps_gym.envs import OBS_LAYOUT, PPSInsertEnv, load_env_config
 from pps_gym.envs.insert_env import INFO_KEYS, REWARD_TERMS
 
-ENV_IDS = sorted(pps_gym.ENVIRONMENTS)
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 
 
@@ -20,9 +19,8 @@ def env():
     e.close()
 
 
-@pytest.mark.parametrize("env_id", ENV_IDS)
-def test_registered_with_time_limit_and_namespaced_id(env_id):
-    e = gym.make(f"pps_gym:{env_id}")
+def test_registered_with_time_limit_and_namespaced_id():
+    e = gym.make("pps_gym:PPS-Insert-v0")
     assert e.spec.max_episode_steps == 200
     assert isinstance(e.unwrapped, PPSInsertEnv)
     e.close()

@@ -93,3 +93,48 @@ def test_conventions_reset_info_dt_and_delegation(env_id):
         fresh.unwrapped.step(np.zeros(4, np.float32))
     fresh.close()
     env.close()
+
+
+@pytest.mark.parametrize("env_id", ENV_IDS)
+def test_time_limit_layout_and_documented_info(env_id):
+    import importlib
+
+    env = gym.make(f"pps_gym:{env_id}")
+    entry, steps, _ = pps_gym.ENVIRONMENTS[env_id]
+    assert env.spec.max_episode_steps == steps
+    unwrapped = env.unwrapped
+    covered = np.zeros(env.observation_space.shape[0], dtype=int)
+    for sl, lo, hi, unit in unwrapped.layout.values():
+        covered[sl] += 1
+        assert unit and np.all(env.observation_space.low[sl] == lo) and np.all(env.observation_space.high[sl] == hi)
+    assert np.all(covered == 1)
+    # every info key is in the module's INFO_KEYS table and named in the env's docstring
+    module = importlib.import_module(entry.split(":")[0])
+    table = next(v for k, v in vars(module).items() if k.endswith("INFO_KEYS"))
+    _, info = env.reset(seed=1)
+    assert set(info) == set(table) | {"scenario"}
+    for key in table:
+        assert f"``{key}``" in type(unwrapped).__doc__ or key.startswith("reward_"), key
+    env.close()
+
+
+@pytest.mark.parametrize("name", ["task_insert", "task_track", "task_flush"])
+def test_task_config_files_hold_the_defaults(name):
+    import dataclasses
+    import pathlib
+
+    from pps_gym.envs import load_env_config
+
+    env_id, kwargs = load_env_config(pathlib.Path(__file__).resolve().parents[2] / "configs" / f"{name}.yaml")
+    env = gym.make(env_id, **kwargs)
+    default = gym.make(env_id)
+    for section in ("randomisation", "reward_weights"):
+        got, want = (
+            dataclasses.asdict(getattr(env.unwrapped, section)),
+            dataclasses.asdict(getattr(default.unwrapped, section)),
+        )
+        assert got.keys() == want.keys()
+        for key in want:
+            np.testing.assert_allclose(got[key], want[key], rtol=1e-4, err_msg=f"{name}: {section}.{key}")
+    env.close()
+    default.close()

@@ -21,7 +21,7 @@ def _actions(seed: int, n: int) -> np.ndarray:
 
 def _record(env, action):
     obs, reward, term, trunc, info = env.step(action)
-    return obs, np.array([reward, info["contact_force"]]), term, trunc
+    return obs, np.array([reward, info["delta"]]), term, trunc
 
 
 @pytest.mark.parametrize("env_id", ENV_IDS)
@@ -37,7 +37,7 @@ def test_make_vec_steps_exactly_as_separate_envs_through_autoreset(env_id, spin_
             obs, reward, _, trunc, info = vec.step(a)
             vec_obs.append(obs)
             vec_trunc.append(trunc)
-            vec_out.append(np.stack([reward, info["contact_force"]], axis=1) if "contact_force" in info else None)
+            vec_out.append(np.stack([reward, info["delta"]], axis=1) if "delta" in info else None)
     finally:
         vec.close()
     assert vec_trunc[limit - 1].all() and not vec_trunc[limit].any()

@@ -1,0 +1,132 @@
+"""PPS-Flush-v0: press a flat tool flush onto a plate of uncertain tilt; the compliant shape wins."""
+
+from __future__ import annotations
+
+from typing import Any
+
+from ..core import Design
+from ..core.checks import check_range
+from ..sim import InsertionSim, PegSpec, SimConfig
+from .config import from_mapping
+from .flush_task import FLUSH_INFO_KEYS, FLUSH_REWARD_TERMS, FlushRandomisation, FlushRewardWeights, FlushTask
+from .pps_env import PPSTaskEnv, task_layout
+
+__all__ = ["FLUSH_INFO_KEYS", "FLUSH_OBS_LAYOUT", "FLUSH_REWARD_TERMS", "FLUSH_TOOL", "PPSFlushEnv"]
+
+#: the pressing tool: 94 mm long (its end face centre at the remote centre of compliance), 20 mm square
+FLUSH_TOOL = PegSpec(length=0.094, width=0.020, mass=0.08)
+
+#: name -> (slice, low, high, unit); the observation is their concatenation, in this order.
+FLUSH_OBS_LAYOUT = task_layout(
+    {
+        "plate_tilt_estimate": (2, -0.5, 0.5, "rad, about x and y, with estimation noise"),
+        "gap_estimate": (1, -0.1, 0.1, "m, estimated tip above the plate along its estimated normal"),
+    }
+)
+
+
+class PPSFlushEnv(PPSTaskEnv):
+    """Flush pressing onto a plate of uncertain tilt with a reconfigurable 3-PPS manipulator: compliance wins.
+
+    Description
+    -----------
+    A flat-ended square tool (20 mm, 94 mm long: its end face centre at the remote centre of
+    compliance G) starts 4-8 mm above an 80 mm plate whose tilt about y (the compliant direction; about
+    x a fifth of it) is up to 3 deg and known only through an estimate with 1 deg noise. The task is
+    to seat the tool: press with a normal force of 10 +- 3 N with the face flush (within 0.5 deg) for
+    0.4 s. A stiff shape meets the plate on an edge and must turn the tool against a stiff mechanism;
+    near the singular shape the tool turns about G under a small moment and lies flat by itself.
+
+    Action Space
+    ------------
+    As PPS-Insert-v0: ``Box(-1, 1, (4,), float32)``, actuator rates (or pose rates with
+    ``control_mode="pose"``) and the shape rate.
+
+    Observation Space
+    -----------------
+    ``Box(float32, (32,))`` with finite bounds; see ``FLUSH_OBS_LAYOUT``: the robot's entries of
+    PPS-Insert-v0 and the task's: the plate tilt estimate and the estimated gap.
+
+    Rewards
+    -------
+    The sum of ``info["reward_terms"]`` (:class:`~pps_gym.envs.flush_task.FlushRewardWeights`):
+    approach, force and alignment (potential differences of the gap, the normal-force error and the
+    misalignment: hovering earns nothing), seated (per step seated), success, failure, action.
+
+    Starting State
+    --------------
+    The settled home pose (z = 0.3 m, level, delta = 60 deg or ``fixed_shape``); the plate's tilt, gap,
+    friction (0.2-0.4) and the estimates' errors are drawn from ``np_random``, or set with
+    ``reset(options={"scenario": {...}})`` (keys of :class:`~pps_gym.envs.flush_task.FlushScenario`).
+
+    Episode End
+    -----------
+    Terminated on success (seated for ``hold_steps`` = 10 steps in a row), on damage (contact force above
+    ``damage_force``, default 50 N) or on a physics fault. Truncated by the registered time limit
+    (150 steps of 40 ms = 6 s).
+
+    Info
+    ----
+    Every step's info and the reset info hold the keys of ``FLUSH_INFO_KEYS`` (reset adds ``scenario``):
+    ``is_success``, ``contact_force``, ``peak_contact_force``, ``normal_force``, ``force_error``,
+    ``rms_force_error`` (N), ``alignment_error`` (rad), ``gap`` (m), ``seated_steps``, ``delta`` (rad),
+    ``stiffness`` (N m/rad), ``physics_ok``, ``physics_reason``, ``reward_terms`` and its parts flat as
+    ``reward_<term>``.
+
+    Arguments
+    ---------
+    randomisation (FlushRandomisation or mapping), reward_weights (FlushRewardWeights or mapping),
+    damage_force (N, > 0), and the arguments every task shares
+    (:class:`~pps_gym.envs.pps_env.PPSTaskEnv`): design, control_mode, fixed_shape, render_mode,
+    render_width, render_height, sim_config, render_target_position, render_distance, render_yaw,
+    render_pitch, render_roll, scenery.
+
+    Version History
+    ---------------
+    v0: initial release.
+    """
+
+    tool = FLUSH_TOOL
+
+    def __init__(
+        self,
+        design: Design | None = None,
+        randomisation: FlushRandomisation | dict[str, Any] | None = None,
+        reward_weights: FlushRewardWeights | dict[str, Any] | None = None,
+        control_mode: str = "actuator",
+        fixed_shape: float | None = None,
+        damage_force: float = 50.0,
+        render_mode: str | None = None,
+        render_width: int = 320,
+        render_height: int = 240,
+        sim_config: SimConfig | dict[str, Any] | None = None,
+        render_target_position: tuple[float, float, float] | None = None,
+        render_distance: float | None = None,
+        render_yaw: float | None = None,
+        render_pitch: float | None = None,
+        render_roll: float | None = None,
+        scenery: bool = True,
+    ) -> None:
+        self._kwargs = {k: v for k, v in locals().items() if k not in ("self", "__class__")}
+        self.randomisation = from_mapping(FlushRandomisation, randomisation, "randomisation")
+        self.reward_weights = from_mapping(FlushRewardWeights, reward_weights, "reward_weights")
+        self.damage_force = check_range("damage_force", damage_force, 0.0, 1e4, low_open=True)
+        self.layout = FLUSH_OBS_LAYOUT
+        super().__init__(
+            design,
+            control_mode,
+            fixed_shape,
+            render_mode,
+            render_width,
+            render_height,
+            sim_config,
+            render_target_position,
+            render_distance,
+            render_yaw,
+            render_pitch,
+            render_roll,
+            scenery,
+        )
+
+    def make_task(self, sim: InsertionSim) -> FlushTask:
+        return FlushTask(sim, self.randomisation, self.reward_weights, self.damage_force)

@@ -1,0 +1,297 @@
+"""The task of PPS-Flush-v0: press the tool's flat end flush onto a plate of uncertain tilt (compliance wins).
+
+:class:`FlushTask` owns the plate (a fixture it adds to the shared simulation), the episode's scenario
+and estimates, the task's part of the observation, the reward, the ends and the bookkeeping. The plate
+is tilted mostly about y, the axis of the free rotation near the singular shape; its tilt is known to
+the agent only through a noisy estimate.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, fields
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..core.checks import check_range
+from ..core.rotations import euler_zyx
+from ..sim import FixtureSpec, InsertionSim
+from .config import pair, scenario_vector
+from .task import StepResult
+from .thresholds import CONTACT_FORCE
+
+__all__ = [
+    "FLUSH_INFO_KEYS",
+    "FLUSH_REWARD_TERMS",
+    "PLATE",
+    "FlushRandomisation",
+    "FlushRewardWeights",
+    "FlushScenario",
+    "FlushTask",
+]
+
+Array = NDArray[np.float64]
+#: the plate: 80 mm square, 10 mm thick, its top face at z = 0 of its frame
+PLATE = FixtureSpec(
+    half_extents=((0.04, 0.04, 0.005),),
+    positions=((0.0, 0.0, -0.005),),
+    orientations=((0.0, 0.0, 0.0, 1.0),),
+    colour=(0.5, 0.6, 0.55, 1.0),
+    pedestal_top=-0.01,
+)
+GAP_CAP = 0.02  # m: gaps above it earn no approach potential
+ALIGNMENT_CAP = math.radians(5.0)  # rad: misalignments beyond it earn no alignment potential
+
+
+@dataclass(frozen=True)
+class FlushRandomisation:
+    """Per-episode randomisation of PPS-Flush-v0, drawn from the env's ``np_random`` only.
+
+    plate_tilt : half range of the plate's tilt about y, rad (about x: a fifth of it).
+    start_gap : (min, max) height of the tool tip above the plate at the start, m.
+    friction : (min, max) friction coefficient of tool and plate.
+    tilt_noise : standard deviation of the plate tilt estimate, rad (one per episode, clipped at 3
+        sigma); gap_noise : that of the estimated gap, m.
+    ft_noise_force, ft_noise_torque : white noise of the F/T sensor, N and N m.
+    """
+
+    plate_tilt: float = math.radians(3.0)
+    start_gap: tuple[float, float] = (0.004, 0.008)
+    friction: tuple[float, float] = (0.2, 0.4)
+    tilt_noise: float = math.radians(1.0)
+    gap_noise: float = 5e-4
+    ft_noise_force: float = 0.2
+    ft_noise_torque: float = 0.01
+
+    def __post_init__(self) -> None:
+        check_range("plate_tilt", self.plate_tilt, 0.0, math.radians(8))
+        pair("start_gap", self.start_gap, 0.001, 0.05)
+        pair("friction", self.friction, 0.0, 2.0)
+        check_range("tilt_noise", self.tilt_noise, 0.0, math.radians(5))
+        check_range("gap_noise", self.gap_noise, 0.0, 0.005)
+        check_range("ft_noise_force", self.ft_noise_force, 0.0, 10.0)
+        check_range("ft_noise_torque", self.ft_noise_torque, 0.0, 1.0)
+
+
+@dataclass(frozen=True)
+class FlushRewardWeights:
+    """Weights and targets of PPS-Flush-v0's reward (each term reported in ``info["reward_terms"]``).
+
+    target_force : the normal force to press with, N; force_band : the success band around it, N;
+    alignment_tolerance : largest angle between the tool axis and the plate normal that counts as flush,
+    rad; hold_steps : control steps seated (force in the band and flush) that make a success.
+    approach : the decrease of the gap (tip above the plate, capped at 20 mm) per 10 mm; force : the
+    decrease of |normal force - target| / target (capped at 1); alignment : the decrease of the
+    misalignment per degree (capped at 5 deg); all three are potential differences. seated : per step
+    seated. success : once; failure : once, subtracted on damage or a physics fault; action : minus
+    the squared norm of the action, per step.
+    """
+
+    target_force: float = 10.0
+    force_band: float = 3.0
+    alignment_tolerance: float = math.radians(0.5)
+    hold_steps: int = 10
+    approach: float = 1.0
+    force: float = 2.0
+    alignment: float = 0.5
+    seated: float = 0.5
+    success: float = 10.0
+    failure: float = 5.0
+    action: float = 0.01
+
+    def __post_init__(self) -> None:
+        for f in fields(self):
+            check_range(f.name, getattr(self, f.name), 0.0, 1e6)
+        check_range("target_force", self.target_force, 1.0, 40.0)
+        check_range("alignment_tolerance", self.alignment_tolerance, math.radians(0.05), math.radians(5))
+        if not isinstance(self.hold_steps, int) or not 1 <= self.hold_steps <= 100:
+            raise ValueError(f"hold_steps must be an integer in [1, 100], got {self.hold_steps!r}")
+
+
+@dataclass(frozen=True)
+class FlushScenario:
+    """One episode's hidden truth and its estimates (m, rad)."""
+
+    plate_tilt: Array  # (about x, about y)
+    start_gap: float
+    friction: float
+    tilt_error: Array  # estimate minus truth, (2,)
+    gap_error: float  # estimate minus truth
+
+    @classmethod
+    def from_dict(cls, d: dict[str, object]) -> FlushScenario:
+        """Explicit scenario for ``reset(options={"scenario": {...}})``; missing keys take defaults."""
+        allowed = {"plate_tilt", "start_gap", "friction", "tilt_error", "gap_error"}
+        unknown = sorted(set(d) - allowed)
+        if unknown:
+            raise ValueError(f"scenario has unknown keys {unknown}; allowed: {sorted(allowed)}")
+        gap, friction = float(d.get("start_gap", 0.006)), float(d.get("friction", 0.3))  # type: ignore[arg-type]
+        gap_error = float(d.get("gap_error", 0.0))  # type: ignore[arg-type]
+        tilt = scenario_vector(d, "plate_tilt", 2)
+        if not (0.001 <= gap <= 0.05 and 0.0 <= friction <= 2.0 and abs(gap_error) <= 0.005):
+            raise ValueError(
+                "scenario start_gap must be in [0.001, 0.05] m, friction in [0, 2], |gap_error| <= 0.005 m"
+            )
+        if np.any(np.abs(tilt) > math.radians(8)):
+            raise ValueError(f"scenario plate_tilt must be within 8 deg about each axis, got {tilt!r}")
+        return cls(tilt, gap, friction, scenario_vector(d, "tilt_error", 2), gap_error)
+
+
+#: reward term names, in the order of ``info["reward_terms"]``; each also appears flat as ``reward_<term>``
+FLUSH_REWARD_TERMS = ("approach", "force", "alignment", "seated", "success", "failure", "action")
+
+#: info key -> meaning and unit: every step's info and the reset info (which adds ``scenario``)
+FLUSH_INFO_KEYS: dict[str, str] = {
+    "is_success": "bool: seated (normal force within the band, flush) for hold_steps steps in a row",
+    "contact_force": "N: magnitude of the tool's contact force with the plate after this step",
+    "peak_contact_force": "N: largest contact force so far in the episode",
+    "normal_force": "N: the contact force along the plate normal",
+    "force_error": "N: |normal_force - target_force| after this step (target_force before the first contact)",
+    "rms_force_error": "N: root mean square of force_error over the steps since the first contact",
+    "alignment_error": "rad: angle between the tool axis and the plate normal",
+    "gap": "m: height of the tool tip above the plate (along its normal; negative: pressed in)",
+    "seated_steps": "-: consecutive steps seated so far",
+    "delta": "rad: measured base shape angle",
+    "stiffness": "N m/rad: rotational stiffness about y at the estimated tip (1 / the compliance observed)",
+    "physics_ok": "bool: the physics guard found no fault (a fault ends the episode as a failure)",
+    "physics_reason": "str: what the guard flagged, empty when physics_ok",
+    "reward_terms": "dict term -> reward part; the reward is their sum",
+    **{f"reward_{t}": f"float: the {t} part of the reward (as in reward_terms)" for t in FLUSH_REWARD_TERMS},
+}
+
+
+class FlushTask:
+    """Flush pressing onto a plate of uncertain tilt on an :class:`~pps_gym.sim.InsertionSim`."""
+
+    def __init__(
+        self, sim: InsertionSim, rand: FlushRandomisation, weights: FlushRewardWeights, damage_force: float
+    ) -> None:
+        self.sim = sim
+        sim.add_fixture("plate", PLATE)
+        self.rand = rand
+        self.w = weights
+        self.damage_force = damage_force
+        self.tip_home = sim.peg_tip()[0]
+        self.scenario: FlushScenario | None = None
+
+    @property
+    def ft_noise(self) -> tuple[float, float]:
+        return (self.rand.ft_noise_force, self.rand.ft_noise_torque)
+
+    def sample(self, rng: np.random.Generator) -> FlushScenario:
+        r = self.rand
+        tilt = rng.uniform(-r.plate_tilt, r.plate_tilt) * np.array([0.2 * rng.uniform(-1, 1), 1.0])
+        gap = float(rng.uniform(*r.start_gap))
+        friction = float(rng.uniform(*r.friction))
+        tilt_err = np.clip(rng.normal(0.0, r.tilt_noise, 2), -3 * r.tilt_noise, 3 * r.tilt_noise)
+        gap_err = float(np.clip(rng.normal(0.0, r.gap_noise), -3 * r.gap_noise, 3 * r.gap_noise))
+        return FlushScenario(tilt, gap, friction, tilt_err, gap_err)
+
+    def reset(self, rng: np.random.Generator, options: dict[str, Any] | None) -> None:
+        if options and "scenario" in options:
+            self.scenario = FlushScenario.from_dict(options["scenario"])
+        else:
+            self.scenario = self.sample(rng)
+        sc, sim = self.scenario, self.sim
+        top = self.tip_home - np.array([0.0, 0.0, sc.start_gap])
+        sim.place_fixture("plate", top, (float(sc.plate_tilt[0]), float(sc.plate_tilt[1])))
+        sim.set_friction(sc.friction, "plate")
+        sim.refresh_contacts()
+        self._plate_pos, rot = sim.fixture_frame("plate")
+        self._normal = rot[:, 2]
+        self._tilt_estimate = sc.plate_tilt + sc.tilt_error
+        self.steps = 0
+        self.peak_force = 0.0
+        self.seated_steps = 0
+        self._touched = False
+        self._sq_sum, self._contact_steps = 0.0, 0
+        self.force_vec = np.zeros(3)
+        self._read_tool()
+        self._potentials = self._potential_values()
+
+    # ------------------------------------------------------------------ step
+    def _read_tool(self) -> None:
+        tip, axis = self.sim.peg_tip()
+        self.gap = float((tip - self._plate_pos) @ self._normal)
+        self.alignment = math.acos(min(1.0, abs(float(axis @ self._normal))))
+        self.force = float(np.linalg.norm(self.force_vec))
+        self.normal_force = float(self.force_vec @ self._normal)
+        self.force_error = abs(self.normal_force - self.w.target_force)
+
+    def _potential_values(self) -> tuple[float, float, float]:
+        w = self.w
+        return (
+            -min(max(self.gap, 0.0), GAP_CAP) / 0.01,
+            -min(self.force_error / w.target_force, 1.0),
+            -min(self.alignment, ALIGNMENT_CAP) / math.radians(1.0),
+        )
+
+    def before_step(self, rng: np.random.Generator, peg_length: float) -> None:
+        """Nothing pushes the tool but the plate."""
+
+    def after_physics(self) -> None:
+        self.steps += 1
+        self.force_vec = self.sim.contact_wrench("plate")
+        self._read_tool()
+        self.peak_force = max(self.peak_force, self.force)
+        self._touched |= self.force >= CONTACT_FORCE
+        if self._touched:
+            self._sq_sum += self.force_error**2
+            self._contact_steps += 1
+        seated = abs(self.normal_force - self.w.target_force) <= self.w.force_band
+        seated = seated and self.alignment <= self.w.alignment_tolerance
+        self.seated_steps = self.seated_steps + 1 if seated else 0
+
+    def evaluate(self, robot: Any, m: Any, action: Array) -> StepResult:
+        health = robot.health(free_space=not self._touched and self.gap > 0.002)
+        w = self.w
+        success = self.seated_steps >= w.hold_steps
+        failure = (not health.ok) or self.force > self.damage_force
+        before, now = self._potentials, self._potential_values()
+        self._potentials = now
+        terms = {
+            "approach": w.approach * (now[0] - before[0]),
+            "force": w.force * (now[1] - before[1]),
+            "alignment": w.alignment * (now[2] - before[2]),
+            "seated": w.seated if self.seated_steps > 0 else 0.0,
+            "success": w.success if success else 0.0,
+            "failure": -w.failure if failure else 0.0,
+            "action": -w.action * float(np.dot(action, action)),
+        }
+        info = self.info(m, health, success, terms)
+        return StepResult(float(sum(terms.values())), bool(success or failure), info)
+
+    # ------------------------------------------------------------ observation
+    def observation(self, m: Any) -> dict[str, Array]:
+        """The plate tilt estimate and the estimated gap under the estimated tip (along the estimated normal)."""
+        sc = self.scenario
+        assert sc is not None
+        normal_est = euler_zyx(self._tilt_estimate[0], self._tilt_estimate[1], 0.0)[:, 2]
+        gap_est = float((m.tip_estimate - self._plate_pos) @ normal_est) + sc.gap_error
+        return {"plate_tilt_estimate": self._tilt_estimate, "gap_estimate": np.array([gap_est])}
+
+    def info(self, m: Any, health: Any, success: bool, terms: dict[str, float] | None) -> dict[str, Any]:
+        terms = dict(terms) if terms is not None else dict.fromkeys(FLUSH_REWARD_TERMS, 0.0)
+        rms = math.sqrt(self._sq_sum / self._contact_steps) if self._contact_steps else 0.0
+        return {
+            "is_success": bool(success),
+            "contact_force": self.force,
+            "peak_contact_force": self.peak_force,
+            "normal_force": self.normal_force,
+            "force_error": self.force_error,
+            "rms_force_error": rms,
+            "alignment_error": self.alignment,
+            "gap": self.gap,
+            "seated_steps": float(self.seated_steps),
+            "delta": float(m.delta),
+            "stiffness": 1.0 / float(m.compliance_ry),
+            "physics_ok": bool(health.ok),
+            "physics_reason": str(health.reason),
+            "reward_terms": terms,
+            **{f"reward_{name}": float(value) for name, value in terms.items()},
+        }
+
+    def reset_info(self, m: Any, health: Any) -> dict[str, Any]:
+        return {**self.info(m, health, False, None), "scenario": self.scenario}

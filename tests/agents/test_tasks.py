@@ -1,0 +1,65 @@
+"""Every task id through the agents: its scripted policies in pps-eval, and a short PPO run through
+pps-train (its config file) that pps-eval then plays."""
+
+import pytest
+import yaml
+from pps_agents import evaluate, train
+from pps_agents.config import config_env_id
+from pps_agents.resources import package_path
+from pps_agents.tasks import TASKS, task
+
+import pps_gym
+
+ENV_IDS = sorted(pps_gym.ENVIRONMENTS)
+
+
+def test_every_registered_id_has_a_task_spec_and_a_training_config():
+    assert sorted(TASKS) == ENV_IDS
+    for env_id in ENV_IDS:
+        assert config_env_id(package_path("configs", task(env_id).default_config)) == env_id
+    with pytest.raises(ValueError, match="env id must be one of"):
+        task("PPS-Nothing-v0")
+
+
+@pytest.mark.parametrize("env_id", ["PPS-Track-v0", "PPS-Flush-v0"])
+def test_ppo_smoke_run_then_pps_eval_per_task(env_id, tmp_path, capsys):
+    run = tmp_path / "run"
+    config = package_path("configs", task(env_id).default_config)
+    rc = train.main(
+        [
+            "--config", str(config), "--run-dir", str(run), "--n-timesteps", "512", "--n-envs", "2",
+            "--vec-env", "dummy", "--set", "eval_freq=256", "--set", "eval_episodes=1",
+            "--set", "hyperparameters.batch_size=64", "--no-progress",
+        ]
+    )  # fmt: skip
+    assert rc == 0 and (run / "model.zip").exists() and (run / "vecnormalize.pkl").exists()
+    saved = yaml.safe_load((run / "config.yaml").read_text())
+    assert env_id in saved and saved[env_id]["n_timesteps"] == 512
+    assert len((run / "eval_log.csv").read_text().splitlines()) == 3  # header and two evaluations
+    out = tmp_path / "eval"
+    policies = [*task(env_id).policies, str(run)]
+    argv = [*policies, "--env-id", env_id, "--episodes", "2", "--workers", "1", "--out", str(out), "--no-progress"]
+    assert evaluate.main(argv) == 0
+    text = (out / "summary.md").read_text()
+    assert f"# {env_id} evaluation" in text
+    for name in [*task(env_id).policies, "run"]:
+        assert f"| {name} | 2 |" in text
+    for metric in task(env_id).metrics:
+        assert metric.label in text
+    assert len((out / "episodes.csv").read_text().splitlines()) == 1 + 2 * len(policies)
+
+
+def test_pretrain_is_refused_for_tasks_without_demonstrations(tmp_path, capsys):
+    config = package_path("configs", "ppo_track.yaml")
+    with pytest.raises(SystemExit):
+        train.main(["--config", str(config), "--run-dir", str(tmp_path / "r"), "--set",
+                    "pretrain={policy: switch, episodes: 2, epochs: 1, learning_rate: 0.001}", "--no-progress",
+                    "--n-timesteps", "64", "--vec-env", "dummy", "--n-envs", "1"])  # fmt: skip
+    assert "pretrain must be null for PPS-Track-v0" in capsys.readouterr().err
+    assert not (tmp_path / "r").exists()
+
+
+def test_pps_eval_names_a_kwarg_the_task_does_not_take(capsys):
+    with pytest.raises(SystemExit):
+        evaluate.main(["stiff", "--env-id", "PPS-Track-v0", "--env-set", "clearance=3e-4", "--episodes", "1"])
+    assert "clearance" in capsys.readouterr().err
