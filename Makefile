@@ -4,7 +4,7 @@ VENV   := .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
 
-.PHONY: demo test lint bench profile-train fuzz media sweep-seeds sweep-warm-start reproduce validate baselines suite-baselines train ship install clean
+.PHONY: demo test lint bench profile-train fuzz media sweep-seeds sweep-warm-start sweep-scratch reproduce validate baselines suite-baselines train ship install clean
 
 # torch first, pinned to the CPU build on disk: a bare `torch` requirement would fetch a CUDA build.
 # Xvfb (Debian's xvfb) is the virtual display of the GUI tests; it is installed when missing (as root).
@@ -54,6 +54,10 @@ sweep-seeds: $(STAMP)
 ## sweep-warm-start: the warm start on and off, 5 seeds each, into out/sweep_warm_start (see the README)
 sweep-warm-start: $(STAMP)
 	$(VENV)/bin/pps-sweep configs/sweeps/warm_start.yaml --out out/sweep_warm_start
+
+## sweep-scratch: PPO from scratch (pose control, curriculum) over training seeds 1-2, into out/sweep_scratch
+sweep-scratch: $(STAMP)
+	$(VENV)/bin/pps-sweep configs/sweeps/scratch.yaml --out out/sweep_scratch
 
 ## fuzz: 1 M physics steps of adversarial input in both control modes, every step checked (about 2 min)
 fuzz: $(STAMP)

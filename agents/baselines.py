@@ -20,8 +20,9 @@ from numpy.typing import NDArray
 from pps_gym.core import InfeasiblePoseError, inverse_position, tool_inverse
 from pps_gym.core.rotations import euler_zyx
 from pps_gym.envs import OBS_LAYOUT
-from pps_gym.envs.robot import ACTUATOR_SPEED, SHAPE_SPEED
 from pps_gym.envs.thresholds import COMPLIANT_TARGET, STAR_SHAPE
+
+from .scripted import ScriptedBase
 
 __all__ = ["POLICIES", "ScriptedPolicy"]
 
@@ -42,25 +43,17 @@ def _get(obs: Array, name: str) -> Array:
     return np.asarray(obs[OBS_LAYOUT[name][0]], dtype=float)
 
 
-class ScriptedPolicy:
+class ScriptedPolicy(ScriptedBase):
     """Callable ``policy(obs) -> action`` with state; call :meth:`reset` with the first observation."""
 
+    kinds = POLICIES
+
     def __init__(self, kind: str, env: Any) -> None:
-        if kind not in POLICIES:
-            raise ValueError(f"kind must be one of {POLICIES}, got {kind!r}")
-        base = env.unwrapped
-        if base.robot.control_mode != "actuator":
-            raise ValueError("scripted policies need control_mode='actuator'")
-        self.kind = kind
-        self.design = base.design
-        self.tool = base.robot.tool.copy()
-        self.home_inputs = base.robot.sim.home_inputs.copy()
-        self.dt = base.robot.dt
-        self.fixed_shape = base.fixed_shape
+        super().__init__(kind, env)
+        self.tool = env.unwrapped.robot.tool.copy()
 
     def reset(self, obs: Array) -> None:
-        self.l_cmd = self.home_inputs.copy()
-        self.delta_cmd = float(_get(obs, "delta")[0])
+        self.start(float(_get(obs, "delta")[0]))
         self.q = np.array([float(_get(obs, "mp_position_estimate")[2]), 0.0, 0.0])
         self.h: float | None = None  # height of the tip target above the hole top along the axis
         self.shift = np.zeros(3)  # lateral admittance offset of the tip target, m
@@ -106,15 +99,7 @@ class ScriptedPolicy:
             l_des = np.asarray(inverse_position(design, *self.q))
         except InfeasiblePoseError:
             l_des = self.l_cmd
-        step = ACTUATOR_SPEED * self.dt
-        a = np.clip((l_des - self.l_cmd) / step, -1.0, 1.0)
-        self.l_cmd = self.l_cmd + a * step
-        shape_step = SHAPE_SPEED * self.dt
-        a_shape = 0.0
-        if self.fixed_shape is None:
-            a_shape = float(np.clip((self.shape_target() - self.delta_cmd) / shape_step, -1.0, 1.0))
-            self.delta_cmd += a_shape * shape_step
-        return np.array([*a, a_shape], dtype=np.float32)
+        return self.action(l_des, self.shape_target())
 
 
 def run_episodes(

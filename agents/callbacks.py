@@ -1,4 +1,5 @@
-"""stable-baselines3 callbacks of ``pps-train``: evaluation on held-out seeds with contact forces."""
+"""stable-baselines3 callbacks of ``pps-train``: evaluation on held-out seeds with contact forces, and the
+curriculum."""
 
 from __future__ import annotations
 
@@ -10,9 +11,9 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from stable_baselines3.common.callbacks import EvalCallback
+from stable_baselines3.common.callbacks import BaseCallback, EvalCallback
 
-__all__ = ["EVAL_LOG_COLUMNS", "EvalRecord", "InsertEvalCallback"]
+__all__ = ["EVAL_LOG_COLUMNS", "Curriculum", "CurriculumCallback", "EvalRecord", "InsertEvalCallback"]
 
 
 @dataclass(frozen=True)
@@ -72,3 +73,58 @@ class InsertEvalCallback(EvalCallback):
         if self.on_evaluation is not None:
             self.on_evaluation(record)
         return keep_going
+
+
+@dataclass(frozen=True)
+class Curriculum:
+    """A success-driven curriculum over the task's uncertainties (as in Factory and IndustReal): training
+    starts at difficulty ``start`` and moves up by ``step`` whenever the success rate of the last
+    ``window`` training episodes reaches ``success_threshold``; evaluations always run the full task."""
+
+    start: float
+    step: float
+    success_threshold: float
+    window: int
+
+
+class CurriculumCallback(BaseCallback):
+    """Sets ``difficulty`` on every training env (``env_method("set_difficulty", d)``) and raises it by the
+    :class:`Curriculum`; each change is appended to ``log_csv`` (timesteps, difficulty), from which a
+    resumed run takes its stage."""
+
+    def __init__(self, curriculum: Curriculum, log_csv: Path) -> None:
+        super().__init__()
+        self.curriculum = curriculum
+        self.log_csv = Path(log_csv)
+        self.difficulty = curriculum.start
+        self._outcomes: list[bool] = []
+
+    def _on_training_start(self) -> None:
+        if self.log_csv.exists():  # a resumed run goes on from its last stage
+            rows = self.log_csv.read_text().split()
+            if len(rows) > 1:
+                self.difficulty = float(rows[-1].split(",")[1])
+        self._set(self.difficulty, log=not self.log_csv.exists())
+
+    def _set(self, difficulty: float, log: bool = True) -> None:
+        self.difficulty = min(1.0, difficulty)
+        self.training_env.env_method("set_difficulty", self.difficulty)
+        self.logger.record("curriculum/difficulty", self.difficulty)
+        if log:
+            new = not self.log_csv.exists()
+            with open(self.log_csv, "a", newline="") as fh:
+                if new:
+                    fh.write("timesteps,difficulty\n")
+                fh.write(f"{self.num_timesteps},{self.difficulty:.4f}\n")
+
+    def _on_step(self) -> bool:
+        for done, info in zip(self.locals["dones"], self.locals["infos"], strict=True):
+            if done:
+                self._outcomes.append(bool(info.get("is_success", False)))
+        c = self.curriculum
+        if len(self._outcomes) >= c.window and self.difficulty < 1.0:
+            rate = float(np.mean(self._outcomes[-c.window :]))
+            if rate >= c.success_threshold:
+                self._set(self.difficulty + c.step)
+                self._outcomes.clear()
+        return True

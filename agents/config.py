@@ -55,7 +55,7 @@ _HYPER = {
     "target_kl",
     "normalize_advantage",
 }
-_OPTIONAL = {"pretrain", "torch_threads", "vec_env_kwargs"}  # may be absent or null
+_OPTIONAL = {"pretrain", "torch_threads", "vec_env_kwargs", "curriculum"}  # may be absent or null
 #: keyword arguments each vector env accepts in ``vec_env_kwargs``
 VEC_ENV_KWARGS = {
     "pinned": {"n_workers", "spin_wait", "pin_cpus", "start_method"},
@@ -91,6 +91,7 @@ def validate_train_config(cfg: dict[str, Any]) -> dict[str, Any]:
         if bad:
             raise ValueError(f"unknown {key} keys {bad}; allowed: {sorted(allowed)}")
     _validate_pretrain(cfg.get("pretrain"))
+    _validate_curriculum(cfg.get("curriculum"))
     kwargs = cfg.get("vec_env_kwargs") or {}
     allowed_kwargs = VEC_ENV_KWARGS[cfg["vec_env"]]
     if not isinstance(kwargs, dict) or set(kwargs) - allowed_kwargs:
@@ -112,6 +113,22 @@ def validate_train_config(cfg: dict[str, Any]) -> dict[str, Any]:
         if name in hp and (not isinstance(hp[name], int) or hp[name] < 1):
             raise ValueError(f"hyperparameters.{name} must be a positive integer, got {hp[name]!r}")
     return cfg
+
+
+def _validate_curriculum(cur: Any) -> None:
+    """``curriculum``: null, or {start, step, success_threshold, window} (see ``pps_agents.callbacks.Curriculum``)."""
+    if cur is None:
+        return
+    allowed = {"start", "step", "success_threshold", "window"}
+    if not isinstance(cur, dict) or set(cur) != allowed:
+        raise ValueError(f"curriculum must be null or a mapping with exactly the keys {sorted(allowed)}, got {cur!r}")
+    for name, low, low_open in (("start", 0.0, False), ("step", 0.0, True), ("success_threshold", 0.0, True)):
+        v = cur[name]
+        if isinstance(v, bool) or not isinstance(v, int | float) or not (low < v <= 1 if low_open else low <= v <= 1):
+            raise ValueError(f"curriculum.{name} must be a number in {'(' if low_open else '['}0, 1], got {v!r}")
+    w = cur["window"]
+    if isinstance(w, bool) or not isinstance(w, int) or not 1 <= w <= 10**5:
+        raise ValueError(f"curriculum.window must be an integer in [1, 100000], got {w!r}")
 
 
 def _validate_pretrain(pre: Any) -> None:

@@ -23,7 +23,7 @@ import numpy as np
 from pps_gym.envs.config_io import env_overrides
 from pps_gym.envs.thresholds import COMPLIANT_SHAPE, CONTACT_FORCE, STIFF_SHAPE
 
-from .policies import PRETRAINED, TrainedPolicy, find_run, make_policy
+from .policies import PRETRAINED, TrainedPolicy, find_run, make_policy, trained_env_kwargs
 from .tasks import INSERT_ID, task
 
 __all__ = [
@@ -66,7 +66,21 @@ class Job:
 _CACHED: dict[str, Any] = {}
 
 
+def merge_env_kwargs(base: dict[str, Any], changes: dict[str, Any]) -> dict[str, Any]:
+    """``base`` env kwargs with ``changes`` on top; a section given in both (``randomisation``, ...)
+    keeps the fields ``changes`` does not set."""
+    merged = dict(base)
+    for key, value in changes.items():
+        if isinstance(value, dict) and isinstance(merged.get(key), dict):
+            merged[key] = {**merged[key], **value}
+        else:
+            merged[key] = value
+    return merged
+
+
 def _env_and_policy(spec: str, env_kwargs: dict[str, Any], env_id: str) -> tuple[Any, Any]:
+    # a trained policy acts in the env it was trained in (its control mode, ...), under these conditions
+    env_kwargs = merge_env_kwargs(trained_env_kwargs(spec), env_kwargs)
     key = repr((env_id, spec, sorted(env_kwargs.items())))
     if _CACHED.get("key") != key:
         _close_cached()

@@ -13,11 +13,11 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from pps_gym.core import InfeasiblePoseError, inverse_position
 from pps_gym.core.rotations import euler_zyx
 from pps_gym.envs.flush_env import FLUSH_OBS_LAYOUT
-from pps_gym.envs.robot import ACTUATOR_SPEED, SHAPE_SPEED
 from pps_gym.envs.thresholds import COMPLIANT_TARGET, STAR_SHAPE
+
+from .scripted import ScriptedBase
 
 __all__ = ["FLUSH_POLICIES", "FlushScriptedPolicy"]
 
@@ -35,26 +35,18 @@ def _get(obs: Array, name: str) -> Array:
     return np.asarray(obs[FLUSH_OBS_LAYOUT[name][0]], dtype=float)
 
 
-class FlushScriptedPolicy:
+class FlushScriptedPolicy(ScriptedBase):
     """Callable ``policy(obs) -> action`` with state; call :meth:`reset` with the first observation."""
 
+    kinds = FLUSH_POLICIES
+
     def __init__(self, kind: str, env: Any) -> None:
-        if kind not in FLUSH_POLICIES:
-            raise ValueError(f"kind must be one of {FLUSH_POLICIES}, got {kind!r}")
-        base = env.unwrapped
-        if base.robot.control_mode != "actuator":
-            raise ValueError("scripted policies need control_mode='actuator'")
-        self.kind = kind
-        self.design = base.design
-        self.length = base.robot.peg.length
-        self.target_force = base.reward_weights.target_force
-        self.home_inputs = base.robot.sim.home_inputs.copy()
-        self.dt = base.robot.dt
-        self.fixed_shape = base.fixed_shape
+        super().__init__(kind, env)
+        self.length = env.unwrapped.robot.peg.length
+        self.target_force = env.unwrapped.reward_weights.target_force
 
     def reset(self, obs: Array) -> None:
-        self.l_cmd = self.home_inputs.copy()
-        self.delta_cmd = float(_get(obs, "delta")[0])
+        self.start(float(_get(obs, "delta")[0]))
         self.q = np.array([float(_get(obs, "mp_position_estimate")[2]), 0.0, 0.0])
         self.contact = False
 
@@ -84,17 +76,4 @@ class FlushScriptedPolicy:
         else:
             self.q[0] += float(np.clip(FORCE_GAIN * (normal_force - self.target_force), -PRESS_STEP, PRESS_STEP))
             self.q[1:] += MOMENT_GAIN * moment[:2]
-        delta = float(_get(obs, "delta")[0])
-        try:
-            l_des = np.asarray(inverse_position(self.design.with_shape(delta=max(delta, 1e-3)), *self.q))
-        except InfeasiblePoseError:
-            l_des = self.l_cmd
-        step = ACTUATOR_SPEED * self.dt
-        a = np.clip((l_des - self.l_cmd) / step, -1.0, 1.0)
-        self.l_cmd = self.l_cmd + a * step
-        a_shape = 0.0
-        if self.fixed_shape is None:
-            shape_step = SHAPE_SPEED * self.dt
-            a_shape = float(np.clip((self.shape_target() - self.delta_cmd) / shape_step, -1.0, 1.0))
-            self.delta_cmd += a_shape * shape_step
-        return np.array([*a, a_shape], dtype=np.float32)
+        return self.action(self.inputs(self.q, float(_get(obs, "delta")[0])), self.shape_target())

@@ -98,13 +98,21 @@ def _play(env: gym.Env, spec: str, seed: int, on_frame: Any = None) -> dict[str,
             return info
 
 
+def _policy_env_kwargs(spec: str, env_kwargs: dict[str, Any] | None) -> dict[str, Any]:
+    """The env kwargs a trained policy was trained with, under ``env_kwargs``."""
+    from .evaluate import merge_env_kwargs
+    from .policies import trained_env_kwargs
+
+    return merge_env_kwargs(trained_env_kwargs(spec), env_kwargs or {})
+
+
 def record_video(
     spec: str, seed: int, folder: Path, env_kwargs: dict[str, Any] | None = None, size: tuple[int, int] = VIDEO_SIZE
 ) -> None:
     """One episode of ``spec`` on ``seed`` as an mp4 in ``folder`` (Gymnasium's ``RecordVideo``), frames
     ``size`` pixels with the delta and force readout."""
     env = gym.wrappers.RecordVideo(
-        _make_env(env_kwargs or {}, size),
+        _make_env(_policy_env_kwargs(spec, env_kwargs), size),
         str(folder),
         name_prefix=Path(spec).name,
         episode_trigger=lambda episode: True,
@@ -120,7 +128,7 @@ def episode_frames(
     spec: str, seed: int, env_kwargs: dict[str, Any] | None = None, size: tuple[int, int] = VIDEO_SIZE
 ) -> tuple[list[NDArray[np.uint8]], list[dict[str, Any]]]:
     """Every frame of one episode (the reset frame first) and the info of each step (reset info first)."""
-    env = _make_env(env_kwargs or {}, size)
+    env = _make_env(_policy_env_kwargs(spec, env_kwargs), size)
     frames: list[NDArray[np.uint8]] = []
     infos: list[dict[str, Any]] = []
 

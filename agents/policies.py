@@ -17,7 +17,7 @@ from .baselines import POLICIES
 from .resources import package_path
 from .train import ENV_ID
 
-__all__ = ["PRETRAINED", "SavedRun", "TrainedPolicy", "find_run", "make_policy"]
+__all__ = ["PRETRAINED", "SavedRun", "TrainedPolicy", "find_run", "make_policy", "trained_env_kwargs"]
 
 #: the shipped policy, a pps-train run directory; spec "pretrained"
 PRETRAINED = package_path("pretrained")
@@ -47,6 +47,24 @@ def find_run(spec: str) -> SavedRun:
         f"policy {spec!r} is neither one of {list(POLICIES)}, nor 'pretrained', nor a run directory with "
         f"model.zip (pps-train) or {ENV_ID}.zip (rl-zoo3)"
     )
+
+
+def trained_env_kwargs(spec: str) -> dict[str, Any]:
+    """The env kwargs a trained-policy spec was trained with (its pps-train ``config.yaml``; {} for an
+    rl-zoo3 folder or a scripted policy): an evaluation builds its env with them, so that, for example,
+    a policy trained in pose control acts in pose control."""
+    import yaml
+
+    try:
+        run = find_run(spec)
+    except ValueError:
+        return {}
+    saved = run.folder / "config.yaml"
+    if run.model.name != "model.zip" or not saved.exists():
+        return {}
+    data = yaml.safe_load(saved.read_text())
+    section = next((v for k, v in data.items() if k != "seed"), {}) if isinstance(data, dict) else {}
+    return dict(section.get("env_kwargs") or {})
 
 
 class TrainedPolicy:

@@ -41,10 +41,14 @@ def make_id(env_id: str) -> str:
 def _callbacks(cfg: dict[str, Any], run: Path, eval_env: Any, on_evaluation: Callable[[Any], None] | None) -> list[Any]:
     from stable_baselines3.common.callbacks import CheckpointCallback
 
-    from .callbacks import InsertEvalCallback
+    from .callbacks import Curriculum, CurriculumCallback, InsertEvalCallback
 
     n_envs = cfg["n_envs"]
+    extra = []
+    if cfg.get("curriculum"):
+        extra.append(CurriculumCallback(Curriculum(**cfg["curriculum"]), run / "curriculum.csv"))
     return [
+        *extra,
         InsertEvalCallback(
             eval_env,
             log_csv=run / "eval_log.csv",
@@ -203,6 +207,8 @@ def prepare(
     cfg = validate_train_config(cfg)
     if cfg.get("pretrain") and env_id != ENV_ID:
         raise ValueError(f"pretrain must be null for {env_id}: the warm start's demonstrations are {ENV_ID}'s")
+    if cfg.get("curriculum") and env_id != ENV_ID:
+        raise ValueError(f"curriculum must be null for {env_id}: only {ENV_ID} has a difficulty to raise")
     torch.set_num_threads(cfg.get("torch_threads") or learner_threads(_stepping_processes(cfg)))
     run.mkdir(parents=True, exist_ok=True)
     venv, eval_env = _vec_envs(cfg, seed, env_wrapper, env_id)

@@ -3,6 +3,7 @@ use (SI units)."""
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass, fields
 from typing import Any, TypeVar
@@ -90,6 +91,21 @@ class Randomisation:
         check_range("ft_noise_torque", self.ft_noise_torque, 0.0, 1.0)
         check_range("disturbance_force", self.disturbance_force, 0.0, 50.0)
         check_range("disturbance_period", self.disturbance_period, 0.01, 100.0)
+
+    def scaled(self, difficulty: float) -> Randomisation:
+        """This randomisation with its uncertainties scaled by ``difficulty`` in [0, 1] (a curriculum's
+        stage): the hole's offsets and tilt, the estimate noise and the disturbance force; 1 is itself.
+        Start heights, friction, the F/T noise and the disturbance period stay."""
+        d = check_range("difficulty", difficulty, 0.0, 1.0)
+        return dataclasses.replace(
+            self,
+            hole_offset_x=d * self.hole_offset_x,
+            hole_offset_y=d * self.hole_offset_y,
+            hole_tilt=d * self.hole_tilt,
+            hole_noise_position=d * self.hole_noise_position,
+            hole_noise_angle=d * self.hole_noise_angle,
+            disturbance_force=d * self.disturbance_force,
+        )
 
 
 @dataclass(frozen=True)

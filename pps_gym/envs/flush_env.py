@@ -4,9 +4,8 @@ from __future__ import annotations
 
 from typing import Any
 
-from ..core import Design
 from ..core.checks import check_range
-from ..sim import InsertionSim, PegSpec, SimConfig
+from ..sim import InsertionSim, PegSpec
 from .config import from_mapping
 from .flush_task import FLUSH_INFO_KEYS, FLUSH_REWARD_TERMS, FlushRandomisation, FlushRewardWeights, FlushTask
 from .pps_env import PPSTaskEnv, task_layout
@@ -90,43 +89,16 @@ class PPSFlushEnv(PPSTaskEnv):
 
     def __init__(
         self,
-        design: Design | None = None,
         randomisation: FlushRandomisation | dict[str, Any] | None = None,
         reward_weights: FlushRewardWeights | dict[str, Any] | None = None,
-        control_mode: str = "actuator",
-        fixed_shape: float | None = None,
         damage_force: float = 50.0,
-        render_mode: str | None = None,
-        render_width: int = 320,
-        render_height: int = 240,
-        sim_config: SimConfig | dict[str, Any] | None = None,
-        render_target_position: tuple[float, float, float] | None = None,
-        render_distance: float | None = None,
-        render_yaw: float | None = None,
-        render_pitch: float | None = None,
-        render_roll: float | None = None,
-        scenery: bool = True,
+        **shared: Any,
     ) -> None:
-        self._kwargs = {k: v for k, v in locals().items() if k not in ("self", "__class__")}
         self.randomisation = from_mapping(FlushRandomisation, randomisation, "randomisation")
         self.reward_weights = from_mapping(FlushRewardWeights, reward_weights, "reward_weights")
         self.damage_force = check_range("damage_force", damage_force, 0.0, 1e4, low_open=True)
         self.layout = FLUSH_OBS_LAYOUT
-        super().__init__(
-            design,
-            control_mode,
-            fixed_shape,
-            render_mode,
-            render_width,
-            render_height,
-            sim_config,
-            render_target_position,
-            render_distance,
-            render_yaw,
-            render_pitch,
-            render_roll,
-            scenery,
-        )
+        self._build(locals(), shared)
 
     def make_task(self, sim: InsertionSim) -> FlushTask:
         return FlushTask(sim, self.randomisation, self.reward_weights, self.damage_force)

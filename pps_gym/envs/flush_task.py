@@ -19,7 +19,7 @@ from ..core.checks import check_range
 from ..core.rotations import euler_zyx
 from ..sim import FixtureSpec, InsertionSim
 from .config import pair, scenario_vector
-from .task import StepResult
+from .task import StepResult, robot_info
 from .thresholds import CONTACT_FORCE
 
 __all__ = [
@@ -285,12 +285,7 @@ class FlushTask:
             "alignment_error": self.alignment,
             "gap": self.gap,
             "seated_steps": float(self.seated_steps),
-            "delta": float(m.delta),
-            "stiffness": 1.0 / float(m.compliance_ry),
-            "physics_ok": bool(health.ok),
-            "physics_reason": str(health.reason),
-            "reward_terms": terms,
-            **{f"reward_{name}": float(value) for name, value in terms.items()},
+            **robot_info(m, health, terms),
         }
 
     def reset_info(self, m: Any, health: Any) -> dict[str, Any]:

@@ -4,9 +4,8 @@ from __future__ import annotations
 
 from typing import Any
 
-from ..core import Design
 from ..core.checks import check_range
-from ..sim import InsertionSim, SimConfig
+from ..sim import InsertionSim
 from .config import Randomisation, RewardWeights, from_mapping
 from .pps_env import DEFAULT_DESIGN, PPSTaskEnv, task_layout
 from .task import INFO_KEYS, REWARD_TERMS, InsertTask
@@ -115,45 +114,29 @@ class PPSInsertEnv(PPSTaskEnv):
 
     def __init__(
         self,
-        design: Design | None = None,
         clearance: float = 5e-4,
         randomisation: Randomisation | dict[str, Any] | None = None,
         reward_weights: RewardWeights | dict[str, Any] | None = None,
-        control_mode: str = "actuator",
-        fixed_shape: float | None = None,
         damage_force: float = 50.0,
-        render_mode: str | None = None,
-        render_width: int = 320,
-        render_height: int = 240,
-        sim_config: SimConfig | dict[str, Any] | None = None,
-        render_target_position: tuple[float, float, float] | None = None,
-        render_distance: float | None = None,
-        render_yaw: float | None = None,
-        render_pitch: float | None = None,
-        render_roll: float | None = None,
-        scenery: bool = True,
+        **shared: Any,
     ) -> None:
-        self._kwargs = {k: v for k, v in locals().items() if k not in ("self", "__class__")}
         self.clearance = check_range("clearance", clearance, 1e-4, 2e-3)
         self.randomisation = from_mapping(Randomisation, randomisation, "randomisation")
         self.reward_weights = from_mapping(RewardWeights, reward_weights, "reward_weights")
         self.damage_force = check_range("damage_force", damage_force, 0.0, 1e4, low_open=True)
         self.layout = OBS_LAYOUT
-        super().__init__(
-            design,
-            control_mode,
-            fixed_shape,
-            render_mode,
-            render_width,
-            render_height,
-            sim_config,
-            render_target_position,
-            render_distance,
-            render_yaw,
-            render_pitch,
-            render_roll,
-            scenery,
-        )
+        self._build(locals(), shared)
+
+    def set_difficulty(self, difficulty: float) -> None:
+        """A curriculum's stage, in [0, 1]: the hole offsets, tilt, estimate noise and disturbances of
+        the following episodes are ``difficulty`` times the ``randomisation``'s, and the success depth
+        goes from 2 mm (at 0) to 15 mm (1, the default, is the task itself). Training uses it through
+        ``VecEnv.env_method``; evaluations keep 1."""
+        self.task.set_difficulty(difficulty)
+
+    @property
+    def difficulty(self) -> float:
+        return self.task.difficulty
 
     def make_task(self, sim: InsertionSim) -> InsertTask:
         return InsertTask(sim, self.randomisation, self.reward_weights, self.clearance, self.damage_force)

@@ -19,6 +19,7 @@ from .robot import SHAPE_RANGE, PPSRobot
 
 __all__ = ["DEFAULT_DESIGN", "PPSTaskEnv", "ROBOT_ENTRIES", "TAIL_ENTRIES", "task_layout"]
 
+
 #: a = b = 125 mm, star shape, gamma = 60 deg: G = sqrt(3)/4 a tan(gamma) = 93.75 mm below the MP
 #: centre, where the default 94 mm tool has its tip (the remote centre of compliance at the tip).
 DEFAULT_DESIGN = Design(0.125, 0.125, math.radians(60.0), math.radians(60.0))
@@ -67,8 +68,10 @@ class PPSTaskEnv(RobotTaskEnv):
     """A 3-PPS task env: the shared arguments, validated (errors name the argument and its range).
 
     Subclasses implement :meth:`make_task` (the task on the robot's simulation), set ``layout`` and
-    ``tool`` (the :class:`~pps_gym.sim.PegSpec` under the MP) before calling this constructor, and keep
-    their constructor's arguments in ``self._kwargs`` (pickling rebuilds the env from them).
+    ``tool`` (the :class:`~pps_gym.sim.PegSpec` under the MP), take their own arguments and the shared
+    ones as ``**shared`` (as Gymnasium's MuJoCo envs hand theirs to ``MujocoEnv``), validate their own and
+    then call ``self._build(locals(), shared)``, which keeps all of them for pickling and runs this
+    constructor.
     """
 
     layout: Layout
@@ -118,6 +121,14 @@ class PPSTaskEnv(RobotTaskEnv):
         )
         task = self.make_task(robot.sim)
         super().__init__(robot, task, self.layout, render_mode, (render_width, render_height), camera)
+
+    def _build(self, arguments: dict[str, Any], shared: dict[str, Any]) -> None:
+        """Record a subclass constructor's own ``arguments`` (its ``locals()``) and the ``shared`` ones
+        (pickling rebuilds the env from them) and run this constructor on the shared ones; an argument
+        no task takes raises ``TypeError`` naming it."""
+        own = {k: v for k, v in arguments.items() if k not in ("self", "__class__", "shared")}
+        self._kwargs = {**own, **shared}
+        PPSTaskEnv.__init__(self, **shared)
 
     def make_task(self, sim: InsertionSim) -> Any:
         """The task on ``sim`` (it adds its scene objects there)."""

@@ -30,10 +30,12 @@ __all__ = [
     "Scenario",
     "StepResult",
     "StepState",
+    "robot_info",
 ]
 
 Array = NDArray[np.float64]
 SUCCESS_DEPTH = 0.015  # m below the hole top along its axis
+EASY_SUCCESS_DEPTH = 0.002  # m: the success depth of a curriculum's first stage (difficulty 0)
 APPROACH_DEPTH = 0.03  # m above the hole top where the depth potential starts
 LATERAL_CAP = 0.01  # m: lateral errors beyond it earn no positioning potential
 
@@ -94,6 +96,7 @@ class InsertRules:
         self.w = weights
         self.clearance = clearance
         self.damage_force = damage_force
+        self.success_depth = SUCCESS_DEPTH
         self._prev_depth = 0.0
         self._prev_lateral = 0.0
 
@@ -123,7 +126,7 @@ class InsertRules:
 
     def is_success(self, s: StepState) -> bool:
         # within the clearance: half of it geometrically, the rest absorbs the contact margin
-        return s.depth >= SUCCESS_DEPTH and s.tip_lateral <= self.clearance
+        return s.depth >= self.success_depth and s.tip_lateral <= self.clearance
 
     def is_failure(self, s: StepState) -> bool:
         return (not s.physics_ok) or s.contact_force > self.damage_force
@@ -176,6 +179,19 @@ INFO_KEYS: dict[str, str] = {
 }
 
 
+def robot_info(m: Any, health: Any, terms: dict[str, float]) -> dict[str, Any]:
+    """The info entries every task shares: ``delta`` (rad), ``stiffness`` (N m/rad, about y at the
+    estimated tip), ``physics_ok``, ``physics_reason``, ``reward_terms`` and each term as ``reward_<term>``."""
+    return {
+        "delta": float(m.delta),
+        "stiffness": 1.0 / float(m.compliance_ry),
+        "physics_ok": bool(health.ok),
+        "physics_reason": str(health.reason),
+        "reward_terms": terms,
+        **{f"reward_{name}": float(value) for name, value in terms.items()},
+    }
+
+
 @dataclass(frozen=True)
 class StepResult:
     """A step's outcome for the env: the reward, whether the episode ends, and the step's info."""
@@ -197,10 +213,22 @@ class InsertTask:
     ) -> None:
         self.sim = sim
         self.hole = sim.add_hole(HoleSpec(clearance=clearance))  # the task's scene object
-        self.rand = rand
+        self.rand = self.full_rand = rand
+        self.difficulty = 1.0
         self.rules = InsertRules(rand, weights, clearance, damage_force)
         self.tip_home = sim.peg_tip()[0]  # the sim is at its settled home state here
         self.scenario: Scenario | None = None
+
+    def set_difficulty(self, difficulty: float) -> None:
+        """From the next reset on, scale the episodes' uncertainties (:meth:`Randomisation.scaled`) and
+        the success depth, from ``EASY_SUCCESS_DEPTH`` (2 mm into the hole) at 0 to 15 mm at 1. The
+        reward's depth potential still runs to 15 mm."""
+        self.rand = self.full_rand.scaled(difficulty)
+        self.rules.rand = self.rand
+        d = float(difficulty)
+        span = SUCCESS_DEPTH - EASY_SUCCESS_DEPTH
+        self.rules.success_depth = SUCCESS_DEPTH if d == 1.0 else EASY_SUCCESS_DEPTH + d * span
+        self.difficulty = d
 
     @property
     def ft_noise(self) -> tuple[float, float]:
@@ -301,12 +329,7 @@ class InsertTask:
             "positioning_error": self.positioning_error,
             "tip_lateral_error": state.tip_lateral,
             "depth": state.depth,
-            "delta": float(m.delta),
-            "stiffness": 1.0 / float(m.compliance_ry),
-            "physics_ok": bool(health.ok),
-            "physics_reason": str(health.reason),
-            "reward_terms": terms,
-            **{f"reward_{name}": float(value) for name, value in terms.items()},
+            **robot_info(m, health, terms),
         }
 
     def reset_info(self, m: Any, health: Any) -> dict[str, Any]:

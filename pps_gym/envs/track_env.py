@@ -4,9 +4,8 @@ from __future__ import annotations
 
 from typing import Any
 
-from ..core import Design
 from ..core.checks import check_range
-from ..sim import InsertionSim, SimConfig
+from ..sim import InsertionSim
 from .config import from_mapping
 from .pps_env import PPSTaskEnv, task_layout
 from .track_task import TRACK_INFO_KEYS, TRACK_REWARD_TERMS, TrackRandomisation, TrackRewardWeights, TrackTask
@@ -90,43 +89,16 @@ class PPSTrackEnv(PPSTaskEnv):
 
     def __init__(
         self,
-        design: Design | None = None,
         randomisation: TrackRandomisation | dict[str, Any] | None = None,
         reward_weights: TrackRewardWeights | dict[str, Any] | None = None,
         success_error: float = 0.007,
-        control_mode: str = "actuator",
-        fixed_shape: float | None = None,
-        render_mode: str | None = None,
-        render_width: int = 320,
-        render_height: int = 240,
-        sim_config: SimConfig | dict[str, Any] | None = None,
-        render_target_position: tuple[float, float, float] | None = None,
-        render_distance: float | None = None,
-        render_yaw: float | None = None,
-        render_pitch: float | None = None,
-        render_roll: float | None = None,
-        scenery: bool = True,
+        **shared: Any,
     ) -> None:
-        self._kwargs = {k: v for k, v in locals().items() if k not in ("self", "__class__")}
         self.randomisation = from_mapping(TrackRandomisation, randomisation, "randomisation")
         self.reward_weights = from_mapping(TrackRewardWeights, reward_weights, "reward_weights")
         self.success_error = check_range("success_error", success_error, 1e-4, 0.05)
         self.layout = TRACK_OBS_LAYOUT
-        super().__init__(
-            design,
-            control_mode,
-            fixed_shape,
-            render_mode,
-            render_width,
-            render_height,
-            sim_config,
-            render_target_position,
-            render_distance,
-            render_yaw,
-            render_pitch,
-            render_roll,
-            scenery,
-        )
+        self._build(locals(), shared)
 
     def make_task(self, sim: InsertionSim) -> TrackTask:
         return TrackTask(sim, self.design, self.randomisation, self.reward_weights, self.success_error)

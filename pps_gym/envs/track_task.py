@@ -21,7 +21,7 @@ from ..core.checks import check_range
 from ..core.rotations import euler_zyx
 from ..sim import InsertionSim
 from .config import pair, scenario_vector
-from .task import StepResult
+from .task import StepResult, robot_info
 
 __all__ = [
     "PATH_STEPS",
@@ -275,12 +275,7 @@ class TrackTask:
             "max_tracking_error": self.max_error,
             "load_force": float(np.linalg.norm(self._load)),
             "path_phase": min(self.steps / PATH_STEPS, 1.0),
-            "delta": float(m.delta),
-            "stiffness": 1.0 / float(m.compliance_ry),
-            "physics_ok": bool(health.ok),
-            "physics_reason": str(health.reason),
-            "reward_terms": terms,
-            **{f"reward_{name}": float(value) for name, value in terms.items()},
+            **robot_info(m, health, terms),
         }
 
     def reset_info(self, m: Any, health: Any) -> dict[str, Any]:

@@ -141,3 +141,11 @@ def test_spec_round_trips_for_the_trials():
     spec = load_sweep(TINY)
     assert _spec_from_dict(asdict(spec)) == spec
     assert replace(spec, baseline=None).labels() == ["default"]
+
+
+@pytest.mark.parametrize("name", sorted(p.name for p in (REPO / "configs" / "sweeps").glob("*.yaml")))
+def test_every_shipped_sweep_file_loads(name):
+    from pps_agents.sweep import check_seeds_disjoint, load_sweep
+
+    spec = load_sweep(REPO / "configs" / "sweeps" / name)
+    check_seeds_disjoint(spec)

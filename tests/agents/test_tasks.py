@@ -63,3 +63,29 @@ def test_pps_eval_names_a_kwarg_the_task_does_not_take(capsys):
     with pytest.raises(SystemExit):
         evaluate.main(["stiff", "--env-id", "PPS-Track-v0", "--env-set", "clearance=3e-4", "--episodes", "1"])
     assert "clearance" in capsys.readouterr().err
+
+
+def test_a_trained_policy_is_evaluated_in_the_env_it_was_trained_in(tmp_path):
+    from pps_agents.evaluate import _close_cached, _env_and_policy, merge_env_kwargs
+
+    run = tmp_path / "pose_run"
+    config = package_path("configs", "ppo_insert_scratch.yaml")
+    argv = ["--config", str(config), "--run-dir", str(run), "--n-timesteps", "256", "--n-envs", "1"]
+    argv += [
+        "--vec-env",
+        "dummy",
+        "--set",
+        "env_kwargs.control_mode=pose",
+        "--set",
+        "eval_freq=100000",
+        "--no-progress",
+    ]
+    assert train.main(argv) == 0
+    env, _ = _env_and_policy(str(run), {"clearance": 3e-4}, "PPS-Insert-v0")
+    assert env.unwrapped.robot.control_mode == "pose" and env.unwrapped.clearance == 3e-4
+    _close_cached()
+    env, _ = _env_and_policy("stiff", {}, "PPS-Insert-v0")
+    assert env.unwrapped.robot.control_mode == "actuator"
+    _close_cached()
+    merged = merge_env_kwargs({"randomisation": {"friction": [0.1, 0.2]}}, {"randomisation": {"hole_tilt": 0.0}})
+    assert merged == {"randomisation": {"friction": [0.1, 0.2], "hole_tilt": 0.0}}

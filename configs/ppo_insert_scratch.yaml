@@ -1,0 +1,42 @@
+# PPO on PPS-Insert-v0 from scratch (no demonstrations, no scripted actions), in pose control (actions move
+# the commanded z, psi, theta: one action descends), with a success-driven curriculum
+# (pps_agents.callbacks.CurriculumCallback): training starts with the hole straight below the tip and a
+# success depth of 2 mm, and each stage (+0.1) widens the hole's offsets, tilt, estimate noise and
+# disturbances and deepens the success depth towards 15 mm, whenever 70 % of the last 200 training
+# episodes succeed; evaluation always runs the full task. Not the shipped policy (see the README).
+PPS-Insert-v0:
+  n_envs: 16
+  n_timesteps: 1000000
+  policy: MlpPolicy
+  policy_kwargs:
+    net_arch: [128, 128]
+    log_std_init: -1.0
+  normalize:
+    norm_obs: true
+    norm_reward: true
+    clip_obs: 10.0
+    gamma: 0.99
+  hyperparameters:
+    learning_rate: 0.0003
+    n_steps: 128
+    batch_size: 256
+    n_epochs: 5
+    gamma: 0.99
+    gae_lambda: 0.95
+    clip_range: 0.2
+    ent_coef: 0.0
+    max_grad_norm: 0.5
+    target_kl: 0.02
+  pretrain: null
+  curriculum:
+    start: 0.0
+    step: 0.1
+    success_threshold: 0.7
+    window: 200
+  env_kwargs:
+    control_mode: pose
+  vec_env: pinned
+  eval_freq: 50000
+  eval_episodes: 20
+  eval_seed: 900000
+  checkpoint_freq: 50000

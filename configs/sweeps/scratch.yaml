@@ -1,0 +1,10 @@
+# PPO from scratch on PPS-Insert-v0 (configs/ppo_insert_scratch.yaml: pose control, success-driven
+# curriculum, no demonstrations) over training seeds, with the final evaluation on held-out seeds.
+#   pps-sweep configs/sweeps/scratch.yaml --out out/sweep_scratch      (see the README for the run time)
+base_config: ppo_insert_scratch.yaml
+n_timesteps: 800000
+seeds: [1, 2]
+cpus_per_trial: 1
+max_failures: 2
+evaluation: {episodes: 200, seed: 3200000}   # held-out seeds, used by no other sweep or figure
+baseline: default
