@@ -107,7 +107,7 @@ class CurriculumCallback(BaseCallback):
         self._set(self.difficulty, log=not self.log_csv.exists())
 
     def _set(self, difficulty: float, log: bool = True) -> None:
-        self.difficulty = min(1.0, difficulty)
+        self.difficulty = min(1.0, round(difficulty, 9))  # ten steps of 0.1 reach 1.0 exactly
         self.training_env.env_method("set_difficulty", self.difficulty)
         self.logger.record("curriculum/difficulty", self.difficulty)
         if log:

@@ -83,6 +83,11 @@ def test_callback_raises_the_stage_on_success_and_resumes_from_its_log(tmp_path)
     assert cb.difficulty == pytest.approx(0.5) and venv.calls[-1] == ("set_difficulty", pytest.approx(0.5))
     _drive(cb, venv, [True] * 4 + [True] * 4, steps=200)  # two more stages, capped at 1
     assert cb.difficulty == 1.0
+    tenths = CurriculumCallback(Curriculum(start=0.0, step=0.1, success_threshold=0.5, window=1), tmp_path / "t.csv")
+    tenths.model = _FakeModel(_FakeVecEnv())
+    tenths._on_training_start()
+    _drive(tenths, tenths.model.venv, [True] * 12)
+    assert tenths.difficulty == 1.0 and len((tmp_path / "t.csv").read_text().splitlines()) == 12  # header, 0..1
     assert log.read_text().splitlines()[0] == "timesteps,difficulty" and log.read_text().splitlines()[-1].endswith(
         "1.0000"
     )
