@@ -78,6 +78,8 @@ def test_a_trained_policy_is_evaluated_in_the_env_it_was_trained_in(tmp_path):
         "env_kwargs.control_mode=pose",
         "--set",
         "eval_freq=100000",
+        "--set",
+        "hyperparameters.batch_size=64",
         "--no-progress",
     ]
     assert train.main(argv) == 0
