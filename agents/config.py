@@ -152,17 +152,30 @@ def _validate_pretrain(pre: Any) -> None:
         raise ValueError(f"pretrain.learning_rate must be a number in (0, 1], got {lr!r}")
 
 
-def config_env_id(path: str | Path) -> str:
-    """The env id a YAML training config is keyed by (its one top-level key, a registered id)."""
+def _env_id_key(data: Any, path: str | Path) -> str:
+    """The one top-level key of a loaded training config besides ``seed``: a registered env id."""
     import pps_gym
 
-    data = yaml.safe_load(Path(path).read_text())
     keys = sorted(set(data) - {"seed"}) if isinstance(data, dict) else []
     if len(keys) != 1 or keys[0] not in pps_gym.ENVIRONMENTS:
         raise ValueError(
             f"{path}: expected one top-level key, a registered env id ({sorted(pps_gym.ENVIRONMENTS)}), got {keys}"
         )
     return keys[0]
+
+
+def config_env_id(path: str | Path) -> str:
+    """The env id a YAML training config is keyed by (its one top-level key, a registered id)."""
+    return _env_id_key(yaml.safe_load(Path(path).read_text()), path)
+
+
+def saved_run_config(path: str | Path) -> tuple[str, dict[str, Any], int | None]:
+    """A run's saved ``config.yaml`` (pps-train writes it): its env id, that config and the seed (None
+    when not recorded)."""
+    data = yaml.safe_load(Path(path).read_text())
+    env_id = _env_id_key(data, path)
+    seed = data.get("seed")
+    return env_id, data[env_id], None if seed is None else int(seed)
 
 
 def load_train_config(path: str | Path = DEFAULT_CONFIG, env_id: str = "PPS-Insert-v0") -> dict[str, Any]:

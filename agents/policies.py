@@ -53,7 +53,7 @@ def trained_env_kwargs(spec: str) -> dict[str, Any]:
     """The env kwargs a trained-policy spec was trained with (its pps-train ``config.yaml``; {} for an
     rl-zoo3 folder or a scripted policy): an evaluation builds its env with them, so that, for example,
     a policy trained in pose control acts in pose control."""
-    import yaml
+    from .config import saved_run_config
 
     try:
         run = find_run(spec)
@@ -62,9 +62,7 @@ def trained_env_kwargs(spec: str) -> dict[str, Any]:
     saved = run.folder / "config.yaml"
     if run.model.name != "model.zip" or not saved.exists():
         return {}
-    data = yaml.safe_load(saved.read_text())
-    section = next((v for k, v in data.items() if k != "seed"), {}) if isinstance(data, dict) else {}
-    return dict(section.get("env_kwargs") or {})
+    return dict(saved_run_config(saved)[1].get("env_kwargs") or {})
 
 
 class TrainedPolicy:

@@ -25,7 +25,15 @@ from typing import Any
 
 import yaml
 
-from .config import DEFAULT_CONFIG, VEC_ENVS, apply_overrides, config_env_id, load_train_config, validate_train_config
+from .config import (
+    DEFAULT_CONFIG,
+    VEC_ENVS,
+    apply_overrides,
+    config_env_id,
+    load_train_config,
+    saved_run_config,
+    validate_train_config,
+)
 from .pretrain import DEMO_SEED, RECORD, collect_demonstrations, demo_steps, warm_start
 
 __all__ = ["TrainingRun", "prepare", "learn", "train", "main", "latest_checkpoint"]
@@ -286,9 +294,8 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     try:
         if args.resume:
-            env_id = config_env_id(args.resume / "config.yaml")
-            saved = yaml.safe_load((args.resume / "config.yaml").read_text())
-            cfg, seed, run = saved[env_id], int(saved.get("seed", args.seed)), args.resume
+            env_id, cfg, saved_seed = saved_run_config(args.resume / "config.yaml")
+            seed, run = args.seed if saved_seed is None else saved_seed, args.resume
         else:
             env_id = config_env_id(args.config)
             cfg, seed = load_train_config(args.config, env_id), args.seed

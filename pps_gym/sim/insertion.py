@@ -165,15 +165,15 @@ class InsertionSim(PPSSim):
     def _build_fixture(self, name: str, spec: FixtureSpec) -> int:
         c = self._pb.client
         assert self.peg is not None
-        half, pos, orn = [list(r) for r in spec.half_extents], [list(r) for r in spec.positions], spec.orientations
+        half, pos, orn = ([list(r) for r in rows] for rows in (spec.half_extents, spec.positions, spec.orientations))
         col = c.createCollisionShapeArray(
             [pybullet.GEOM_BOX] * len(half),
             halfExtents=half,
             collisionFramePositions=pos,
-            collisionFrameOrientations=[list(r) for r in orn],
+            collisionFrameOrientations=orn,
         )
         colours = [list(spec.colour)] * len(half)
-        vis_half, vis_pos, vis_orn = list(half), list(pos), [list(r) for r in orn]
+        vis_half, vis_pos, vis_orn = list(half), list(pos), list(orn)
         if self.scenery and spec.pedestal_top is not None:  # a pedestal down to the floor, and the floor
             height = float(self.home_pose[2]) - self.peg.length + spec.pedestal_top - FLOOR_Z
             box_half, box_pos = pedestal_visual(spec.pedestal_top, max(height, 0.0), spec.pedestal_half_width)
@@ -215,13 +215,6 @@ class InsertionSim(PPSSim):
             # normal on B points from B to A: the force on the peg (A) is +normal
             total += pt[9] * np.array(pt[7]) + pt[10] * np.array(pt[11]) + pt[12] * np.array(pt[13])
         return total
-
-    def contact_points(self, name: str) -> list[tuple[Array, float]]:
-        """(world position on the peg, normal force N) of each contact between the peg and fixture ``name``."""
-        return [
-            (np.array(pt[5]), float(pt[9]))
-            for pt in self._pb.client.getContactPoints(bodyA=self.mech.body, bodyB=self.fixtures[name])
-        ]
 
     def set_friction(self, mu: float, name: str = "hole") -> None:
         """Lateral friction coefficient of the peg and fixture ``name``."""
