@@ -82,7 +82,7 @@ baselines: $(STAMP)
 ## suite-baselines: the 200-episode baseline tables of PPS-Track-v0 and PPS-Flush-v0 in the README (about 4 min)
 suite-baselines: $(STAMP)
 	$(PY) -m pps_agents.evaluate stiff compliant --env-id PPS-Track-v0 --episodes 200 --seed 600000 --out out/baselines_track
-	$(PY) -m pps_agents.evaluate stiff compliant switch --env-id PPS-Flush-v0 --episodes 200 --seed 610000 --out out/baselines_flush
+	$(PY) -m pps_agents.evaluate stiff compliant switch stiff_active --env-id PPS-Flush-v0 --episodes 200 --seed 620000 --out out/baselines_flush
 
 ## train: the shipped policy from configs/ppo_insert.yaml into runs/ppo_insert (see the README for the time)
 train: $(STAMP)

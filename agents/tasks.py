@@ -78,7 +78,7 @@ TASKS: dict[str, TaskSpec] = {
     "PPS-Flush-v0": TaskSpec(
         "PPS-Flush-v0",
         _flush,
-        ("stiff", "compliant", "switch"),
+        ("stiff", "compliant", "switch", "stiff_active"),
         (
             Metric("peak_contact_force", "peak contact force (N)"),
             Metric("rms_force_error", "RMS normal-force error (N)"),

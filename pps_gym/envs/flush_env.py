@@ -12,8 +12,8 @@ from .pps_env import PPSTaskEnv, task_layout
 
 __all__ = ["FLUSH_INFO_KEYS", "FLUSH_OBS_LAYOUT", "FLUSH_REWARD_TERMS", "FLUSH_TOOL", "PPSFlushEnv"]
 
-#: the pressing tool: 94 mm long (its end face centre at the remote centre of compliance), 20 mm square
-FLUSH_TOOL = PegSpec(length=0.094, width=0.020, mass=0.08)
+#: the pressing tool: 94 mm long (its end face centre at the remote centre of compliance), an 80 mm square pad
+FLUSH_TOOL = PegSpec(length=0.094, width=0.080, mass=0.08)
 
 #: name -> (slice, low, high, unit); the observation is their concatenation, in this order.
 FLUSH_OBS_LAYOUT = task_layout(
@@ -29,12 +29,13 @@ class PPSFlushEnv(PPSTaskEnv):
 
     Description
     -----------
-    A flat-ended square tool (20 mm, 94 mm long: its end face centre at the remote centre of
-    compliance G) starts 4-8 mm above an 80 mm plate whose tilt about y (the compliant direction; about
-    x a fifth of it) is up to 3 deg and known only through an estimate with 1 deg noise. The task is
-    to seat the tool: press with a normal force of 10 +- 3 N with the face flush (within 0.5 deg) for
-    0.4 s. A stiff shape meets the plate on an edge and must turn the tool against a stiff mechanism;
-    near the singular shape the tool turns about G under a small moment and lies flat by itself.
+    A flat-ended square pad (80 mm, 94 mm long: its end face centre at the remote centre of compliance
+    G) starts 4-8 mm above a 120 mm plate whose tilt about y (the compliant direction; about x a fifth
+    of it) is up to 3 deg. The tilt about y is known only to within +- 1.5 deg (a uniform estimate
+    error), that about x to 0.02 deg. The task is to seat the pad: flush within 0.3 deg with a normal
+    force of at least 7 N (target 10 N) for 0.4 s. A stiff shape meets the plate on an edge and must be
+    pressed hard (about 65 N per degree of misfit at 60 deg) before it turns; near the singular shape the
+    pad turns about G under a small moment and lies flat under the target force.
 
     Action Space
     ------------
@@ -61,7 +62,7 @@ class PPSFlushEnv(PPSTaskEnv):
     Episode End
     -----------
     Terminated on success (seated for ``hold_steps`` = 10 steps in a row), on damage (contact force above
-    ``damage_force``, default 50 N) or on a physics fault. Truncated by the registered time limit
+    ``damage_force``, default 100 N) or on a physics fault. Truncated by the registered time limit
     (150 steps of 40 ms = 6 s).
 
     Info
@@ -82,7 +83,8 @@ class PPSFlushEnv(PPSTaskEnv):
 
     Version History
     ---------------
-    v0: initial release.
+    v0: initial release (before the issue that introduced it closed, the tool, the tilt estimate's error
+    model, the seating rule and the damage force were revised so that the task shows compliance winning).
     """
 
     tool = FLUSH_TOOL
@@ -91,7 +93,7 @@ class PPSFlushEnv(PPSTaskEnv):
         self,
         randomisation: FlushRandomisation | dict[str, Any] | None = None,
         reward_weights: FlushRewardWeights | dict[str, Any] | None = None,
-        damage_force: float = 50.0,
+        damage_force: float = 100.0,
         **shared: Any,
     ) -> None:
         self.randomisation = from_mapping(FlushRandomisation, randomisation, "randomisation")

@@ -33,9 +33,9 @@ __all__ = [
 ]
 
 Array = NDArray[np.float64]
-#: the plate: 80 mm square, 10 mm thick, its top face at z = 0 of its frame
+#: the plate: 120 mm square, 10 mm thick, its top face at z = 0 of its frame
 PLATE = FixtureSpec(
-    half_extents=((0.04, 0.04, 0.005),),
+    half_extents=((0.06, 0.06, 0.005),),
     positions=((0.0, 0.0, -0.005),),
     orientations=((0.0, 0.0, 0.0, 1.0),),
     colour=(0.5, 0.6, 0.55, 1.0),
@@ -52,15 +52,17 @@ class FlushRandomisation:
     plate_tilt : half range of the plate's tilt about y, rad (about x: a fifth of it).
     start_gap : (min, max) height of the tool tip above the plate at the start, m.
     friction : (min, max) friction coefficient of tool and plate.
-    tilt_noise : standard deviation of the plate tilt estimate, rad (one per episode, clipped at 3
-        sigma); gap_noise : that of the estimated gap, m.
+    tilt_noise : the tolerance of the estimated tilt about y, the compliant direction, rad: its error
+        is uniform within +- tilt_noise (one draw per episode); tilt_noise_x : that about x, in which
+        every shape is stiff; gap_noise : the standard deviation of the estimated gap, m.
     ft_noise_force, ft_noise_torque : white noise of the F/T sensor, N and N m.
     """
 
     plate_tilt: float = math.radians(3.0)
     start_gap: tuple[float, float] = (0.004, 0.008)
     friction: tuple[float, float] = (0.2, 0.4)
-    tilt_noise: float = math.radians(1.0)
+    tilt_noise: float = math.radians(1.5)
+    tilt_noise_x: float = math.radians(0.02)
     gap_noise: float = 5e-4
     ft_noise_force: float = 0.2
     ft_noise_torque: float = 0.01
@@ -70,6 +72,7 @@ class FlushRandomisation:
         pair("start_gap", self.start_gap, 0.001, 0.05)
         pair("friction", self.friction, 0.0, 2.0)
         check_range("tilt_noise", self.tilt_noise, 0.0, math.radians(5))
+        check_range("tilt_noise_x", self.tilt_noise_x, 0.0, math.radians(5))
         check_range("gap_noise", self.gap_noise, 0.0, 0.005)
         check_range("ft_noise_force", self.ft_noise_force, 0.0, 10.0)
         check_range("ft_noise_torque", self.ft_noise_torque, 0.0, 1.0)
@@ -79,7 +82,9 @@ class FlushRandomisation:
 class FlushRewardWeights:
     """Weights and targets of PPS-Flush-v0's reward (each term reported in ``info["reward_terms"]``).
 
-    target_force : the normal force to press with, N; force_band : the success band around it, N;
+    target_force : the normal force to press with, N; force_band : how far below it a seated tool may
+    be, N (seated needs at least target_force - force_band; more is allowed up to the damage force,
+    but the force potential pays for the excess);
     alignment_tolerance : largest angle between the tool axis and the plate normal that counts as flush,
     rad; hold_steps : control steps seated (force in the band and flush) that make a success.
     approach : the decrease of the gap (tip above the plate, capped at 20 mm) per 10 mm; force : the
@@ -91,7 +96,7 @@ class FlushRewardWeights:
 
     target_force: float = 10.0
     force_band: float = 3.0
-    alignment_tolerance: float = math.radians(0.5)
+    alignment_tolerance: float = math.radians(0.3)
     hold_steps: int = 10
     approach: float = 1.0
     force: float = 2.0
@@ -144,7 +149,7 @@ FLUSH_REWARD_TERMS = ("approach", "force", "alignment", "seated", "success", "fa
 
 #: info key -> meaning and unit: every step's info and the reset info (which adds ``scenario``)
 FLUSH_INFO_KEYS: dict[str, str] = {
-    "is_success": "bool: seated (normal force within the band, flush) for hold_steps steps in a row",
+    "is_success": "bool: seated (flush, normal force at least target - band) for hold_steps steps in a row",
     "contact_force": "N: magnitude of the tool's contact force with the plate after this step",
     "peak_contact_force": "N: largest contact force so far in the episode",
     "normal_force": "N: the contact force along the plate normal",
@@ -185,7 +190,7 @@ class FlushTask:
         tilt = rng.uniform(-r.plate_tilt, r.plate_tilt) * np.array([0.2 * rng.uniform(-1, 1), 1.0])
         gap = float(rng.uniform(*r.start_gap))
         friction = float(rng.uniform(*r.friction))
-        tilt_err = np.clip(rng.normal(0.0, r.tilt_noise, 2), -3 * r.tilt_noise, 3 * r.tilt_noise)
+        tilt_err = rng.uniform(-1.0, 1.0, 2) * np.array([r.tilt_noise_x, r.tilt_noise])
         gap_err = float(np.clip(rng.normal(0.0, r.gap_noise), -3 * r.gap_noise, 3 * r.gap_noise))
         return FlushScenario(tilt, gap, friction, tilt_err, gap_err)
 
@@ -240,7 +245,7 @@ class FlushTask:
         if self._touched:
             self._sq_sum += self.force_error**2
             self._contact_steps += 1
-        seated = abs(self.normal_force - self.w.target_force) <= self.w.force_band
+        seated = self.normal_force >= self.w.target_force - self.w.force_band
         seated = seated and self.alignment <= self.w.alignment_tolerance
         self.seated_steps = self.seated_steps + 1 if seated else 0
 

@@ -54,13 +54,57 @@ def test_scripted_stiff_press_seats_the_tool_and_potentials_telescope():
             sums[k] += info[f"reward_{k}"]
         done = terminated or truncated
     assert info["is_success"] and info["seated_steps"] >= 10
-    assert abs(info["normal_force"] - 10.0) <= 3.0 and info["alignment_error"] <= math.radians(0.5)
+    assert info["normal_force"] >= 7.0 and info["alignment_error"] <= math.radians(0.3)
     # potential differences: the sums are the potentials' changes over the episode
     assert sums["approach"] == pytest.approx((min(start[0], 0.02) - max(info["gap"], 0.0)) / 0.01, abs=1e-9)
     assert sums["force"] == pytest.approx(2.0 * (min(start[1] / 10, 1) - min(info["force_error"] / 10, 1)), abs=1e-9)
     want = 0.5 * (min(start[2], math.radians(5)) - info["alignment_error"]) / math.radians(1)
     assert sums["alignment"] == pytest.approx(want, abs=1e-9)
     env.close()
+
+
+def _press(env, kind, scenario):
+    from pps_agents.flush_baselines import FlushScriptedPolicy
+
+    policy = FlushScriptedPolicy(kind, env)
+    obs, info = env.reset(seed=0, options={"scenario": scenario})
+    policy.reset(obs)
+    done = False
+    while not done:
+        obs, _, terminated, truncated, info = env.step(policy(obs))
+        done = terminated or truncated
+    return info
+
+
+@pytest.mark.parametrize("misfit_deg", [-1.2, 1.2])
+def test_a_misfit_about_y_costs_the_stiff_shape_force_and_the_compliant_shape_little(misfit_deg):
+    env = gym.make("PPS-Flush-v0")
+    scenario = {
+        "plate_tilt": [0.0, math.radians(2.0)],
+        "start_gap": 0.005,
+        "tilt_error": [0.0, math.radians(misfit_deg)],
+    }
+    stiff, compliant, active = (_press(env, kind, scenario) for kind in ("stiff", "compliant", "stiff_active"))
+    env.close()
+    assert stiff["is_success"] and compliant["is_success"] and active["is_success"]
+    # 1.2 deg against about 150 N m/rad at a 40 mm half width: the stiff pad is pressed far past 10 N
+    assert stiff["peak_contact_force"] > 30.0
+    assert compliant["peak_contact_force"] < 0.5 * stiff["peak_contact_force"]
+    assert active["peak_contact_force"] < 0.5 * stiff["peak_contact_force"]  # the moment loop's software compliance
+
+
+def test_tilt_estimate_errors_are_uniform_within_their_tolerances():
+    from types import SimpleNamespace
+
+    from pps_gym.envs.flush_task import FlushRandomisation, FlushTask
+
+    rand = FlushRandomisation()
+    rng = np.random.default_rng(0)
+    errors = np.array([FlushTask.sample(SimpleNamespace(rand=rand), rng).tilt_error for _ in range(2000)])  # type: ignore[arg-type]
+    assert np.all(np.abs(errors[:, 0]) <= rand.tilt_noise_x) and np.all(np.abs(errors[:, 1]) <= rand.tilt_noise)
+    # uniform: a quarter of the draws in each quarter of the range, about y
+    counts = np.histogram(errors[:, 1], bins=4, range=(-rand.tilt_noise, rand.tilt_noise))[0]
+    assert np.all(np.abs(counts - 500) < 80)
 
 
 def test_doing_nothing_never_seats():
@@ -85,3 +129,5 @@ def test_bad_scenarios_and_settings_are_rejected():
         gym.make("PPS-Flush-v0", reward_weights={"target_force": 100.0})
     with pytest.raises(ValueError, match="hold_steps"):
         gym.make("PPS-Flush-v0", reward_weights={"hold_steps": 0})
+    with pytest.raises(ValueError, match="tilt_noise_x"):
+        gym.make("PPS-Flush-v0", randomisation={"tilt_noise_x": 1.0})
