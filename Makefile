@@ -4,7 +4,7 @@ VENV   := .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
 
-.PHONY: demo test lint bench profile-train fuzz media sweep-seeds sweep-warm-start sweep-scratch reproduce validate baselines suite-baselines train ship install clean
+.PHONY: demo test lint bench profile-train fuzz media sweep-seeds sweep-warm-start sweep-scratch sweep-scratch-seeds reproduce validate baselines suite-baselines robustness train ship install clean
 
 # torch first, pinned to the CPU build on disk: a bare `torch` requirement would fetch a CUDA build.
 # Xvfb (Debian's xvfb) is the virtual display of the GUI tests; it is installed when missing (as root).
@@ -55,9 +55,13 @@ sweep-seeds: $(STAMP)
 sweep-warm-start: $(STAMP)
 	$(VENV)/bin/pps-sweep configs/sweeps/warm_start.yaml --out out/sweep_warm_start
 
-## sweep-scratch: PPO from scratch (pose control, curriculum) over training seeds 1-2, into out/sweep_scratch
+## sweep-scratch: PPO from scratch (pose control, curriculum, constant learning rate) over training seeds 1-2, into out/sweep_scratch
 sweep-scratch: $(STAMP)
 	$(VENV)/bin/pps-sweep configs/sweeps/scratch.yaml --out out/sweep_scratch
+
+## sweep-scratch-seeds: PPO from scratch (configs/ppo_insert_scratch.yaml) over training seeds 0-2 at 1 M steps, into out/sweep_scratch_seeds
+sweep-scratch-seeds: $(STAMP)
+	$(VENV)/bin/pps-sweep configs/sweeps/scratch_seeds.yaml --out out/sweep_scratch_seeds
 
 ## fuzz: 1 M physics steps of adversarial input in both control modes, every step checked (about 2 min)
 fuzz: $(STAMP)
@@ -83,6 +87,10 @@ baselines: $(STAMP)
 suite-baselines: $(STAMP)
 	$(PY) -m pps_agents.evaluate stiff compliant --env-id PPS-Track-v0 --episodes 200 --seed 600000 --out out/baselines_track
 	$(PY) -m pps_agents.evaluate stiff compliant switch stiff_active --env-id PPS-Flush-v0 --episodes 200 --seed 620000 --out out/baselines_flush
+
+## robustness: the shipped policy and the scripted ones on a grid of shifted conditions (configs/robustness_insert.yaml)
+robustness: $(STAMP)
+	$(PY) -m pps_agents.robustness configs/robustness_insert.yaml --out out/robustness
 
 ## train: the shipped policy from configs/ppo_insert.yaml into runs/ppo_insert (see the README for the time)
 train: $(STAMP)

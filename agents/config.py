@@ -16,6 +16,7 @@ __all__ = [
     "DEFAULT_CONFIG",
     "VEC_ENVS",
     "config_env_id",
+    "linear_schedule_start",
     "load_train_config",
     "apply_overrides",
     "validate_train_config",
@@ -107,12 +108,29 @@ def validate_train_config(cfg: dict[str, Any]) -> dict[str, Any]:
         )
     hp = cfg["hyperparameters"]
     for name in ("learning_rate", "gamma", "gae_lambda", "clip_range"):
-        if name in hp and not (isinstance(hp[name], int | float) and 0 < hp[name] <= 1):
-            raise ValueError(f"hyperparameters.{name} must be a number in (0, 1], got {hp[name]!r}")
+        value = linear_schedule_start(hp[name]) if name in SCHEDULABLE and name in hp else hp.get(name, 0.5)
+        if not (isinstance(value, int | float) and not isinstance(value, bool) and 0 < value <= 1):
+            allowed = " or 'lin_<number>' (rl-zoo3's linear decay to 0)" if name in SCHEDULABLE else ""
+            raise ValueError(f"hyperparameters.{name} must be a number in (0, 1]{allowed}, got {hp[name]!r}")
     for name in ("n_steps", "batch_size", "n_epochs"):
         if name in hp and (not isinstance(hp[name], int) or hp[name] < 1):
             raise ValueError(f"hyperparameters.{name} must be a positive integer, got {hp[name]!r}")
     return cfg
+
+
+#: hyperparameters that may be given as rl-zoo3's ``lin_<x>``: a linear decay from x to 0 over the run
+SCHEDULABLE = ("learning_rate", "clip_range")
+
+
+def linear_schedule_start(value: Any) -> Any:
+    """The start value of ``lin_<x>`` (x as a float), or ``value`` unchanged when it is not such a string
+    (an unparsable one comes back as the string, which the range check then rejects)."""
+    if isinstance(value, str) and value.startswith("lin_"):
+        try:
+            return float(value[4:])
+        except ValueError:
+            return value
+    return value
 
 
 def _validate_curriculum(cur: Any) -> None:

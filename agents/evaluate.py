@@ -276,35 +276,55 @@ def training_steps(spec: str) -> tuple[int, int]:
     return demo_steps(run.folder), ppo
 
 
+def _policy_stats(rows: list[dict[str, Any]], spec: str) -> dict[str, float]:
+    sel = [r for r in rows if r["policy"] == spec]
+    return {
+        "n": len(sel),
+        "success": float(np.mean([r["success"] for r in sel])),
+        "peak": float(np.mean([r["peak_force"] for r in sel])),
+        "free": _nanmean(np.array([r["delta_free"] for r in sel], dtype=float)),
+        "contact": _nanmean(np.array([r["delta_contact"] for r in sel], dtype=float)),
+    }
+
+
+#: the shipped-policy targets of the learning issue
+TARGET_SUCCESS = 0.97
+TARGET_FORCE_RATIO = 0.5  # of stiff's mean peak contact force
+TARGET_DELTA_FREE = 40.0  # deg, at least
+TARGET_DELTA_CONTACT = 15.0  # deg, at most
+
+
 def targets(rows: list[dict[str, Any]], trained: str) -> str:
-    """Markdown checklist of the shipped-policy targets for ``trained`` against ``stiff`` and ``switch``."""
-
-    def stats(spec: str) -> dict[str, float]:
-        sel = [r for r in rows if r["policy"] == spec]
-        return {
-            "n": len(sel),
-            "success": float(np.mean([r["success"] for r in sel])),
-            "peak": float(np.mean([r["peak_force"] for r in sel])),
-            "free": _nanmean(np.array([r["delta_free"] for r in sel], dtype=float)),
-            "contact": _nanmean(np.array([r["delta_contact"] for r in sel], dtype=float)),
-        }
-
-    t, stiff, switch = stats(trained), stats("stiff"), stats("switch")
+    """Markdown checklist of the shipped-policy targets for ``trained``: success, peak force against
+    ``stiff``'s, at least as good as the best scripted policy in ``rows`` on success and on peak force
+    (each against the best on that measure), and visible shape switching."""
+    t, stiff = _policy_stats(rows, trained), _policy_stats(rows, "stiff")
+    scripted = {p: _policy_stats(rows, p) for p in task(INSERT_ID).policies if any(r["policy"] == p for r in rows)}
+    best_success = max(scripted, key=lambda p: scripted[p]["success"])
+    best_force = min(scripted, key=lambda p: scripted[p]["peak"])
     demo, ppo = training_steps(trained)
     checks = [
-        (f"success >= 90 %: {t['success']:.1%}", t["success"] >= 0.9),
+        (f"success >= {TARGET_SUCCESS:.0%}: {t['success']:.1%}", t["success"] >= TARGET_SUCCESS),
         (
-            f"mean peak contact force <= 50 % of stiff's: {t['peak']:.1f} N vs {0.5 * stiff['peak']:.1f} N "
-            f"({t['peak'] / stiff['peak']:.0%} of {stiff['peak']:.1f} N)",
-            t["peak"] <= 0.5 * stiff["peak"],
+            f"mean peak contact force <= {TARGET_FORCE_RATIO:.0%} of stiff's: {t['peak']:.1f} N vs "
+            f"{TARGET_FORCE_RATIO * stiff['peak']:.1f} N ({t['peak'] / stiff['peak']:.0%} of {stiff['peak']:.1f} N)",
+            t["peak"] <= TARGET_FORCE_RATIO * stiff["peak"],
         ),
         (
-            f"success at least switch's: {t['success']:.1%} vs {switch['success']:.1%}",
-            t["success"] >= switch["success"],
+            f"success at least the best scripted policy's ({best_success}): {t['success']:.1%} vs "
+            f"{scripted[best_success]['success']:.1%}",
+            t["success"] >= scripted[best_success]["success"],
         ),
-        (f"peak force at most switch's: {t['peak']:.1f} N vs {switch['peak']:.1f} N", t["peak"] <= switch["peak"]),
-        (f"free-space mean delta >= 40 deg: {t['free']:.1f} deg", t["free"] >= 40.0),
-        (f"contact mean delta <= 15 deg: {t['contact']:.1f} deg", t["contact"] <= 15.0),
+        (
+            f"peak force at most the best scripted policy's ({best_force}): {t['peak']:.1f} N vs "
+            f"{scripted[best_force]['peak']:.1f} N",
+            t["peak"] <= scripted[best_force]["peak"],
+        ),
+        (f"free-space mean delta >= {TARGET_DELTA_FREE:.0f} deg: {t['free']:.1f} deg", t["free"] >= TARGET_DELTA_FREE),
+        (
+            f"contact mean delta <= {TARGET_DELTA_CONTACT:.0f} deg: {t['contact']:.1f} deg",
+            t["contact"] <= TARGET_DELTA_CONTACT,
+        ),
         (f"trained within 2 M environment steps: {demo:,} demonstration + {ppo:,} PPO", demo + ppo <= 2_000_000),
     ]
     lines = [f"Targets for `{trained}` on {int(t['n'])} episodes:", ""]
@@ -371,9 +391,9 @@ def _parse(argv: list[str] | None) -> tuple[argparse.Namespace, dict[str, Any]]:
     parser.add_argument(
         "policies",
         nargs="+",
-        help="the task's scripted policies (PPS-Insert-v0, PPS-Flush-v0: stiff, compliant, switch; PPS-Track-v0: "
-        "stiff, compliant), 'pretrained' (the shipped PPS-Insert-v0 policy), pps-train run directories and "
-        "rl-zoo3 experiment folders",
+        help="the task's scripted policies (PPS-Insert-v0: stiff, compliant, switch; PPS-Flush-v0: the same and "
+        "stiff_active; PPS-Track-v0: stiff, compliant), 'pretrained' (the shipped PPS-Insert-v0 policy), pps-train "
+        "run directories and rl-zoo3 experiment folders",
     )
     parser.add_argument("--env-id", default=INSERT_ID, help=f"the task (default {INSERT_ID})")
     parser.add_argument("--episodes", type=int, default=200)

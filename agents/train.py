@@ -27,9 +27,11 @@ import yaml
 
 from .config import (
     DEFAULT_CONFIG,
+    SCHEDULABLE,
     VEC_ENVS,
     apply_overrides,
     config_env_id,
+    linear_schedule_start,
     load_train_config,
     saved_run_config,
     validate_train_config,
@@ -134,6 +136,24 @@ def _vec_envs(
     return VecNormalize(venv, **norm), VecNormalize(eval_env, training=False, norm_reward=False, **eval_norm)
 
 
+def linear_schedule(start: float) -> Callable[[float], float]:
+    """SB3 schedule falling linearly from ``start`` (at progress_remaining 1) to 0 (at the run's end)."""
+
+    def schedule(progress_remaining: float) -> float:
+        return progress_remaining * start
+
+    return schedule
+
+
+def hyperparameters(hp: dict[str, Any]) -> dict[str, Any]:
+    """PPO's keyword arguments: ``lin_<x>`` strings become :func:`linear_schedule` (x)."""
+    out = dict(hp)
+    for name in SCHEDULABLE:
+        if isinstance(out.get(name), str):
+            out[name] = linear_schedule(linear_schedule_start(out[name]))
+    return out
+
+
 def latest_checkpoint(run: Path) -> tuple[Path, Path | None]:
     """Newest ``checkpoints/ppo_<N>_steps.zip`` of a run and its normalisation stats."""
     found = []
@@ -235,7 +255,7 @@ def prepare(
             tensorboard_log=str(run / "tb"),
             verbose=0,
             device="cpu",
-            **cfg["hyperparameters"],
+            **hyperparameters(cfg["hyperparameters"]),
         )
         if cfg.get("pretrain"):
             _pretrain(model, venv, cfg, run, seed)

@@ -3,7 +3,9 @@
 # (pps_agents.callbacks.CurriculumCallback): training starts with the hole straight below the tip and a
 # success depth of 2 mm, and each stage (+0.1) widens the hole's offsets, tilt, estimate noise and
 # disturbances and deepens the success depth towards 15 mm, whenever 70 % of the last 200 training
-# episodes succeed; evaluation always runs the full task. Not the shipped policy (see the README).
+# episodes succeed; evaluation always runs the full task. The learning rate decays linearly to 0 (rl-zoo3's
+# lin_3e-4); the training evaluations (50 episodes) pick nothing. Not the shipped policy (see the README).
+# The first from-scratch results (2026-12-15) used a constant 3e-4 and 20 evaluation episodes.
 PPS-Insert-v0:
   n_envs: 16
   n_timesteps: 1000000
@@ -17,7 +19,7 @@ PPS-Insert-v0:
     clip_obs: 10.0
     gamma: 0.99
   hyperparameters:
-    learning_rate: 0.0003
+    learning_rate: lin_3e-4
     n_steps: 128
     batch_size: 256
     n_epochs: 5
@@ -37,6 +39,6 @@ PPS-Insert-v0:
     control_mode: pose
   vec_env: pinned
   eval_freq: 50000
-  eval_episodes: 20
+  eval_episodes: 50
   eval_seed: 900000
   checkpoint_freq: 50000

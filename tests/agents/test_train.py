@@ -84,11 +84,25 @@ def test_same_seed_same_training(tmp_path):
         ("pretrain.lr=0.1", "pretrain must have exactly the keys"),
         ("vec_env_kwargs={workers: 2}", r"vec_env_kwargs must be a mapping with keys from \['n_workers', 'pin_cpus'"),
         ("torch_threads=0", r"torch_threads must be null .* or an integer in \[1, 64\]"),
+        ("hyperparameters.learning_rate=lin_2", r"learning_rate must be a number in \(0, 1\] or 'lin_<number>'"),
+        ("hyperparameters.clip_range=lin_x", r"clip_range must be a number in \(0, 1\] or 'lin_<number>'"),
+        ("hyperparameters.gamma=lin_0.9", r"gamma must be a number in \(0, 1\], got 'lin_0.9'"),
     ],
 )
 def test_config_rejects_bad_keys_and_values(override, match):
     with pytest.raises(ValueError, match=match):
         apply_overrides(load_train_config(), [override])
+
+
+def test_linear_schedules_decay_from_their_start_to_zero():
+    from pps_agents.train import hyperparameters
+
+    overrides = ["hyperparameters.learning_rate=lin_3e-4", "hyperparameters.clip_range=0.2"]
+    cfg = apply_overrides(load_train_config(), overrides)
+    hp = hyperparameters(cfg["hyperparameters"])
+    assert hp["learning_rate"](1.0) == pytest.approx(3e-4) and hp["learning_rate"](0.25) == pytest.approx(7.5e-5)
+    assert hp["clip_range"] == 0.2
+    assert cfg["hyperparameters"]["learning_rate"] == "lin_3e-4"  # the saved config keeps the text
 
 
 def test_config_accepts_no_pretrain():
