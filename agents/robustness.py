@@ -231,12 +231,13 @@ def report(grid: RobustnessGrid, cells: list[Cell]) -> str:
     policy other than the reference, the cells that fail either check."""
     by = {(c.axis, c.level, c.policy): c for c in cells}
     conds = [(a, lv) for a, lv, _ in grid_conditions(grid) if (a, lv, grid.reference) in by]
-    notes = {a.name: f" ({a.key}{'; ' + a.note if a.note else ''})" for a in grid.axes}
     lines = [
         f"# Robustness of {', '.join(grid.policies)} on {grid.env_id}",
         "",
         f"{grid.episodes} episodes per cell, seeds {grid.seed}-{grid.seed + grid.episodes - 1} in every cell; "
         "one axis shifted at a time. Success (95 % Wilson interval) / mean peak contact force (N).",
+        "",
+        *[f"- {a.name}: `{a.key}`{'; ' + a.note if a.note else ''}" for a in grid.axes],
         "",
         "| axis | level | " + " | ".join(grid.policies) + " |",
         "|---|---|" + "---|" * len(grid.policies),
@@ -244,7 +245,7 @@ def report(grid: RobustnessGrid, cells: list[Cell]) -> str:
     for a, lv in conds:
         row = [f"{by[a, lv, p].success:.1%} ({by[a, lv, p].success_low:.1%}-{by[a, lv, p].success_high:.1%}) / "
                f"{by[a, lv, p].peak_force:.1f}" for p in grid.policies]  # fmt: skip
-        lines.append(f"| {a}{notes.get(a, '')} | {lv} | " + " | ".join(row) + " |")
+        lines.append(f"| {a} | {lv} | " + " | ".join(row) + " |")
     lines.append("")
     for p in grid.policies:
         if p == grid.reference:

@@ -60,7 +60,8 @@ def test_a_grid_runs_resumes_and_refuses_another_grid_in_its_folder(tmp_path, mo
     assert all(c.episodes == 2 and c.successes == round(c.success * 2) for c in cells)
     assert all(c.success_low <= c.success <= c.success_high for c in cells)
     summary = (out / "summary.md").read_text()
-    assert "| clearance (clearance) | 0.0003 |" in summary and "`stiff`: success >= 90% in" in summary
+    assert "| clearance | 0.0003 |" in summary and "- clearance: `clearance`" in summary
+    assert "`stiff`: success >= 90% in" in summary
 
     def no_evaluation(*args, **kwargs):
         raise AssertionError("a finished cell was evaluated again")
