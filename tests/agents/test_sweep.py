@@ -9,6 +9,7 @@ import shutil
 import socket
 import subprocess
 import sys
+import time
 from dataclasses import replace
 from pathlib import Path
 
@@ -95,7 +96,31 @@ def _free_port() -> int:
         return s.getsockname()[1]
 
 
+def _ray_processes() -> bool:
+    for cmdline in Path("/proc").glob("[0-9]*/cmdline"):
+        try:
+            cmd = cmdline.read_bytes()
+        except OSError:
+            continue
+        if b"raylet" in cmd or b"gcs_server" in cmd:
+            return True
+    return False
+
+
+def _ray_already_running(wait: float = 20.0) -> bool:
+    """Whether a Ray instance (a raylet or GCS server) runs on this machine, so that ``ray stop`` would
+    kill it; waits up to ``wait`` s for the processes of an earlier test's ``ray.shutdown`` to exit."""
+    deadline = time.monotonic() + wait
+    while _ray_processes():
+        if time.monotonic() > deadline:
+            return True
+        time.sleep(0.5)
+    return False
+
+
 def test_sweep_on_a_two_node_cluster_on_loopback(tmp_path):
+    if _ray_already_running():  # `ray stop` ends every Ray process on the machine, a user's sweep too
+        pytest.skip("another Ray instance runs on this machine; this test's `ray stop` would end it")
     ray = shutil.which("ray", path=str(Path(sys.executable).parent))
     address = f"127.0.0.1:{_free_port()}"
     common = ["--num-cpus", "1", "--disable-usage-stats"]
