@@ -108,7 +108,9 @@ def validate_train_config(cfg: dict[str, Any]) -> dict[str, Any]:
         )
     hp = cfg["hyperparameters"]
     for name in ("learning_rate", "gamma", "gae_lambda", "clip_range"):
-        value = linear_schedule_start(hp[name]) if name in SCHEDULABLE and name in hp else hp.get(name, 0.5)
+        if name not in hp:
+            continue
+        value = linear_schedule_start(hp[name]) if name in SCHEDULABLE else hp[name]
         if not (isinstance(value, int | float) and not isinstance(value, bool) and 0 < value <= 1):
             allowed = " or 'lin_<number>' (rl-zoo3's linear decay to 0)" if name in SCHEDULABLE else ""
             raise ValueError(f"hyperparameters.{name} must be a number in (0, 1]{allowed}, got {hp[name]!r}")

@@ -32,6 +32,7 @@ __all__ = [
     "evaluate",
     "main",
     "summary",
+    "check_env_kwargs",
     "targets",
     "training_steps",
     "wilson_interval",
@@ -418,13 +419,13 @@ def _parse(argv: list[str] | None) -> tuple[argparse.Namespace, dict[str, Any]]:
             if spec not in spec_of_task.policies:
                 find_run(spec)
         env_kwargs = env_overrides(args.env_set)
-        _check_env_kwargs(env_kwargs, args.env_id)
+        check_env_kwargs(env_kwargs, args.env_id)
     except ValueError as exc:
         parser.error(str(exc))
     return args, env_kwargs
 
 
-def _check_env_kwargs(env_kwargs: dict[str, Any], env_id: str) -> None:
+def check_env_kwargs(env_kwargs: dict[str, Any], env_id: str) -> None:
     """Build the env once here so that a bad value is reported before any worker starts."""
     import gymnasium as gym
 

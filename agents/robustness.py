@@ -20,13 +20,13 @@ import argparse
 import csv
 import json
 import sys
-from dataclasses import astuple, dataclass, fields
+from dataclasses import astuple, dataclass, fields, replace
 from pathlib import Path
 from typing import Any
 
 import yaml
 
-from .evaluate import evaluate, wilson_interval
+from .evaluate import check_env_kwargs, evaluate, wilson_interval
 from .policies import find_run
 from .resources import package_path
 from .tasks import task
@@ -99,15 +99,11 @@ def _axis(name: str, spec: Any) -> Axis:
 
 def _check_cells(grid: RobustnessGrid) -> None:
     """Build the env of every cell once, so that a bad level is reported before any episode runs."""
-    import gymnasium as gym
-
-    import pps_gym  # noqa: F401
-
     for axis in grid.axes:
         for level in axis.levels:
             try:
-                gym.make(grid.env_id, **cell_env_kwargs(axis.key, level)).close()
-            except (TypeError, ValueError) as exc:
+                check_env_kwargs(cell_env_kwargs(axis.key, level), grid.env_id)
+            except ValueError as exc:
                 raise ValueError(f"axes.{axis.name}: level {level!r} of {axis.key}: {exc}") from None
 
 
@@ -280,11 +276,11 @@ def main(argv: list[str] | None = None) -> int:
         grid = load_grid(args.grid)
         if args.policies:
             extra = tuple(p for p in args.policies if p != grid.reference)
-            grid = RobustnessGrid(**{**grid.__dict__, "policies": (*extra, grid.reference)})
+            grid = replace(grid, policies=(*extra, grid.reference))
         if args.episodes is not None:
             if args.episodes < 1:
                 raise ValueError(f"--episodes must be >= 1, got {args.episodes}")
-            grid = RobustnessGrid(**{**grid.__dict__, "episodes": args.episodes})
+            grid = replace(grid, episodes=args.episodes)
         check_policies(grid)
         run_grid(grid, args.out, args.workers, progress=not args.no_progress)
     except ValueError as exc:
