@@ -4,7 +4,7 @@ VENV   := .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
 
-.PHONY: demo test lint bench profile-train fuzz media sweep-seeds sweep-warm-start sweep-scratch sweep-scratch-seeds reproduce validate baselines suite-baselines robustness train ship install clean
+.PHONY: demo test lint bench profile-train fuzz media sweep-seeds sweep-warm-start sweep-scratch sweep-scratch-seeds sweep-scratch-target sweep-scratch-ablation reproduce validate baselines suite-baselines robustness train ship install clean
 
 # torch first, pinned to the CPU build on disk: a bare `torch` requirement would fetch a CUDA build.
 # Xvfb (Debian's xvfb) is the virtual display of the GUI tests; it is installed when missing (as root).
@@ -62,6 +62,14 @@ sweep-scratch: $(STAMP)
 ## sweep-scratch-seeds: PPO from scratch (configs/ppo_insert_scratch.yaml) over training seeds 0-2 at 1 M steps, into out/sweep_scratch_seeds
 sweep-scratch-seeds: $(STAMP)
 	$(VENV)/bin/pps-sweep configs/sweeps/scratch_seeds.yaml --out out/sweep_scratch_seeds
+
+## sweep-scratch-target: ablation, the same with the shape action naming the shape to reach (shape_action: target), into out/sweep_scratch_target
+sweep-scratch-target: $(STAMP)
+	$(VENV)/bin/pps-sweep configs/sweeps/scratch_target.yaml --out out/sweep_scratch_target
+
+## sweep-scratch-ablation: the from-scratch config with the curriculum off, seeds 0-1, into out/sweep_scratch_ablation
+sweep-scratch-ablation: $(STAMP)
+	$(VENV)/bin/pps-sweep configs/sweeps/scratch_ablation.yaml --out out/sweep_scratch_ablation
 
 ## fuzz: 1 M physics steps of adversarial input in both control modes, every step checked (about 2 min)
 fuzz: $(STAMP)

@@ -28,6 +28,8 @@ class ScriptedBase:
         base = env.unwrapped
         if base.robot.control_mode != "actuator":
             raise ValueError("scripted policies need control_mode='actuator'")
+        if base.robot.shape_action != "rate":
+            raise ValueError("scripted policies need shape_action='rate'")
         self.kind = kind
         self.design = base.design
         self.home_inputs = base.robot.sim.home_inputs.copy()

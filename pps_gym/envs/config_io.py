@@ -10,6 +10,7 @@ __all__ = ["env_overrides", "load_env_config", "load_mapping", "parse_value"]
 _TOP = {"env_id", "env_kwargs"}
 _COMMON = {
     "control_mode",
+    "shape_action",
     "fixed_shape",
     "randomisation",
     "reward_weights",
@@ -23,9 +24,12 @@ _KWARGS = {
     "PPS-Track-v0": _COMMON | {"success_error"},
     "PPS-Flush-v0": _COMMON | {"damage_force"},
 }
-#: keys that ``env_overrides`` accepts: the env kwargs that change a task's conditions (the physics too);
-#: a key the task does not take is reported when the env is built
-_OVERRIDABLE = (set().union(*_KWARGS.values()) - {"render_mode", "render_width", "render_height"}) | {"sim_config"}
+#: keys that ``env_overrides`` accepts: the env kwargs that change a task's conditions (the physics too),
+#: not the rendering nor the shape action (a trained policy acts as it was trained); a key the task does not
+#: take is reported when the env is built
+_OVERRIDABLE = (set().union(*_KWARGS.values()) - {"render_mode", "render_width", "render_height", "shape_action"}) | {
+    "sim_config"
+}
 _SECTIONS = {"randomisation", "reward_weights", "sim_config"}
 
 

@@ -42,8 +42,12 @@ class PPSInsertEnv(PPSTaskEnv):
     ``Box(-1, 1, (4,), float32)``. ``control_mode="actuator"`` (default): actions 0-2 move the three
     actuator targets by up to ``ACTUATOR_SPEED`` = 0.02 m/s; ``control_mode="pose"``: they move the
     commanded (z, psi, theta) by up to 0.02 m/s, 0.1 rad/s, 0.1 rad/s through the core's inverse
-    kinematics. Action 3 moves the shape target by up to 2 rad/s within [2, 90] deg (ignored with
-    ``fixed_shape``). Values outside [-1, 1] are clipped; NaN, inf or a wrong shape raise ValueError.
+    kinematics. Action 3 drives the shape within [2, 90] deg at up to 2 rad/s (ignored with
+    ``fixed_shape``): ``shape_action="rate"`` (default) moves the shape target by up to 2 rad/s;
+    ``shape_action="target"`` names the shape to reach (-1 -> 2 deg, +1 -> 90 deg), as variable-impedance
+    policies output their gains (VICES): a change of the policy's mean shows in the shape within a few
+    steps instead of being integrated. Values outside [-1, 1] are clipped; NaN, inf or a wrong shape raise
+    ValueError.
 
     Observation Space
     -----------------
@@ -91,7 +95,8 @@ class PPSInsertEnv(PPSTaskEnv):
     Arguments
     ---------
     design (Design), clearance (m, [1e-4, 2e-3]), randomisation (Randomisation or mapping),
-    reward_weights (RewardWeights or mapping), control_mode ("actuator" | "pose"), fixed_shape (rad in
+    reward_weights (RewardWeights or mapping), control_mode ("actuator" | "pose"), shape_action ("rate" |
+    "target"), fixed_shape (rad in
     [2, 90] deg, or None), damage_force (N, > 0), render_mode (None | "rgb_array" | "human"),
     render_width, render_height (pixels, 16-2048), sim_config (:class:`~pps_gym.sim.SimConfig` or a
     mapping of its fields: the physics, default 2 ms steps; its ``substeps`` and shape speed limit are
@@ -109,7 +114,7 @@ class PPSInsertEnv(PPSTaskEnv):
 
     Version History
     ---------------
-    v0: initial release.
+    v0: initial release (``shape_action`` added later; its default keeps the original action).
     """
 
     def __init__(

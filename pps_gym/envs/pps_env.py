@@ -15,7 +15,7 @@ from ..core.checks import check_range
 from ..sim import Camera, InsertionSim, PegSpec, SimConfig
 from .config import from_mapping
 from .core import Layout, RobotTaskEnv
-from .robot import SHAPE_RANGE, PPSRobot
+from .robot import SHAPE_ACTIONS, SHAPE_RANGE, PPSRobot
 
 __all__ = ["DEFAULT_DESIGN", "PPSTaskEnv", "ROBOT_ENTRIES", "TAIL_ENTRIES", "task_layout"]
 
@@ -92,12 +92,15 @@ class PPSTaskEnv(RobotTaskEnv):
         render_pitch: float | None = None,
         render_roll: float | None = None,
         scenery: bool = True,
+        shape_action: str = "rate",
     ) -> None:
         if design is not None and not isinstance(design, Design):
             raise ValueError(f"design must be a pps_gym.core.Design, got {type(design).__name__}")
         self.design = design or DEFAULT_DESIGN
         if control_mode not in ("actuator", "pose"):
             raise ValueError(f"control_mode must be 'actuator' or 'pose', got {control_mode!r}")
+        if shape_action not in SHAPE_ACTIONS:
+            raise ValueError(f"shape_action must be one of {SHAPE_ACTIONS}, got {shape_action!r}")
         if fixed_shape is not None:
             fixed_shape = check_range("fixed_shape", fixed_shape, *SHAPE_RANGE)
         self.fixed_shape = fixed_shape
@@ -118,6 +121,7 @@ class PPSTaskEnv(RobotTaskEnv):
             physics=physics,
             scenery=scenery,
             tool=self.tool,
+            shape_action=shape_action,
         )
         task = self.make_task(robot.sim)
         super().__init__(robot, task, self.layout, render_mode, (render_width, render_height), camera)

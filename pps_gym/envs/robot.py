@@ -23,6 +23,7 @@ __all__ = [
     "CONTROL_PERIOD",
     "POSE_STEP",
     "SHAPE_RANGE",
+    "SHAPE_ACTIONS",
     "SHAPE_SPEED",
     "Health",
     "Measurement",
@@ -34,6 +35,9 @@ CONTROL_PERIOD = 0.04  # s per env step; the physics steps per env step are CONT
 ACTUATOR_SPEED = 0.02  # m/s at action +-1 (actuator mode)
 SHAPE_SPEED = 2.0  # rad/s at action +-1, also the shape actuator's speed limit
 SHAPE_RANGE = (math.radians(2.0), math.radians(90.0))  # rad, reachable by the shape action
+#: what action 3 means: "rate" moves the shape target by up to SHAPE_SPEED; "target" names the shape to
+#: reach (-1 -> SHAPE_RANGE[0], +1 -> SHAPE_RANGE[1]), approached at up to SHAPE_SPEED
+SHAPE_ACTIONS = ("rate", "target")
 POSE_STEP = np.array([0.02, 0.1, 0.1])  # m/s, rad/s, rad/s at action +-1 (pose mode)
 FT_FILTER = 0.5  # first-order low-pass weight of the newest F/T sample per control step
 FT_CLIP = np.array([100.0, 100.0, 100.0, 10.0, 10.0, 10.0])  # N, N m
@@ -104,10 +108,14 @@ class PPSRobot:
         physics: SimConfig | None = None,
         scenery: bool = True,
         tool: PegSpec | None = None,
+        shape_action: str = "rate",
     ) -> None:
+        if shape_action not in SHAPE_ACTIONS:
+            raise ValueError(f"shape_action must be one of {SHAPE_ACTIONS}, got {shape_action!r}")
         self.design = design
         self.control_mode = control_mode
         self.fixed_shape = fixed_shape
+        self.shape_action = shape_action
         self.peg = tool or PegSpec()  # the tool under the MP, on the F/T sensor
         start = design if fixed_shape is None else design.with_shape(delta=fixed_shape)
         self.config = control_config(physics)
@@ -176,8 +184,17 @@ class PPSRobot:
         self.l_cmd = np.clip(self.l_cmd, lo + 0.01, hi - 0.01)
         self.sim.set_actuator_targets(self.l_cmd)
         if self.fixed_shape is None:
-            self.delta_cmd = float(np.clip(self.delta_cmd + action[3] * SHAPE_SPEED * self.dt, *SHAPE_RANGE))
+            self.delta_cmd = self._shape_command(float(action[3]))
             self.sim.set_shape(self.delta_cmd)
+
+    def _shape_command(self, a: float) -> float:
+        """The next commanded shape (rad) for the shape action ``a`` in [-1, 1] (see ``SHAPE_ACTIONS``)."""
+        step = SHAPE_SPEED * self.dt
+        if self.shape_action == "rate":
+            return float(np.clip(self.delta_cmd + a * step, *SHAPE_RANGE))
+        lo, hi = SHAPE_RANGE
+        target = lo + 0.5 * (a + 1.0) * (hi - lo)
+        return float(np.clip(self.delta_cmd + np.clip(target - self.delta_cmd, -step, step), lo, hi))
 
     def sense(self, rng: np.random.Generator, ft_noise: tuple[float, float], stepped: bool = True) -> Measurement:
         """Measurements after a control step (the F/T filter advances by one sample).

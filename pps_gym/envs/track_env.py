@@ -40,7 +40,7 @@ class PPSTrackEnv(PPSTaskEnv):
     Action Space
     ------------
     As PPS-Insert-v0: ``Box(-1, 1, (4,), float32)``, actuator rates (or pose rates with
-    ``control_mode="pose"``) and the shape rate.
+    ``control_mode="pose"``) and the shape rate (or target, ``shape_action="target"``).
 
     Observation Space
     -----------------
@@ -77,10 +77,10 @@ class PPSTrackEnv(PPSTaskEnv):
     Arguments
     ---------
     randomisation (TrackRandomisation or mapping), reward_weights (TrackRewardWeights or mapping),
-    success_error (m, [1e-4, 0.05]), and
-    the arguments every task shares (:class:`~pps_gym.envs.pps_env.PPSTaskEnv`): design, control_mode,
-    fixed_shape, render_mode, render_width, render_height, sim_config, render_target_position,
-    render_distance, render_yaw, render_pitch, render_roll, scenery.
+    success_error (m, [1e-4, 0.05]), and the arguments every task shares
+    (:class:`~pps_gym.envs.pps_env.PPSTaskEnv`): design, control_mode, shape_action, fixed_shape,
+    render_mode, render_width, render_height, sim_config, render_target_position, render_distance,
+    render_yaw, render_pitch, render_roll, scenery.
 
     Version History
     ---------------

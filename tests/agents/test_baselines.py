@@ -60,6 +60,10 @@ def test_policy_rejects_bad_arguments():
     with pytest.raises(ValueError, match="control_mode='actuator'"):
         ScriptedPolicy("stiff", env)
     env.close()
+    env = gym.make("PPS-Insert-v0", shape_action="target")
+    with pytest.raises(ValueError, match="shape_action='rate'"):
+        ScriptedPolicy("switch", env)
+    env.close()
     assert OBS_LAYOUT["delta"][0] == slice(6, 7)
 
 

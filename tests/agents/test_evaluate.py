@@ -25,6 +25,7 @@ def test_env_overrides_parse_kwargs_and_section_fields():
         ("clearance", "KEY=VALUE"),
         ("clarance=1e-4", "unknown key 'clarance'; allowed: .*'clearance'"),
         ("render_mode=human", "unknown key 'render_mode'"),
+        ("shape_action=target", "unknown key 'shape_action'"),  # a trained policy keeps its own
         ("clearance.x=1", "'clearance' has no fields"),
     ],
 )

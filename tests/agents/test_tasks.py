@@ -77,6 +77,8 @@ def test_a_trained_policy_is_evaluated_in_the_env_it_was_trained_in(tmp_path):
         "--set",
         "env_kwargs.control_mode=pose",
         "--set",
+        "env_kwargs.shape_action=target",
+        "--set",
         "eval_freq=100000",
         "--set",
         "hyperparameters.batch_size=64",
@@ -85,9 +87,10 @@ def test_a_trained_policy_is_evaluated_in_the_env_it_was_trained_in(tmp_path):
     assert train.main(argv) == 0
     env, _ = _env_and_policy(str(run), {"clearance": 3e-4}, "PPS-Insert-v0")
     assert env.unwrapped.robot.control_mode == "pose" and env.unwrapped.clearance == 3e-4
+    assert env.unwrapped.robot.shape_action == "target"
     _close_cached()
     env, _ = _env_and_policy("stiff", {}, "PPS-Insert-v0")
-    assert env.unwrapped.robot.control_mode == "actuator"
+    assert env.unwrapped.robot.control_mode == "actuator" and env.unwrapped.robot.shape_action == "rate"
     _close_cached()
     merged = merge_env_kwargs({"randomisation": {"friction": [0.1, 0.2]}}, {"randomisation": {"hole_tilt": 0.0}})
     assert merged == {"randomisation": {"friction": [0.1, 0.2], "hole_tilt": 0.0}}

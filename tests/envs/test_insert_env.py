@@ -129,6 +129,7 @@ def test_explicit_scenario_and_fixed_shape():
     [
         ({"clearance": 0.01}, r"clearance must be in \[0.0001, 0.002\]"),
         ({"control_mode": "torque"}, "control_mode must be"),
+        ({"shape_action": "gain"}, r"shape_action must be one of \('rate', 'target'\), got 'gain'"),
         ({"fixed_shape": 0.0}, "fixed_shape must be in"),
         ({"damage_force": -1.0}, "damage_force must be in"),
         ({"randomisation": {"hole_offset": 1}}, "randomisation has unknown keys"),
