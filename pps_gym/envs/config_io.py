@@ -24,12 +24,12 @@ _KWARGS = {
     "PPS-Track-v0": _COMMON | {"success_error"},
     "PPS-Flush-v0": _COMMON | {"damage_force"},
 }
-#: keys that ``env_overrides`` accepts: the env kwargs that change a task's conditions (the physics too),
-#: not the rendering nor the shape action (a trained policy acts as it was trained); a key the task does not
-#: take is reported when the env is built
-_OVERRIDABLE = (set().union(*_KWARGS.values()) - {"render_mode", "render_width", "render_height", "shape_action"}) | {
-    "sim_config"
-}
+#: env kwargs that are not a task's conditions: the rendering, and the shape action (a trained policy acts
+#: as it was trained)
+_NOT_CONDITIONS = {"render_mode", "render_width", "render_height", "shape_action"}
+#: keys that ``env_overrides`` accepts: the env kwargs that change a task's conditions (the physics too);
+#: a key the task does not take is reported when the env is built
+_OVERRIDABLE = (set().union(*_KWARGS.values()) - _NOT_CONDITIONS) | {"sim_config"}
 _SECTIONS = {"randomisation", "reward_weights", "sim_config"}
 
 

@@ -110,8 +110,6 @@ class PPSRobot:
         tool: PegSpec | None = None,
         shape_action: str = "rate",
     ) -> None:
-        if shape_action not in SHAPE_ACTIONS:
-            raise ValueError(f"shape_action must be one of {SHAPE_ACTIONS}, got {shape_action!r}")
         self.design = design
         self.control_mode = control_mode
         self.fixed_shape = fixed_shape

@@ -45,7 +45,7 @@ def test_shape_target_action_names_the_shape_and_keeps_the_speed_limit(env_id):
     env.close()
 
 
-def test_shape_rate_action_is_unchanged_by_the_target_option():
+def test_shape_rate_action_moves_the_shape_target_by_the_rate():
     rate = gym.make("PPS-Insert-v0").unwrapped
     rate.reset(seed=0)
     start = rate.robot.delta_cmd
