@@ -4,7 +4,7 @@ VENV   := .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
 
-.PHONY: demo test lint bench profile-train fuzz media sweep-seeds sweep-warm-start sweep-scratch sweep-scratch-seeds sweep-scratch-target sweep-scratch-ablation reproduce validate baselines suite-baselines robustness train ship install clean
+.PHONY: demo test lint bench profile-train fuzz media sweep-seeds sweep-warm-start sweep-scratch sweep-scratch-seeds sweep-scratch-target sweep-scratch-ablation reproduce validate baselines suite-baselines robustness train train-robust ship install clean
 
 # torch first, pinned to the CPU build on disk: a bare `torch` requirement would fetch a CUDA build.
 # Xvfb (Debian's xvfb) is the virtual display of the GUI tests; it is installed when missing (as root).
@@ -103,6 +103,10 @@ robustness: $(STAMP)
 ## train: the shipped policy from configs/ppo_insert.yaml into runs/ppo_insert (see the README for the time)
 train: $(STAMP)
 	$(PY) -m pps_agents.train --run-dir runs/ppo_insert
+
+## train-robust: fine-tune runs/ppo_insert with friction randomised in [0.2, 1.0] (configs/ppo_insert_robust.yaml) into runs/ppo_insert_robust
+train-robust: $(STAMP)
+	$(PY) -m pps_agents.train --config configs/ppo_insert_robust.yaml --run-dir runs/ppo_insert_robust
 
 ## ship: copy the trained run's model, normalisation, config and logs into agents/pretrained
 SHIPPED := model.zip vecnormalize.pkl config.yaml pretrain.yaml eval_log.csv

@@ -56,7 +56,7 @@ _HYPER = {
     "target_kl",
     "normalize_advantage",
 }
-_OPTIONAL = {"pretrain", "torch_threads", "vec_env_kwargs", "curriculum"}  # may be absent or null
+_OPTIONAL = {"pretrain", "init_from", "torch_threads", "vec_env_kwargs", "curriculum"}  # may be absent or null
 #: keyword arguments each vector env accepts in ``vec_env_kwargs``
 VEC_ENV_KWARGS = {
     "pinned": {"n_workers", "spin_wait", "pin_cpus", "start_method"},
@@ -92,6 +92,7 @@ def validate_train_config(cfg: dict[str, Any]) -> dict[str, Any]:
         if bad:
             raise ValueError(f"unknown {key} keys {bad}; allowed: {sorted(allowed)}")
     _validate_pretrain(cfg.get("pretrain"))
+    _validate_init_from(cfg.get("init_from"), cfg.get("pretrain"))
     _validate_curriculum(cfg.get("curriculum"))
     kwargs = cfg.get("vec_env_kwargs") or {}
     allowed_kwargs = VEC_ENV_KWARGS[cfg["vec_env"]]
@@ -149,6 +150,17 @@ def _validate_curriculum(cur: Any) -> None:
     w = cur["window"]
     if isinstance(w, bool) or not isinstance(w, int) or not 1 <= w <= 10**5:
         raise ValueError(f"curriculum.window must be an integer in [1, 100000], got {w!r}")
+
+
+def _validate_init_from(source: Any, pre: Any) -> None:
+    """``init_from``: null, or the saved policy a run starts from (a spec as pps-eval takes it:
+    ``pretrained``, a pps-train run directory or an rl-zoo3 folder); not with a ``pretrain`` warm start."""
+    if source is None:
+        return
+    if not isinstance(source, str) or not source:
+        raise ValueError(f"init_from must be null or a saved policy (pretrained, or a run directory), got {source!r}")
+    if pre is not None:
+        raise ValueError("init_from and pretrain are both warm starts: set one of them to null")
 
 
 def _validate_pretrain(pre: Any) -> None:

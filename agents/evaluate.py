@@ -112,6 +112,21 @@ def _switches(deltas: np.ndarray) -> int:
     return switches
 
 
+#: how a PPS-Insert-v0 episode ended (``outcome`` in episodes.csv): inserted; a physics fault; a contact
+#: force above the damage limit; the time limit after touching the fixture (stuck), or without touching it
+OUTCOMES = ("success", "physics", "damage", "stuck", "no_contact")
+
+
+def _outcome(info: dict[str, Any], touched: bool, damage_force: float) -> str:
+    if info["is_success"]:
+        return "success"
+    if not info["physics_ok"]:
+        return "physics"
+    if info["peak_contact_force"] > damage_force:
+        return "damage"
+    return "stuck" if touched else "no_contact"
+
+
 def _episode(env: Any, policy: Any, spec: str, seed: int, keep_trace: bool) -> dict[str, Any]:
     """One seeded episode's metrics (forces N, positioning error m, time s, deltas deg)."""
     obs, info = env.reset(seed=seed)
@@ -129,6 +144,7 @@ def _episode(env: Any, policy: Any, spec: str, seed: int, keep_trace: bool) -> d
         "policy": spec,
         "seed": seed,
         "success": bool(info["is_success"]),
+        "outcome": _outcome(info, bool(t.any()), env.unwrapped.damage_force),
         "peak_force": float(f.max()),
         "mean_contact_force": float(f[f >= CONTACT_FORCE].mean()) if (f >= CONTACT_FORCE).any() else 0.0,
         "positioning_error": float(info["positioning_error"]),
@@ -246,22 +262,34 @@ def summary(rows: list[dict[str, Any]], env_id: str = INSERT_ID) -> str:
         return task_summary(rows, env_id)
     lines = [
         "| policy | episodes | success (95 % CI) | mean / peak contact force (N) | free-space positioning error (mm) "
-        "| time to insertion (s) | mean delta free / contact (deg) | switches |",
-        "|---|---|---|---|---|---|---|---|",
+        "| time to insertion (s) | mean delta free / contact (deg) | switches | failures |",
+        "|---|---|---|---|---|---|---|---|---|",
     ]
     for spec in dict.fromkeys(r["policy"] for r in rows):
         sel = [r for r in rows if r["policy"] == spec]
         n, k = len(sel), sum(r["success"] for r in sel)
         lo, hi = wilson_interval(k, n)
-        col = {key: np.array([r[key] for r in sel], dtype=float) for key in sel[0] if key not in ("policy", "trace")}
+        col = {k: np.array([r[k] for r in sel], dtype=float) for k in sel[0] if k not in ("policy", "trace", "outcome")}
         name = _name(spec, env_id)
         lines.append(
             f"| {name} | {n} | {k / n:.1%} ({lo:.1%}-{hi:.1%}) | {np.mean(col['mean_contact_force']):.1f} / "
             f"{np.mean(col['peak_force']):.1f} | {np.mean(col['positioning_error']) * 1e3:.2f} | "
             f"{_nanmean(col['time_to_insertion']):.2f} | {_nanmean(col['delta_free']):.1f} / "
-            f"{_nanmean(col['delta_contact']):.1f} | {np.mean(col['switches']):.1f} |"
+            f"{_nanmean(col['delta_contact']):.1f} | {np.mean(col['switches']):.1f} | {_failures(sel)} |"
         )
-    return "\n".join(lines)
+    return "\n".join(lines) + "\n\n" + FAILURES_NOTE
+
+
+FAILURES_NOTE = (
+    "Failures: how the failed episodes ended (stuck: the time limit after touching the fixture; "
+    "no_contact: without touching it; damage: a contact force above the limit; physics: a physics fault)."
+)
+
+
+def _failures(rows: list[dict[str, Any]]) -> str:
+    """The failed episodes' outcomes, e.g. ``stuck 5, damage 1`` (``-`` when none failed)."""
+    counts = {o: sum(r.get("outcome") == o for r in rows) for o in OUTCOMES[1:]}
+    return ", ".join(f"{o} {n}" for o, n in counts.items() if n) or "-"
 
 
 def training_steps(spec: str) -> tuple[int, int]:

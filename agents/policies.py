@@ -17,7 +17,15 @@ from .baselines import POLICIES
 from .resources import package_path
 from .train import ENV_ID
 
-__all__ = ["PRETRAINED", "SavedRun", "TrainedPolicy", "find_run", "make_policy", "trained_env_kwargs"]
+__all__ = [
+    "POLICY_INTERFACE",
+    "PRETRAINED",
+    "SavedRun",
+    "TrainedPolicy",
+    "find_run",
+    "make_policy",
+    "trained_env_kwargs",
+]
 
 #: the shipped policy, a pps-train run directory; spec "pretrained"
 PRETRAINED = package_path("pretrained")
@@ -49,10 +57,16 @@ def find_run(spec: str) -> SavedRun:
     )
 
 
+#: the env kwargs that say what a trained policy's actions mean (its interface to the robot); a trained
+#: policy is evaluated with its own, and under the evaluation's conditions in everything else: the
+#: randomisation and the rewards it was trained with are not the task it is measured on
+POLICY_INTERFACE = ("control_mode", "shape_action", "fixed_shape")
+
+
 def trained_env_kwargs(spec: str) -> dict[str, Any]:
-    """The env kwargs a trained-policy spec was trained with (its pps-train ``config.yaml``; {} for an
-    rl-zoo3 folder or a scripted policy): an evaluation builds its env with them, so that, for example,
-    a policy trained in pose control acts in pose control."""
+    """The :data:`POLICY_INTERFACE` env kwargs a trained-policy spec was trained with (from its pps-train
+    ``config.yaml``; {} for an rl-zoo3 folder or a scripted policy): an evaluation builds its env with
+    them, so that, for example, a policy trained in pose control acts in pose control."""
     from .config import saved_run_config
 
     try:
@@ -62,7 +76,8 @@ def trained_env_kwargs(spec: str) -> dict[str, Any]:
     saved = run.folder / "config.yaml"
     if run.model.name != "model.zip" or not saved.exists():
         return {}
-    return dict(saved_run_config(saved)[1].get("env_kwargs") or {})
+    trained = saved_run_config(saved)[1].get("env_kwargs") or {}
+    return {key: trained[key] for key in POLICY_INTERFACE if key in trained}
 
 
 class TrainedPolicy:

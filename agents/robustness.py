@@ -264,6 +264,7 @@ def _parse(argv: list[str] | None) -> argparse.Namespace:
     parser.add_argument("--out", type=Path, default=Path("out/robustness"))
     parser.add_argument("--policies", nargs="+", help="replace the grid's policies (the reference is kept)")
     parser.add_argument("--episodes", type=int, help="replace the grid's episodes per cell")
+    parser.add_argument("--seed", type=int, help="replace the grid's first seed (a fresh block of held-out seeds)")
     parser.add_argument("--workers", type=int, default=2)
     parser.add_argument("--no-progress", action="store_true")
     return parser.parse_args(argv)
@@ -281,6 +282,10 @@ def main(argv: list[str] | None = None) -> int:
             if args.episodes < 1:
                 raise ValueError(f"--episodes must be >= 1, got {args.episodes}")
             grid = replace(grid, episodes=args.episodes)
+        if args.seed is not None:
+            if not 0 <= args.seed < 2**31 - 100_000:
+                raise ValueError(f"--seed must be an integer in [0, 2^31 - 1e5), got {args.seed}")
+            grid = replace(grid, seed=args.seed)
         check_policies(grid)
         run_grid(grid, args.out, args.workers, progress=not args.no_progress)
     except ValueError as exc:

@@ -3,7 +3,7 @@ and the keys training logs. One entry per id of ``pps_gym.ENVIRONMENTS``."""
 
 from __future__ import annotations
 
-from collections.abc import Callable
+import importlib
 from dataclasses import dataclass
 from typing import Any
 
@@ -23,40 +23,38 @@ class Metric:
 
 @dataclass(frozen=True)
 class TaskSpec:
-    """A task id's scripted policies (name -> factory ``(kind, env) -> policy``), the episode metrics of
-    its evaluation table and the info keys that training's ``Monitor`` logs."""
+    """A task id's scripted policies, the episode metrics of its evaluation table and the info keys that
+    training's ``Monitor`` logs.
+
+    ``scripted_policy`` names the scripted policy class as ``"module:Class"`` (a
+    :class:`~agents.scripted.ScriptedBase`); it is imported on first use, so that reading a spec needs no
+    simulator, and its ``kinds`` are the task's scripted policy names (one source for them).
+    """
 
     env_id: str
-    scripted: Callable[[str, Any], Any]
-    policies: tuple[str, ...]
+    scripted_policy: str
     metrics: tuple[Metric, ...]
     monitor_keys: tuple[str, ...]
     default_config: str  # file in configs/
 
+    def _scripted_class(self) -> Any:
+        module, name = self.scripted_policy.split(":")
+        return getattr(importlib.import_module(module, __package__), name)
 
-def _insert(kind: str, env: Any) -> Any:
-    from .baselines import ScriptedPolicy
+    @property
+    def policies(self) -> tuple[str, ...]:
+        """The names of the task's scripted policies."""
+        return tuple(self._scripted_class().kinds)
 
-    return ScriptedPolicy(kind, env)
-
-
-def _track(kind: str, env: Any) -> Any:
-    from .track_baselines import TrackScriptedPolicy
-
-    return TrackScriptedPolicy(kind, env)
-
-
-def _flush(kind: str, env: Any) -> Any:
-    from .flush_baselines import FlushScriptedPolicy
-
-    return FlushScriptedPolicy(kind, env)
+    def scripted(self, kind: str, env: Any) -> Any:
+        """The scripted policy ``kind`` on ``env``."""
+        return self._scripted_class()(kind, env)
 
 
 TASKS: dict[str, TaskSpec] = {
     INSERT_ID: TaskSpec(
         INSERT_ID,
-        _insert,
-        ("stiff", "compliant", "switch"),
+        ".baselines:ScriptedPolicy",
         (
             Metric("peak_contact_force", "peak contact force (N)"),
             Metric("positioning_error", "positioning error (mm)", 1e3),
@@ -66,8 +64,7 @@ TASKS: dict[str, TaskSpec] = {
     ),
     "PPS-Track-v0": TaskSpec(
         "PPS-Track-v0",
-        _track,
-        ("stiff", "compliant"),
+        ".track_baselines:TrackScriptedPolicy",
         (
             Metric("rms_tracking_error", "RMS tool pose error (mm)", 1e3),
             Metric("max_tracking_error", "max tool pose error (mm)", 1e3),
@@ -77,8 +74,7 @@ TASKS: dict[str, TaskSpec] = {
     ),
     "PPS-Flush-v0": TaskSpec(
         "PPS-Flush-v0",
-        _flush,
-        ("stiff", "compliant", "switch", "stiff_active"),
+        ".flush_baselines:FlushScriptedPolicy",
         (
             Metric("peak_contact_force", "peak contact force (N)"),
             Metric("rms_force_error", "RMS normal-force error (N)"),

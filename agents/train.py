@@ -7,7 +7,9 @@ Each run directory holds ``config.yaml`` (the resolved configuration), ``checkpo
 ``vecnormalize.pkl``, ``eval_log.csv`` (success rate, contact forces and the evaluation's wall time on
 held-out seeds, ``pps_agents.callbacks.EVAL_LOG_COLUMNS``), ``tb/``
 (TensorBoard) and, with a ``pretrain`` section, ``pretrain.yaml`` (the behaviour-cloning warm start:
-demonstration steps, their success rate, the fit's losses). ``n_timesteps`` is the run's whole budget of
+demonstration steps, their success rate, the fit's losses); with ``init_from`` (a saved policy:
+``pretrained`` or a run directory, as pps-eval names it), the run starts from that policy's parameters and
+normalisation and writes ``init_from.yaml``. ``n_timesteps`` is the run's whole budget of
 environment steps, demonstrations included. ``--resume RUN_DIR`` continues from the newest checkpoint;
 Ctrl-C saves before exiting.
 """
@@ -190,6 +192,63 @@ def _pretrain(model: Any, venv: Any, cfg: dict[str, Any], run: Path, seed: int) 
     (run / RECORD).write_text(yaml.safe_dump(record, sort_keys=False))
 
 
+INIT_RECORD = "init_from.yaml"  # in a run started from a saved policy: where its parameters came from
+
+
+def _interface(env_kwargs: dict[str, Any]) -> dict[str, Any]:
+    """The :data:`~pps_agents.policies.POLICY_INTERFACE` env kwargs, the env's defaults filled in."""
+    import inspect
+
+    from pps_gym.envs.pps_env import PPSTaskEnv
+
+    from .policies import POLICY_INTERFACE
+
+    defaults = inspect.signature(PPSTaskEnv.__init__).parameters
+    return {key: env_kwargs.get(key, defaults[key].default) for key in POLICY_INTERFACE}
+
+
+def check_init_from(cfg: dict[str, Any]) -> Any:
+    """The :class:`~pps_agents.policies.SavedRun` of ``cfg``'s ``init_from``; ``ValueError`` when there is
+    none, or when it was trained with other :data:`~pps_agents.policies.POLICY_INTERFACE` env kwargs."""
+    from .policies import find_run, trained_env_kwargs
+
+    source = cfg["init_from"]
+    saved = find_run(source)
+    theirs, mine = _interface(trained_env_kwargs(source)), _interface(cfg["env_kwargs"])
+    for key in theirs:
+        if theirs[key] != mine[key]:
+            raise ValueError(
+                f"init_from {source!r} was trained with env_kwargs.{key}={theirs[key]!r}, this config has "
+                f"{mine[key]!r}: a policy's actions mean what they meant in training"
+            )
+    return saved
+
+
+def _init_from(model: Any, venv: Any, cfg: dict[str, Any], run: Path) -> None:
+    """Start from the saved policy ``init_from`` (rl-zoo3's ``--trained-agent``): its network parameters
+    and its observation and return normalisation; this config's hyperparameters, envs and budget stay."""
+    import pickle
+
+    from stable_baselines3.common.vec_env import VecNormalize
+
+    from .policies import trained_env_kwargs
+
+    source = cfg["init_from"]
+    saved = check_init_from(cfg)
+    try:
+        model.set_parameters(str(saved.model), exact_match=True, device="cpu")
+    except (RuntimeError, ValueError) as exc:  # another network shape or observation size
+        raise ValueError(f"init_from {source!r} does not fit this config's policy: {exc}") from exc
+    if isinstance(venv, VecNormalize):
+        if saved.vecnormalize is None:
+            raise ValueError(f"init_from {source!r} has no vecnormalize.pkl, and this config normalises")
+        with saved.vecnormalize.open("rb") as f:
+            stats = pickle.load(f)
+        venv.obs_rms, venv.ret_rms = stats.obs_rms, stats.ret_rms
+    record = {"init_from": source, "model": str(saved.model.resolve()), "env_kwargs": trained_env_kwargs(source)}
+    (run / INIT_RECORD).write_text(yaml.safe_dump(record, sort_keys=False))
+
+
 @dataclass
 class TrainingRun:
     """A prepared run: the model on its training VecEnv, the evaluation VecEnv, the callbacks and the
@@ -237,6 +296,8 @@ def prepare(
         raise ValueError(f"pretrain must be null for {env_id}: the warm start's demonstrations are {ENV_ID}'s")
     if cfg.get("curriculum") and env_id != ENV_ID:
         raise ValueError(f"curriculum must be null for {env_id}: only {ENV_ID} has a difficulty to raise")
+    if cfg.get("init_from") and not resume:
+        check_init_from(cfg)  # before anything is built or written
     torch.set_num_threads(cfg.get("torch_threads") or learner_threads(_stepping_processes(cfg)))
     run.mkdir(parents=True, exist_ok=True)
     venv, eval_env = _vec_envs(cfg, seed, env_wrapper, env_id)
@@ -259,6 +320,8 @@ def prepare(
         )
         if cfg.get("pretrain"):
             _pretrain(model, venv, cfg, run, seed)
+        if cfg.get("init_from"):
+            _init_from(model, venv, cfg, run)
     remaining = max(cfg["n_timesteps"] - demo_steps(run) - model.num_timesteps, 0)
     callbacks = _callbacks(cfg, run, eval_env, on_evaluation)
     return TrainingRun(run, model, venv, eval_env, callbacks, remaining, resume)

@@ -65,3 +65,21 @@ def test_chunked_jobs_in_workers_give_the_episodes_of_one_process():
         (p, s) for p in ("switch", "compliant") for s in range(778000, 778012)
     ]
     np.testing.assert_equal(one, two)  # NaN (no insertion time) counts as equal
+
+
+def test_each_episode_says_how_it_ended_and_the_summary_counts_the_failures():
+    from pps_agents.evaluate import OUTCOMES, _outcome, summary
+
+    ok = {"is_success": False, "physics_ok": True, "peak_contact_force": 12.0}
+    assert _outcome({**ok, "is_success": True}, True, 50.0) == "success"
+    assert _outcome({**ok, "physics_ok": False, "peak_contact_force": 80.0}, True, 50.0) == "physics"
+    assert _outcome({**ok, "peak_contact_force": 50.5}, True, 50.0) == "damage"
+    assert _outcome(ok, True, 50.0) == "stuck"
+    assert _outcome({**ok, "peak_contact_force": 0.0}, False, 50.0) == "no_contact"
+    # friction 0.9 makes stiff fail often (README's robustness grid: 7 % success)
+    rows = evaluate(["stiff"], 4, 779000, workers=1, env_kwargs={"randomisation": {"friction": [0.9, 0.9]}})
+    assert all(r["outcome"] in OUTCOMES and (r["outcome"] == "success") == r["success"] for r in rows)
+    failed = {o: sum(r["outcome"] == o for r in rows) for o in OUTCOMES[1:]}
+    assert sum(failed.values()) >= 1
+    expected = ", ".join(f"{o} {n}" for o, n in failed.items() if n)
+    assert f"| {expected} |" in summary(rows)

@@ -79,3 +79,20 @@ def test_the_checks_use_the_threshold_and_the_interval():
     worse = Cell("a", "1", "p", 100, 85, 0.85, 0.77, 0.91, 8.0)
     assert passes(close, ref, 0.9) == (True, True)
     assert passes(worse, ref, 0.9) == (False, False)
+
+
+def test_the_command_line_replaces_the_seed_block_and_refuses_a_bad_one(tmp_path, monkeypatch, capsys):
+    seen = []
+
+    def fake_run_grid(grid, out, workers, progress=True):
+        seen.append(grid)
+        (out / "summary.md").parent.mkdir(parents=True, exist_ok=True)
+        (out / "summary.md").write_text("ok\n")
+
+    monkeypatch.setattr(robustness, "run_grid", fake_run_grid)
+    path = str(_write(tmp_path, GRID))
+    assert robustness.main([path, "--seed", "3998000", "--out", str(tmp_path / "o"), "--no-progress"]) == 0
+    assert seen[-1].seed == 3_998_000 and seen[-1].episodes == GRID["episodes"]
+    assert robustness.main([path, "--seed", "-1", "--out", str(tmp_path / "o")]) == 2
+    assert "--seed must be an integer in [0, 2^31 - 1e5), got -1" in capsys.readouterr().err
+    assert len(seen) == 1

@@ -1,6 +1,7 @@
 """Every task id through the agents: its scripted policies in pps-eval, and a short PPO run through
 pps-train (its config file) that pps-eval then plays."""
 
+import gymnasium as gym
 import pytest
 import yaml
 from pps_agents import evaluate, train
@@ -19,6 +20,22 @@ def test_every_registered_id_has_a_task_spec_and_a_training_config():
         assert config_env_id(package_path("configs", task(env_id).default_config)) == env_id
     with pytest.raises(ValueError, match="env id must be one of"):
         task("PPS-Nothing-v0")
+
+
+def test_a_task_spec_names_the_kinds_of_its_scripted_policy_class_and_builds_them():
+    from pps_agents.baselines import POLICIES
+    from pps_agents.flush_baselines import FLUSH_POLICIES
+    from pps_agents.track_baselines import TRACK_POLICIES
+
+    expected = {"PPS-Insert-v0": POLICIES, "PPS-Flush-v0": FLUSH_POLICIES, "PPS-Track-v0": tuple(TRACK_POLICIES)}
+    assert {env_id: task(env_id).policies for env_id in ENV_IDS} == expected
+    env = gym.make("PPS-Track-v0")
+    try:
+        assert task("PPS-Track-v0").scripted("compliant", env).kind == "compliant"
+        with pytest.raises(ValueError, match="kind must be one of"):
+            task("PPS-Track-v0").scripted("switch", env)
+    finally:
+        env.close()
 
 
 @pytest.mark.parametrize("env_id", ["PPS-Track-v0", "PPS-Flush-v0"])

@@ -87,6 +87,8 @@ def test_same_seed_same_training(tmp_path):
         ("hyperparameters.learning_rate=lin_2", r"learning_rate must be a number in \(0, 1\] or 'lin_<number>'"),
         ("hyperparameters.clip_range=lin_x", r"clip_range must be a number in \(0, 1\] or 'lin_<number>'"),
         ("hyperparameters.gamma=lin_0.9", r"gamma must be a number in \(0, 1\], got 'lin_0.9'"),
+        ("init_from=pretrained", "init_from and pretrain are both warm starts"),
+        ("init_from=3", r"init_from must be null or a saved policy"),
     ],
 )
 def test_config_rejects_bad_keys_and_values(override, match):
@@ -190,3 +192,56 @@ def test_same_seed_same_training_with_pinned_workers(tmp_path):
         train(cfg, tmp_path / f"r{k}", seed=3, progress_bar=False)
         params.append(PPO.load(str(tmp_path / f"r{k}" / "model.zip"), device="cpu").policy.state_dict())
     assert all(np.array_equal(params[0][k].numpy(), v.numpy()) for k, v in params[1].items())
+
+
+def test_init_from_starts_from_a_saved_policy_and_its_normalisation(tmp_path):
+    import pickle
+
+    from pps_agents.train import INIT_RECORD, prepare
+    from stable_baselines3 import PPO
+
+    base = apply_overrides(load_train_config(), [*SMALL, "n_timesteps=512", "pretrain=null"])
+    source = tmp_path / "source"
+    train(apply_overrides(base, ["env_kwargs.randomisation={friction: [0.5, 0.6]}"]), source, 3, progress_bar=False)
+    tuned = apply_overrides(base, [f"init_from={source}", "hyperparameters.learning_rate=5e-5"])
+    prepared = prepare(tuned, tmp_path / "tuned", seed=4)
+    try:
+        loaded = PPO.load(str(source / "model.zip"), device="cpu").policy.state_dict()
+        mine = prepared.model.policy.state_dict()
+        assert set(mine) == set(loaded) and all(np.array_equal(mine[k].numpy(), loaded[k].numpy()) for k in mine)
+        assert prepared.model.learning_rate == 5e-5  # this config's hyperparameters stay
+        with (source / "vecnormalize.pkl").open("rb") as f:
+            np.testing.assert_array_equal(prepared.venv.obs_rms.mean, pickle.load(f).obs_rms.mean)
+    finally:
+        prepared.venv.close()
+        prepared.eval_env.close()
+    record = yaml.safe_load((tmp_path / "tuned" / INIT_RECORD).read_text())
+    assert record["init_from"] == str(source) and record["env_kwargs"] == {}  # its interface: the defaults
+
+    pose = apply_overrides(tuned, ["env_kwargs.control_mode=pose"])
+    with pytest.raises(ValueError, match=r"env_kwargs.control_mode='actuator', this config has 'pose'"):
+        prepare(pose, tmp_path / "refused", seed=4)
+    assert not (tmp_path / "refused").exists()
+    bigger = apply_overrides(tuned, ["policy_kwargs.net_arch=[64, 64]"])
+    with pytest.raises(ValueError, match="does not fit this config's policy"):
+        prepare(bigger, tmp_path / "bigger", seed=4)
+    with pytest.raises(ValueError, match="neither one of"):
+        prepare(apply_overrides(tuned, [f"init_from={tmp_path / 'nothing'}"]), tmp_path / "r", seed=4)
+
+
+def test_a_trained_policy_is_evaluated_under_the_evaluation_conditions_not_its_training_randomisation(tmp_path):
+    from pps_agents.evaluate import _close_cached, _env_and_policy
+    from pps_agents.policies import trained_env_kwargs
+
+    cfg = apply_overrides(load_train_config(), [*SMALL, "n_envs=1", "n_timesteps=256", "pretrain=null"])
+    overrides = ["env_kwargs.randomisation={friction: [0.8, 1.0]}", "env_kwargs.reward_weights={force: 1.0}"]
+    run = tmp_path / "dr"
+    train(apply_overrides(cfg, [*overrides, "env_kwargs.control_mode=pose"]), run, 0, progress_bar=False)
+    assert trained_env_kwargs(str(run)) == {"control_mode": "pose"}
+    env, _ = _env_and_policy(str(run), {}, "PPS-Insert-v0")
+    try:
+        assert env.unwrapped.robot.control_mode == "pose"
+        assert env.unwrapped.randomisation.friction == (0.2, 0.4)  # the default conditions
+        assert env.unwrapped.reward_weights.force == 0.2
+    finally:
+        _close_cached()
