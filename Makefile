@@ -4,7 +4,7 @@ VENV   := .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
 
-.PHONY: demo test lint bench profile-train fuzz media sweep-seeds sweep-warm-start sweep-scratch sweep-scratch-seeds sweep-scratch-target sweep-scratch-ablation reproduce validate baselines suite-baselines robustness train train-robust ship install clean
+.PHONY: demo test lint bench profile-train fuzz media sweep-seeds sweep-warm-start sweep-scratch sweep-scratch-seeds sweep-scratch-target sweep-scratch-force sweep-scratch-ablation reproduce validate baselines suite-baselines robustness train train-robust ship install clean
 
 # torch first, pinned to the CPU build on disk: a bare `torch` requirement would fetch a CUDA build.
 # Xvfb (Debian's xvfb) is the virtual display of the GUI tests; it is installed when missing (as root).
@@ -67,6 +67,10 @@ sweep-scratch-seeds: $(STAMP)
 sweep-scratch-target: $(STAMP)
 	$(VENV)/bin/pps-sweep configs/sweeps/scratch_target.yaml --out out/sweep_scratch_target
 
+## sweep-scratch-force: ablation, the same with the contact-force penalty five times as heavy (reward_weights.force 1.0), into out/sweep_scratch_force
+sweep-scratch-force: $(STAMP)
+	$(VENV)/bin/pps-sweep configs/sweeps/scratch_force.yaml --out out/sweep_scratch_force
+
 ## sweep-scratch-ablation: the from-scratch config with the curriculum off, seeds 0-1, into out/sweep_scratch_ablation
 sweep-scratch-ablation: $(STAMP)
 	$(VENV)/bin/pps-sweep configs/sweeps/scratch_ablation.yaml --out out/sweep_scratch_ablation
@@ -108,11 +112,14 @@ train: $(STAMP)
 train-robust: $(STAMP)
 	$(PY) -m pps_agents.train --config configs/ppo_insert_robust.yaml --run-dir runs/ppo_insert_robust
 
-## ship: copy the trained run's model, normalisation, config and logs into agents/pretrained
-SHIPPED := model.zip vecnormalize.pkl config.yaml pretrain.yaml eval_log.csv
+## ship: copy a trained run (RUN, default runs/ppo_insert) into agents/pretrained: its model, normalisation,
+## config and logs, and the record of its warm start (pretrain.yaml) or of the policy it was fine-tuned from (init_from.yaml)
+RUN ?= runs/ppo_insert
+SHIPPED := model.zip vecnormalize.pkl config.yaml eval_log.csv
 ship:
 	mkdir -p agents/pretrained
-	cd runs/ppo_insert && cp $(SHIPPED) ../../agents/pretrained/
+	rm -f agents/pretrained/pretrain.yaml agents/pretrained/init_from.yaml
+	cp $(addprefix $(RUN)/,$(SHIPPED)) $(wildcard $(RUN)/pretrain.yaml $(RUN)/init_from.yaml) agents/pretrained/
 
 clean:
 	rm -rf out runs .pytest_cache .ruff_cache .mypy_cache

@@ -323,6 +323,33 @@ TARGET_DELTA_FREE = 40.0  # deg, at least
 TARGET_DELTA_CONTACT = 15.0  # deg, at most
 
 
+TARGET_BUDGET = 2_000_000  # environment steps, demonstrations and a fine-tuned policy's source included
+
+
+def source_steps(spec: str) -> int | None:
+    """The environment steps of the policy a fine-tuned run started from (its ``init_from.yaml``): 0 for
+    a run that was not fine-tuned, None when the record does not say."""
+    from .train import INIT_RECORD
+
+    record = find_run(spec).folder / INIT_RECORD
+    if not record.exists():
+        return 0
+    import yaml
+
+    steps = (yaml.safe_load(record.read_text()) or {}).get("source_env_steps")
+    return None if steps is None else int(steps)
+
+
+def _budget_check(trained: str, demo: int, ppo: int) -> tuple[str, bool]:
+    source = source_steps(trained)
+    text = f"trained within 2 M environment steps: {demo:,} demonstration + {ppo:,} PPO"
+    if source is None:
+        return text + ", fine-tuned from a policy whose steps init_from.yaml does not record", False
+    if source:
+        text += f" + {source:,} of the policy it was fine-tuned from"
+    return text, demo + ppo + source <= TARGET_BUDGET
+
+
 def targets(rows: list[dict[str, Any]], trained: str) -> str:
     """Markdown checklist of the shipped-policy targets for ``trained``: success, peak force against
     ``stiff``'s, at least as good as the best scripted policy in ``rows`` on success and on peak force
@@ -354,7 +381,7 @@ def targets(rows: list[dict[str, Any]], trained: str) -> str:
             f"contact mean delta <= {TARGET_DELTA_CONTACT:.0f} deg: {t['contact']:.1f} deg",
             t["contact"] <= TARGET_DELTA_CONTACT,
         ),
-        (f"trained within 2 M environment steps: {demo:,} demonstration + {ppo:,} PPO", demo + ppo <= 2_000_000),
+        _budget_check(trained, demo, ppo),
     ]
     lines = [f"Targets for `{trained}` on {int(t['n'])} episodes:", ""]
     lines += [f"- [{'x' if ok else ' '}] {text}{'' if ok else ' (missed)'}" for text, ok in checks]

@@ -224,9 +224,20 @@ def check_init_from(cfg: dict[str, Any]) -> Any:
     return saved
 
 
+def _env_steps(source: str) -> int | None:
+    """All the environment steps behind a saved policy: its demonstrations, its PPO steps and, if it was
+    fine-tuned itself, its source's (from its ``init_from.yaml``; None when that does not say)."""
+    from .evaluate import source_steps, training_steps
+
+    demo, ppo = training_steps(source)
+    before = source_steps(source)
+    return None if before is None else demo + ppo + before
+
+
 def _init_from(model: Any, venv: Any, cfg: dict[str, Any], run: Path) -> None:
     """Start from the saved policy ``init_from`` (rl-zoo3's ``--trained-agent``): its network parameters
     and its observation and return normalisation; this config's hyperparameters, envs and budget stay."""
+    import hashlib
     import pickle
 
     from stable_baselines3.common.vec_env import VecNormalize
@@ -245,7 +256,13 @@ def _init_from(model: Any, venv: Any, cfg: dict[str, Any], run: Path) -> None:
         with saved.vecnormalize.open("rb") as f:
             stats = pickle.load(f)
         venv.obs_rms, venv.ret_rms = stats.obs_rms, stats.ret_rms
-    record = {"init_from": source, "model": str(saved.model.resolve()), "env_kwargs": trained_env_kwargs(source)}
+    record = {
+        "init_from": source,
+        "model": str(saved.model.resolve()),
+        "model_sha256": hashlib.sha256(saved.model.read_bytes()).hexdigest(),  # names the source once it is gone
+        "source_env_steps": _env_steps(source),
+        "env_kwargs": trained_env_kwargs(source),
+    }
     (run / INIT_RECORD).write_text(yaml.safe_dump(record, sort_keys=False))
 
 

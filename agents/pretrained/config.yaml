@@ -1,12 +1,11 @@
 PPS-Insert-v0:
   n_envs: 16
-  n_timesteps: 1000000
+  n_timesteps: 500000
   policy: MlpPolicy
   policy_kwargs:
     net_arch:
     - 128
     - 128
-    log_std_init: -1.5
   normalize:
     norm_obs: true
     norm_reward: true
@@ -23,12 +22,13 @@ PPS-Insert-v0:
     ent_coef: 0.0
     max_grad_norm: 0.5
     target_kl: 0.02
-  pretrain:
-    policy: switch
-    episodes: 300
-    epochs: 40
-    learning_rate: 0.001
-  env_kwargs: {}
+  pretrain: null
+  init_from: runs/ppo_insert
+  env_kwargs:
+    randomisation:
+      friction:
+      - 0.2
+      - 1.0
   vec_env: pinned
   eval_freq: 50000
   eval_episodes: 20

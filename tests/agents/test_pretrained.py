@@ -8,7 +8,7 @@ from pps_agents.policies import TrainedPolicy, find_run
 
 
 def test_shipped_run_is_complete_and_small():
-    for name in ("model.zip", "vecnormalize.pkl", "config.yaml", "pretrain.yaml", "eval_log.csv"):
+    for name in ("model.zip", "vecnormalize.pkl", "config.yaml", "init_from.yaml", "eval_log.csv"):
         assert (PRETRAINED / name).exists(), name
     assert sum(p.stat().st_size for p in PRETRAINED.iterdir()) < 1_000_000
     run = find_run("pretrained")
@@ -16,11 +16,15 @@ def test_shipped_run_is_complete_and_small():
     assert run.vecnormalize == PRETRAINED / "vecnormalize.pkl"
 
 
-def test_shipped_policy_comes_from_the_default_config():
+def test_shipped_policy_is_the_robust_fine_tuning_of_the_default_config():
+    from pps_agents.resources import package_path
+
     saved = yaml.safe_load((PRETRAINED / "config.yaml").read_text())
-    assert saved["PPS-Insert-v0"] == load_train_config()
+    assert saved["PPS-Insert-v0"] == load_train_config(package_path("configs", "ppo_insert_robust.yaml"))
+    record = yaml.safe_load((PRETRAINED / "init_from.yaml").read_text())
+    assert record["init_from"] == "runs/ppo_insert" and record["env_kwargs"] == {}  # `make train`'s run
     demo, ppo = training_steps("pretrained")
-    assert 0 < demo and demo + ppo <= saved["PPS-Insert-v0"]["n_timesteps"] + 2048  # PPO rounds up to a rollout
+    assert demo == 0 and 0 < ppo <= saved["PPS-Insert-v0"]["n_timesteps"] + 2048  # PPO rounds up to a rollout
 
 
 def test_shipped_policy_normalises_through_sb3s_vecnormalize():

@@ -197,7 +197,7 @@ def test_same_seed_same_training_with_pinned_workers(tmp_path):
 def test_init_from_starts_from_a_saved_policy_and_its_normalisation(tmp_path):
     import pickle
 
-    from pps_agents.train import INIT_RECORD, prepare
+    from pps_agents.train import INIT_RECORD, learn, prepare
     from stable_baselines3 import PPO
 
     base = apply_overrides(load_train_config(), [*SMALL, "n_timesteps=512", "pretrain=null"])
@@ -213,10 +213,18 @@ def test_init_from_starts_from_a_saved_policy_and_its_normalisation(tmp_path):
         with (source / "vecnormalize.pkl").open("rb") as f:
             np.testing.assert_array_equal(prepared.venv.obs_rms.mean, pickle.load(f).obs_rms.mean)
     finally:
-        prepared.venv.close()
-        prepared.eval_env.close()
+        learn(prepared, progress_bar=False)  # closes the envs
     record = yaml.safe_load((tmp_path / "tuned" / INIT_RECORD).read_text())
     assert record["init_from"] == str(source) and record["env_kwargs"] == {}  # its interface: the defaults
+    import hashlib
+
+    assert record["model_sha256"] == hashlib.sha256((source / "model.zip").read_bytes()).hexdigest()
+    assert record["source_env_steps"] == 512  # no demonstrations, 512 PPO steps
+    from pps_agents.evaluate import _budget_check, source_steps
+
+    assert source_steps(str(tmp_path / "tuned")) == 512 and source_steps(str(source)) == 0
+    text, ok = _budget_check(str(tmp_path / "tuned"), 0, 1024)
+    assert ok and text.endswith("0 demonstration + 1,024 PPO + 512 of the policy it was fine-tuned from")
 
     pose = apply_overrides(tuned, ["env_kwargs.control_mode=pose"])
     with pytest.raises(ValueError, match=r"env_kwargs.control_mode='actuator', this config has 'pose'"):

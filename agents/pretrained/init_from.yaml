@@ -1,0 +1,3 @@
+init_from: runs/ppo_insert
+model: /work/main/runs/ppo_insert/model.zip
+env_kwargs: {}
