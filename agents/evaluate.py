@@ -342,7 +342,7 @@ def source_steps(spec: str) -> int | None:
 
 def _budget_check(trained: str, demo: int, ppo: int) -> tuple[str, bool]:
     source = source_steps(trained)
-    text = f"trained within 2 M environment steps: {demo:,} demonstration + {ppo:,} PPO"
+    text = f"trained within {TARGET_BUDGET / 1e6:g} M environment steps: {demo:,} demonstration + {ppo:,} PPO"
     if source is None:
         return text + ", fine-tuned from a policy whose steps init_from.yaml does not record", False
     if source:

@@ -107,6 +107,14 @@ def _check_cells(grid: RobustnessGrid) -> None:
                 raise ValueError(f"axes.{axis.name}: level {level!r} of {axis.key}: {exc}") from None
 
 
+def check_seed(seed: Any, name: str) -> int:
+    """``seed``, the first of a held-out block of seeds; ``ValueError`` naming ``name`` unless an integer in
+    [0, 2^31 - 1e5) (room for the block)."""
+    if isinstance(seed, bool) or not isinstance(seed, int) or not 0 <= seed < 2**31 - 100_000:
+        raise ValueError(f"{name} must be an integer in [0, 2^31 - 1e5), got {seed!r}")
+    return seed
+
+
 def load_grid(path: str | Path, check: bool = True) -> RobustnessGrid:
     """Read and validate a grid file; ``check`` also builds every cell's env once."""
     data = yaml.safe_load(Path(path).read_text())
@@ -122,8 +130,7 @@ def load_grid(path: str | Path, check: bool = True) -> RobustnessGrid:
     episodes, seed, min_success = data.get("episodes", 100), data.get("seed"), data.get("min_success", 0.9)
     if isinstance(episodes, bool) or not isinstance(episodes, int) or not 1 <= episodes <= 100_000:
         raise ValueError(f"{path}: episodes must be an integer in [1, 100000], got {episodes!r}")
-    if isinstance(seed, bool) or not isinstance(seed, int) or not 0 <= seed < 2**31 - 100_000:
-        raise ValueError(f"{path}: seed (the first of a held-out block) must be an integer in [0, 2^31 - 1e5)")
+    check_seed(seed, f"{path}: seed (the first of a held-out block)")
     if not isinstance(min_success, int | float) or not 0 <= min_success <= 1:
         raise ValueError(f"{path}: min_success must be a number in [0, 1], got {min_success!r}")
     if not isinstance(data["axes"], dict) or not data["axes"]:
@@ -283,9 +290,7 @@ def main(argv: list[str] | None = None) -> int:
                 raise ValueError(f"--episodes must be >= 1, got {args.episodes}")
             grid = replace(grid, episodes=args.episodes)
         if args.seed is not None:
-            if not 0 <= args.seed < 2**31 - 100_000:
-                raise ValueError(f"--seed must be an integer in [0, 2^31 - 1e5), got {args.seed}")
-            grid = replace(grid, seed=args.seed)
+            grid = replace(grid, seed=check_seed(args.seed, "--seed"))
         check_policies(grid)
         run_grid(grid, args.out, args.workers, progress=not args.no_progress)
     except ValueError as exc:

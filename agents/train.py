@@ -234,9 +234,10 @@ def _env_steps(source: str) -> int | None:
     return None if before is None else demo + ppo + before
 
 
-def _init_from(model: Any, venv: Any, cfg: dict[str, Any], run: Path) -> None:
-    """Start from the saved policy ``init_from`` (rl-zoo3's ``--trained-agent``): its network parameters
-    and its observation and return normalisation; this config's hyperparameters, envs and budget stay."""
+def _init_from(model: Any, venv: Any, source: str, saved: Any, run: Path) -> None:
+    """Start from the saved policy ``source`` (``init_from``, found as ``saved`` by :func:`check_init_from`;
+    rl-zoo3's ``--trained-agent``): its network parameters and its observation and return normalisation;
+    this config's hyperparameters, envs and budget stay."""
     import hashlib
     import pickle
 
@@ -244,8 +245,6 @@ def _init_from(model: Any, venv: Any, cfg: dict[str, Any], run: Path) -> None:
 
     from .policies import trained_env_kwargs
 
-    source = cfg["init_from"]
-    saved = check_init_from(cfg)
     try:
         model.set_parameters(str(saved.model), exact_match=True, device="cpu")
     except (RuntimeError, ValueError) as exc:  # another network shape or observation size
@@ -313,8 +312,8 @@ def prepare(
         raise ValueError(f"pretrain must be null for {env_id}: the warm start's demonstrations are {ENV_ID}'s")
     if cfg.get("curriculum") and env_id != ENV_ID:
         raise ValueError(f"curriculum must be null for {env_id}: only {ENV_ID} has a difficulty to raise")
-    if cfg.get("init_from") and not resume:
-        check_init_from(cfg)  # before anything is built or written
+    # the saved policy to start from, checked before anything is built or written
+    init_run = check_init_from(cfg) if cfg.get("init_from") and not resume else None
     torch.set_num_threads(cfg.get("torch_threads") or learner_threads(_stepping_processes(cfg)))
     run.mkdir(parents=True, exist_ok=True)
     venv, eval_env = _vec_envs(cfg, seed, env_wrapper, env_id)
@@ -337,8 +336,8 @@ def prepare(
         )
         if cfg.get("pretrain"):
             _pretrain(model, venv, cfg, run, seed)
-        if cfg.get("init_from"):
-            _init_from(model, venv, cfg, run)
+        if init_run is not None:
+            _init_from(model, venv, cfg["init_from"], init_run, run)
     remaining = max(cfg["n_timesteps"] - demo_steps(run) - model.num_timesteps, 0)
     callbacks = _callbacks(cfg, run, eval_env, on_evaluation)
     return TrainingRun(run, model, venv, eval_env, callbacks, remaining, resume)
