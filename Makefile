@@ -4,7 +4,7 @@ VENV   := .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
 
-.PHONY: demo test lint bench profile-train fuzz media sweep-seeds sweep-warm-start sweep-scratch sweep-scratch-seeds sweep-scratch-target sweep-scratch-force sweep-scratch-ablation reproduce validate baselines suite-baselines robustness train train-robust ship install clean
+.PHONY: demo test lint bench profile-train fuzz media sweep-seeds sweep-warm-start sweep-scratch sweep-scratch-seeds sweep-scratch-target sweep-scratch-force sweep-scratch-start-shape sweep-scratch-ablation reproduce validate baselines suite-baselines robustness train train-robust ship install clean
 
 # torch first, pinned to the CPU build on disk: a bare `torch` requirement would fetch a CUDA build.
 # Xvfb (Debian's xvfb) is the virtual display of the GUI tests; it is installed when missing (as root).
@@ -70,6 +70,10 @@ sweep-scratch-target: $(STAMP)
 ## sweep-scratch-force: ablation, the same with the contact-force penalty five times as heavy (reward_weights.force 1.0), into out/sweep_scratch_force
 sweep-scratch-force: $(STAMP)
 	$(VENV)/bin/pps-sweep configs/sweeps/scratch_force.yaml --out out/sweep_scratch_force
+
+## sweep-scratch-start-shape: ablation, the same with every training episode starting at a random shape in [2, 90] deg (env_kwargs.start_shape), into out/sweep_scratch_start_shape
+sweep-scratch-start-shape: $(STAMP)
+	$(VENV)/bin/pps-sweep configs/sweeps/scratch_start_shape.yaml --out out/sweep_scratch_start_shape
 
 ## sweep-scratch-ablation: the from-scratch config with the curriculum off, seeds 0-1, into out/sweep_scratch_ablation
 sweep-scratch-ablation: $(STAMP)

@@ -109,28 +109,30 @@ def _vec_envs(
     from stable_baselines3.common.env_util import make_vec_env
     from stable_baselines3.common.vec_env import VecNormalize
 
+    from .policies import EXPLORATION_ENV_KWARGS
     from .tasks import task
 
     cls = _vec_env_cls(cfg["vec_env"])
     kwargs = cfg.get("vec_env_kwargs") or {}
     monitor_keys = task(env_id).monitor_keys
 
-    def make(n_envs: int, first_seed: int, vec_env_kwargs: dict[str, Any]) -> Any:
+    def make(n_envs: int, first_seed: int, vec_env_kwargs: dict[str, Any], env_kwargs: dict[str, Any]) -> Any:
         return make_vec_env(
             make_id(env_id),
             n_envs=n_envs,
             seed=first_seed,
             vec_env_cls=cls,
             vec_env_kwargs=vec_env_kwargs,
-            env_kwargs=cfg["env_kwargs"],
+            env_kwargs=env_kwargs,
             monitor_kwargs={"info_keywords": monitor_keys},
             wrapper_class=env_wrapper,
         )
 
-    venv = make(cfg["n_envs"], seed, kwargs)
+    venv = make(cfg["n_envs"], seed, kwargs, cfg["env_kwargs"])
     n_eval = min(max(_stepping_processes(cfg), 1), cfg["eval_episodes"])
     eval_kwargs = {k: v for k, v in kwargs.items() if k != "n_workers"}  # one env per eval worker
-    eval_env = make(n_eval, cfg["eval_seed"], eval_kwargs)
+    eval_env_kwargs = {k: v for k, v in cfg["env_kwargs"].items() if k not in EXPLORATION_ENV_KWARGS}
+    eval_env = make(n_eval, cfg["eval_seed"], eval_kwargs, eval_env_kwargs)
     norm = cfg["normalize"]
     if not norm:
         return venv, eval_env

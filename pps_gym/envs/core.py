@@ -68,7 +68,7 @@ class RobotTaskEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
 
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):
         super().reset(seed=seed)
-        self.robot.reset()
+        self.robot.reset(self.np_random)
         self.task.reset(self.np_random, options)
         m = self.robot.sense(self.np_random, self.task.ft_noise, stepped=False)
         info = self.task.reset_info(m, Health(True))

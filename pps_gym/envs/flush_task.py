@@ -178,7 +178,6 @@ class FlushTask:
         self.rand = rand
         self.w = weights
         self.damage_force = damage_force
-        self.tip_home = sim.peg_tip()[0]
         self.scenario: FlushScenario | None = None
 
     @property
@@ -200,7 +199,7 @@ class FlushTask:
         else:
             self.scenario = self.sample(rng)
         sc, sim = self.scenario, self.sim
-        top = self.tip_home - np.array([0.0, 0.0, sc.start_gap])
+        top = self.sim.peg_tip()[0] - np.array([0.0, 0.0, sc.start_gap])
         sim.place_fixture("plate", top, (float(sc.plate_tilt[0]), float(sc.plate_tilt[1])))
         sim.set_friction(sc.friction, "plate")
         sim.refresh_contacts()

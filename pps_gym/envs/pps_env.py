@@ -64,6 +64,24 @@ def _camera(
     return Camera(**{k: v for k, v in given.items() if v is not None})
 
 
+def _start_shape(value: Any, fixed_shape: float | None) -> tuple[float, float] | None:
+    """``start_shape`` checked: None, or a (min, max) pair of shapes in ``SHAPE_RANGE`` (rad)."""
+    if value is None:
+        return None
+    if fixed_shape is not None:
+        raise ValueError("start_shape needs a switchable shape: it must be None when fixed_shape is set")
+    lo_deg, hi_deg = (math.degrees(v) for v in SHAPE_RANGE)
+    try:
+        lo, hi = (float(v) for v in value)
+    except (TypeError, ValueError):
+        raise ValueError(f"start_shape must be None or a (min, max) pair of rad, got {value!r}") from None
+    for v in (lo, hi):
+        check_range("start_shape", v, *SHAPE_RANGE)
+    if lo > hi:
+        raise ValueError(f"start_shape must have min <= max (rad, in [{lo_deg:g}, {hi_deg:g}] deg), got {value!r}")
+    return (lo, hi)
+
+
 class PPSTaskEnv(RobotTaskEnv):
     """A 3-PPS task env: the shared arguments, validated (errors name the argument and its range).
 
@@ -93,6 +111,7 @@ class PPSTaskEnv(RobotTaskEnv):
         render_roll: float | None = None,
         scenery: bool = True,
         shape_action: str = "rate",
+        start_shape: tuple[float, float] | None = None,
     ) -> None:
         if design is not None and not isinstance(design, Design):
             raise ValueError(f"design must be a pps_gym.core.Design, got {type(design).__name__}")
@@ -104,6 +123,7 @@ class PPSTaskEnv(RobotTaskEnv):
         if fixed_shape is not None:
             fixed_shape = check_range("fixed_shape", fixed_shape, *SHAPE_RANGE)
         self.fixed_shape = fixed_shape
+        self.start_shape = _start_shape(start_shape, fixed_shape)
         if render_mode not in (None, *self.metadata["render_modes"]):
             raise ValueError(f"render_mode must be None, 'rgb_array' or 'human', got {render_mode!r}")
         for name, v in (("render_width", render_width), ("render_height", render_height)):
@@ -122,6 +142,7 @@ class PPSTaskEnv(RobotTaskEnv):
             scenery=scenery,
             tool=self.tool,
             shape_action=shape_action,
+            start_shape=self.start_shape,
         )
         task = self.make_task(robot.sim)
         super().__init__(robot, task, self.layout, render_mode, (render_width, render_height), camera)

@@ -15,6 +15,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..core import Design, InfeasiblePoseError, inverse_position
+from ..core.checks import check_range
 from ..core.tracking import PoseTracker
 from ..sim import InsertionSim, PegSpec, SimConfig
 
@@ -41,6 +42,7 @@ SHAPE_ACTIONS = ("rate", "target")
 POSE_STEP = np.array([0.02, 0.1, 0.1])  # m/s, rad/s, rad/s at action +-1 (pose mode)
 FT_FILTER = 0.5  # first-order low-pass weight of the newest F/T sample per control step
 FT_CLIP = np.array([100.0, 100.0, 100.0, 10.0, 10.0, 10.0])  # N, N m
+SHAPE_SETTLE_STEPS = 5  # control steps (0.2 s) of settling after a start-shape move
 FK_TOL = 1e-8  # relative tolerance of the forward kinematics: a few nanometres
 #: m: in free space (tip 2 mm above the hole top, no contact) the estimated peg tip (forward kinematics
 #: of the measured inputs) stays within about 2.7 mm of the simulated one under the scripted, trained and
@@ -109,11 +111,13 @@ class PPSRobot:
         scenery: bool = True,
         tool: PegSpec | None = None,
         shape_action: str = "rate",
+        start_shape: tuple[float, float] | None = None,
     ) -> None:
         self.design = design
         self.control_mode = control_mode
         self.fixed_shape = fixed_shape
         self.shape_action = shape_action
+        self.start_shape = start_shape  # (min, max) rad, or None: the design's shape
         self.peg = tool or PegSpec()  # the tool under the MP, on the F/T sensor
         start = design if fixed_shape is None else design.with_shape(delta=fixed_shape)
         self.config = control_config(physics)
@@ -157,10 +161,44 @@ class PPSRobot:
         self.tracker.reset(self.sim.home_pose)
         self.ft = np.zeros(6)
 
-    def reset(self) -> None:
-        """Back to the settled home state (the F/T bias is that of the home state)."""
+    def reset(self, rng: np.random.Generator | None = None) -> None:
+        """Back to the settled home state (the F/T bias is that of the home state).
+
+        With ``start_shape`` set, the shape is then drawn uniformly from it with ``rng`` (the env's
+        ``np_random``; nothing is drawn otherwise) and driven there, the commanded pose held.
+        """
         self.sim.reset()
         self._reset_state()
+        if self.start_shape is not None:
+            if rng is None:
+                raise ValueError("reset needs rng when start_shape is set")
+            self.move_shape(float(rng.uniform(*self.start_shape)))
+
+    def move_shape(self, delta: float) -> int:
+        """Drive the shape to ``delta`` (rad, in ``SHAPE_RANGE``) at the shape actuator's speed, holding
+        the commanded (z, psi, theta) (pose mode) or actuator targets, then let it settle for
+        ``SHAPE_SETTLE_STEPS``; returns the control steps taken. No action, reward or time limit is involved:
+        this sets a start state."""
+        target = check_range("delta", delta, *SHAPE_RANGE)
+        step = SHAPE_SPEED * self.dt
+        moves = math.ceil(abs(target - self.delta_cmd) / step - 1e-9)
+        for _ in range(moves + SHAPE_SETTLE_STEPS):
+            self.delta_cmd = float(self.delta_cmd + np.clip(target - self.delta_cmd, -step, step))
+            self.sim.set_shape(self.delta_cmd)
+            if self.control_mode == "pose":
+                self._hold_pose(self.sim.shape_angle())
+            self.sim.control_step()
+        return moves + SHAPE_SETTLE_STEPS
+
+    def _hold_pose(self, delta_now: float) -> None:
+        """Actuator targets of the commanded (z, psi, theta) at shape ``delta_now`` (kept if out of reach)."""
+        try:
+            self.l_cmd = np.asarray(inverse_position(self.shape_design(delta_now), *self.q_cmd))
+        except InfeasiblePoseError:
+            return
+        lo, hi = self.config.actuator_range
+        self.l_cmd = np.clip(self.l_cmd, lo + 0.01, hi - 0.01)
+        self.sim.set_actuator_targets(self.l_cmd)
 
     def shape_design(self, delta: float) -> Design:
         return self.sim.design.with_shape(delta=_shape(delta))

@@ -216,7 +216,6 @@ class InsertTask:
         self.rand = self.full_rand = rand
         self.difficulty = 1.0
         self.rules = InsertRules(rand, weights, clearance, damage_force)
-        self.tip_home = sim.peg_tip()[0]  # the sim is at its settled home state here
         self.scenario: Scenario | None = None
 
     def set_difficulty(self, difficulty: float) -> None:
@@ -237,14 +236,15 @@ class InsertTask:
 
     # ------------------------------------------------------------------ episode
     def reset(self, rng: np.random.Generator, options: dict[str, Any] | None) -> None:
-        """Draw the scenario from ``rng`` (or take ``options["scenario"]``) and place the fixture."""
+        """Draw the scenario from ``rng`` (or take ``options["scenario"]``) and place the fixture, relative
+        to the tip where the robot starts (the home state, moved to the start shape if one was drawn)."""
         if options and "scenario" in options:
             scenario = Scenario.from_dict(options["scenario"])
         else:
             scenario = self.rules.sample(rng)
         self.scenario = scenario
         sim = self.sim
-        top = self.tip_home + np.array([scenario.hole_offset[0], scenario.hole_offset[1], -scenario.start_height])
+        top = sim.peg_tip()[0] + np.array([scenario.hole_offset[0], scenario.hole_offset[1], -scenario.start_height])
         sim.place_hole(top, (float(scenario.hole_tilt[0]), float(scenario.hole_tilt[1])))
         sim.set_friction(scenario.friction)
         sim.refresh_contacts()

@@ -52,3 +52,42 @@ def test_shape_rate_action_moves_the_shape_target_by_the_rate():
     rate.robot.apply(np.array([0.0, 0.0, 0.0, -0.5]))
     assert rate.robot.delta_cmd == pytest.approx(start - 0.5 * SHAPE_SPEED * rate.robot.dt)
     rate.close()
+
+
+@pytest.mark.parametrize("control_mode", ["pose", "actuator"])
+def test_start_shape_is_drawn_from_np_random_and_reached_before_the_episode(control_mode):
+    low, high = np.radians(2.0), np.radians(30.0)
+    env = gym.make("PPS-Insert-v0", control_mode=control_mode, start_shape=(low, high))
+    robot, task = env.unwrapped.robot, env.unwrapped.task
+    shapes = []
+    for seed in (0, 1, 2):
+        _, info = env.reset(seed=seed)
+        shapes.append(info["delta"])
+        assert low - 0.01 <= info["delta"] <= high + 0.01  # reached, within the shape servo's settling
+        assert robot.delta_cmd == pytest.approx(info["delta"], abs=0.01)
+        assert task.steps == 0 and info["contact_force"] == 0.0 and info["physics_ok"]
+        # the hole is placed from the tip where the episode starts
+        sc = info["scenario"]
+        hole_top = robot.sim.hole_frame()[0]
+        np.testing.assert_allclose(hole_top - robot.sim.peg_tip()[0], [*sc.hole_offset, -sc.start_height], atol=1e-7)
+        _, _, terminated, _, step_info = env.step(np.zeros(4, np.float32))
+        assert step_info["physics_ok"] and not terminated
+        if control_mode == "pose":  # the commanded (z, psi, theta) were held while the shape moved
+            np.testing.assert_allclose(robot.q_cmd, robot.sim.home_pose[2:5])
+    assert len(set(np.round(shapes, 4))) == 3
+    assert env.reset(seed=1)[1]["delta"] == shapes[1]  # the draw is the env's np_random: seeded
+    env.close()
+
+
+def test_without_start_shape_the_episode_starts_at_the_design_shape_and_draws_nothing():
+    # (tests/envs/test_insert_regression.py holds whole recorded episodes: without start_shape they are unchanged)
+    env = gym.make("PPS-Insert-v0")
+    _, info = env.reset(seed=0)
+    assert info["delta"] == pytest.approx(np.radians(60.0), abs=1e-3)
+    with_shape = gym.make("PPS-Insert-v0", start_shape=(np.radians(60.0), np.radians(60.0)))
+    _, shaped = with_shape.reset(seed=0)
+    assert shaped["delta"] == pytest.approx(info["delta"], abs=1e-3)
+    # the start shape is drawn first, so the scenario comes one draw later in the same stream
+    assert not np.allclose(shaped["scenario"].hole_offset, info["scenario"].hole_offset)
+    env.close()
+    with_shape.close()

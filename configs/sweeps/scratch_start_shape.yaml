@@ -1,0 +1,16 @@
+# Ablation of shape exploration: PPO from scratch on PPS-Insert-v0 (configs/ppo_insert_scratch.yaml: pose
+# control, success-driven curriculum, linear learning-rate decay, no demonstrations, shape rates) with every
+# training episode starting from a shape drawn uniformly in [2, 90] deg (env_kwargs.start_shape, rad)
+# instead of the star shape (60 deg), so that every seed meets contact at compliant shapes early; the
+# training evaluations and the final evaluation start at 60 deg, as the task does. Three training seeds at
+# 1 M env steps; the final policies are evaluated on a fresh held-out block.
+#   pps-sweep configs/sweeps/scratch_start_shape.yaml --out out/sweep_scratch_start_shape   (see the README)
+base_config: ppo_insert_scratch.yaml
+n_timesteps: 1000000
+seeds: [0, 1, 2]
+variants:
+  start_shape: {env_kwargs.start_shape: [0.034906585, 1.570796327]}
+cpus_per_trial: 1
+max_failures: 2
+evaluation: {episodes: 200, seed: 4000000}   # held-out seeds, used by no other sweep or figure
+baseline: start_shape
