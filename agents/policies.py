@@ -62,9 +62,9 @@ def find_run(spec: str) -> SavedRun:
 #: policy is evaluated with its own, and under the evaluation's conditions in everything else: the
 #: randomisation and the rewards it was trained with are not the task it is measured on
 POLICY_INTERFACE = ("control_mode", "shape_action", "fixed_shape")
-#: env kwargs that only widen what training explores (a random start shape): the training evaluations
+#: env kwargs that only widen what training explores (random start shapes): the training evaluations
 #: leave them out, as every evaluation does, so that they measure the task's own start state
-EXPLORATION_ENV_KWARGS = ("start_shape",)
+EXPLORATION_ENV_KWARGS = ("start_shapes",)
 
 
 def trained_env_kwargs(spec: str) -> dict[str, Any]:

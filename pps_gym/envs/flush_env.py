@@ -77,7 +77,7 @@ class PPSFlushEnv(PPSTaskEnv):
     ---------
     randomisation (FlushRandomisation or mapping), reward_weights (FlushRewardWeights or mapping),
     damage_force (N, > 0), and the arguments every task shares
-    (:class:`~pps_gym.envs.pps_env.PPSTaskEnv`): design, control_mode, shape_action, fixed_shape, start_shape,
+    (:class:`~pps_gym.envs.pps_env.PPSTaskEnv`): design, control_mode, shape_action, fixed_shape, start_shapes,
     render_mode, render_width, render_height, sim_config, render_target_position, render_distance, render_yaw,
     render_pitch, render_roll, scenery.
 

@@ -68,9 +68,10 @@ class PPSInsertEnv(PPSTaskEnv):
 
     Starting State
     --------------
-    The settled home pose (z = 0.3 m, level, delta = 60 deg or ``fixed_shape``); with ``start_shape``
-    (a training device for exploring the shape; evaluations leave it out) the shape is then drawn
-    uniformly from that range and driven there, the commanded pose held. The hole is placed
+    The settled home pose (z = 0.3 m, level, delta = 60 deg or ``fixed_shape``); with ``start_shapes``
+    (a training device for exploring the shape; evaluations leave it out) the episode starts instead at
+    one of those shapes, drawn uniformly from ``np_random``: the home (z, psi, theta) at that shape,
+    settled and saved when the env is built. The hole is placed
     10-16 mm below the tip, offset by up to 4 mm in x and 0.5 mm in y, tilted by up to 2.5 deg about y;
     friction 0.2-0.4. All drawn from ``np_random``; ``reset(options={"scenario": {...}})`` sets them
     explicitly (keys of :class:`~pps_gym.envs.task.Scenario`).
@@ -98,9 +99,9 @@ class PPSInsertEnv(PPSTaskEnv):
     ---------
     design (Design), clearance (m, [1e-4, 2e-3]), randomisation (Randomisation or mapping),
     reward_weights (RewardWeights or mapping), control_mode ("actuator" | "pose"), shape_action ("rate" |
-    "target"), fixed_shape (rad in
-    [2, 90] deg, or None), start_shape ((min, max) rad in [2, 90] deg, or None: the start shape's range;
-    needs ``fixed_shape`` None), damage_force (N, > 0), render_mode (None | "rgb_array" | "human"),
+    "target"), fixed_shape (rad in [2, 90] deg, or None), start_shapes (1 to 32 shapes, rad in [2, 90]
+    deg, or None: the shapes an episode may start at; needs ``fixed_shape`` None), damage_force (N, > 0),
+    render_mode (None | "rgb_array" | "human"),
     render_width, render_height (pixels, 16-2048), sim_config (:class:`~pps_gym.sim.SimConfig` or a
     mapping of its fields: the physics, default 2 ms steps; its ``substeps`` and shape speed limit are
     set by the env, and ``dt`` must divide the 40 ms control period), render_target_position (x, y, z

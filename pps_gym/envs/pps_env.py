@@ -64,22 +64,25 @@ def _camera(
     return Camera(**{k: v for k, v in given.items() if v is not None})
 
 
-def _start_shape(value: Any, fixed_shape: float | None) -> tuple[float, float] | None:
-    """``start_shape`` checked: None, or a (min, max) pair of shapes in ``SHAPE_RANGE`` (rad)."""
+#: most start shapes an env takes: each is a settled state saved when the env is built (2 s of physics)
+MAX_START_SHAPES = 32
+
+
+def _start_shapes(value: Any, fixed_shape: float | None) -> tuple[float, ...] | None:
+    """``start_shapes`` checked: None, or 1 to ``MAX_START_SHAPES`` shapes in ``SHAPE_RANGE`` (rad)."""
     if value is None:
         return None
     if fixed_shape is not None:
-        raise ValueError("start_shape needs a switchable shape: it must be None when fixed_shape is set")
-    lo_deg, hi_deg = (math.degrees(v) for v in SHAPE_RANGE)
+        raise ValueError("start_shapes needs a switchable shape: it must be None when fixed_shape is set")
     try:
-        lo, hi = (float(v) for v in value)
+        shapes = tuple(float(v) for v in value)
     except (TypeError, ValueError):
-        raise ValueError(f"start_shape must be None or a (min, max) pair of rad, got {value!r}") from None
-    for v in (lo, hi):
-        check_range("start_shape", v, *SHAPE_RANGE)
-    if lo > hi:
-        raise ValueError(f"start_shape must have min <= max (rad, in [{lo_deg:g}, {hi_deg:g}] deg), got {value!r}")
-    return (lo, hi)
+        raise ValueError(f"start_shapes must be None or a sequence of shapes in rad, got {value!r}") from None
+    if not 1 <= len(shapes) <= MAX_START_SHAPES:
+        raise ValueError(f"start_shapes must hold 1 to {MAX_START_SHAPES} shapes, got {len(shapes)}")
+    for v in shapes:
+        check_range("start_shapes", v, *SHAPE_RANGE)
+    return shapes
 
 
 class PPSTaskEnv(RobotTaskEnv):
@@ -111,7 +114,7 @@ class PPSTaskEnv(RobotTaskEnv):
         render_roll: float | None = None,
         scenery: bool = True,
         shape_action: str = "rate",
-        start_shape: tuple[float, float] | None = None,
+        start_shapes: tuple[float, ...] | None = None,
     ) -> None:
         if design is not None and not isinstance(design, Design):
             raise ValueError(f"design must be a pps_gym.core.Design, got {type(design).__name__}")
@@ -123,7 +126,7 @@ class PPSTaskEnv(RobotTaskEnv):
         if fixed_shape is not None:
             fixed_shape = check_range("fixed_shape", fixed_shape, *SHAPE_RANGE)
         self.fixed_shape = fixed_shape
-        self.start_shape = _start_shape(start_shape, fixed_shape)
+        self.start_shapes = _start_shapes(start_shapes, fixed_shape)
         if render_mode not in (None, *self.metadata["render_modes"]):
             raise ValueError(f"render_mode must be None, 'rgb_array' or 'human', got {render_mode!r}")
         for name, v in (("render_width", render_width), ("render_height", render_height)):
@@ -142,9 +145,10 @@ class PPSTaskEnv(RobotTaskEnv):
             scenery=scenery,
             tool=self.tool,
             shape_action=shape_action,
-            start_shape=self.start_shape,
         )
         task = self.make_task(robot.sim)
+        if self.start_shapes:  # after the task's scene: a saved state holds every body
+            robot.add_start_shapes(self.start_shapes)
         super().__init__(robot, task, self.layout, render_mode, (render_width, render_height), camera)
 
     def _build(self, arguments: dict[str, Any], shared: dict[str, Any]) -> None:

@@ -15,9 +15,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ..core import Design, InfeasiblePoseError, inverse_position
-from ..core.checks import check_range
 from ..core.tracking import PoseTracker
-from ..sim import InsertionSim, PegSpec, SimConfig
+from ..sim import InsertionSim, PegSpec, SimConfig, StartState
 
 __all__ = [
     "ACTUATOR_SPEED",
@@ -42,7 +41,6 @@ SHAPE_ACTIONS = ("rate", "target")
 POSE_STEP = np.array([0.02, 0.1, 0.1])  # m/s, rad/s, rad/s at action +-1 (pose mode)
 FT_FILTER = 0.5  # first-order low-pass weight of the newest F/T sample per control step
 FT_CLIP = np.array([100.0, 100.0, 100.0, 10.0, 10.0, 10.0])  # N, N m
-SHAPE_SETTLE_STEPS = 5  # control steps (0.2 s) of settling after a start-shape move
 FK_TOL = 1e-8  # relative tolerance of the forward kinematics: a few nanometres
 #: m: in free space (tip 2 mm above the hole top, no contact) the estimated peg tip (forward kinematics
 #: of the measured inputs) stays within about 2.7 mm of the simulated one under the scripted, trained and
@@ -111,13 +109,11 @@ class PPSRobot:
         scenery: bool = True,
         tool: PegSpec | None = None,
         shape_action: str = "rate",
-        start_shape: tuple[float, float] | None = None,
     ) -> None:
         self.design = design
         self.control_mode = control_mode
         self.fixed_shape = fixed_shape
         self.shape_action = shape_action
-        self.start_shape = start_shape  # (min, max) rad, or None: the design's shape
         self.peg = tool or PegSpec()  # the tool under the MP, on the F/T sensor
         start = design if fixed_shape is None else design.with_shape(delta=fixed_shape)
         self.config = control_config(physics)
@@ -126,7 +122,8 @@ class PPSRobot:
         self.dt = self.sim.control_dt
         # The saved state is the settled home state, whose sensor reading is the bias; read it now:
         # after restoreState the sensor keeps the last computed value until the next step.
-        self.ft_bias = self.sim.ft_raw()
+        self.home_ft_bias = self.ft_bias = self.sim.ft_raw()
+        self._starts: list[tuple[StartState, Array]] = []  # (start state, its F/T bias)
         self.tracker = PoseTracker(
             self.sim.design, self.sim.home_pose, self.config.k_actuator, self.config.k_constraint, self.tool
         )
@@ -151,54 +148,37 @@ class PPSRobot:
             )
         return Health(True)
 
-    def _reset_state(self) -> None:
+    def _reset_state(self, start: StartState | None = None, ft_bias: Array | None = None) -> None:
+        """The commands, estimates and filters of the home state, or of the start state ``start``."""
         self.estimate_ok = True
         self.previous_action = np.zeros(4)
-        self.l_cmd = self.sim.home_inputs.copy()
+        self.l_cmd = (self.sim.home_inputs if start is None else start.inputs).copy()
         self.q_cmd = self.sim.home_pose[2:5].copy()
-        self.delta_cmd = self.sim.design.delta
-        self.tracker.set_shape(self.sim.design.delta)
-        self.tracker.reset(self.sim.home_pose)
+        self.delta_cmd = self.sim.design.delta if start is None else start.delta
+        self.tracker.set_shape(self.delta_cmd)
+        self.tracker.reset(self.sim.home_pose)  # only its (z, psi, theta): the same at every start shape
+        self.ft_bias = self.home_ft_bias if ft_bias is None else ft_bias
         self.ft = np.zeros(6)
 
-    def reset(self, rng: np.random.Generator | None = None) -> None:
-        """Back to the settled home state (the F/T bias is that of the home state).
-
-        With ``start_shape`` set, the shape is then drawn uniformly from it with ``rng`` (the env's
-        ``np_random``; nothing is drawn otherwise) and driven there, the commanded pose held.
-        """
+    def add_start_shapes(self, shapes: tuple[float, ...]) -> None:
+        """Let episodes start at these shapes (rad) too: each is settled and saved once
+        (:meth:`~pps_gym.sim.PPSSim.add_start_shape`), after the task has built its scene, with its F/T bias."""
+        for delta in shapes:
+            self._starts.append((self.sim.add_start_shape(delta), self.sim.ft_raw()))
         self.sim.reset()
-        self._reset_state()
-        if self.start_shape is not None:
-            if rng is None:
-                raise ValueError("reset needs rng when start_shape is set")
-            self.move_shape(float(rng.uniform(*self.start_shape)))
 
-    def move_shape(self, delta: float) -> int:
-        """Drive the shape to ``delta`` (rad, in ``SHAPE_RANGE``) at the shape actuator's speed, holding
-        the commanded (z, psi, theta) (pose mode) or actuator targets, then let it settle for
-        ``SHAPE_SETTLE_STEPS``; returns the control steps taken. No action, reward or time limit is involved:
-        this sets a start state."""
-        target = check_range("delta", delta, *SHAPE_RANGE)
-        step = SHAPE_SPEED * self.dt
-        moves = math.ceil(abs(target - self.delta_cmd) / step - 1e-9)
-        for _ in range(moves + SHAPE_SETTLE_STEPS):
-            self.delta_cmd = float(self.delta_cmd + np.clip(target - self.delta_cmd, -step, step))
-            self.sim.set_shape(self.delta_cmd)
-            if self.control_mode == "pose":
-                self._hold_pose(self.sim.shape_angle())
-            self.sim.control_step()
-        return moves + SHAPE_SETTLE_STEPS
-
-    def _hold_pose(self, delta_now: float) -> None:
-        """Actuator targets of the commanded (z, psi, theta) at shape ``delta_now`` (kept if out of reach)."""
-        try:
-            self.l_cmd = np.asarray(inverse_position(self.shape_design(delta_now), *self.q_cmd))
-        except InfeasiblePoseError:
+    def reset(self, rng: np.random.Generator | None = None) -> None:
+        """Back to the settled home state or, after :meth:`add_start_shapes`, to the settled state of one of
+        those shapes drawn uniformly with ``rng`` (the env's ``np_random``; nothing is drawn without them)."""
+        if not self._starts:
+            self.sim.reset()
+            self._reset_state()
             return
-        lo, hi = self.config.actuator_range
-        self.l_cmd = np.clip(self.l_cmd, lo + 0.01, hi - 0.01)
-        self.sim.set_actuator_targets(self.l_cmd)
+        if rng is None:
+            raise ValueError("reset needs rng when there are start shapes")
+        start, bias = self._starts[int(rng.integers(len(self._starts)))]
+        self.sim.reset(start.index)
+        self._reset_state(start, bias)
 
     def shape_design(self, delta: float) -> Design:
         return self.sim.design.with_shape(delta=_shape(delta))

@@ -78,7 +78,7 @@ class PPSTrackEnv(PPSTaskEnv):
     ---------
     randomisation (TrackRandomisation or mapping), reward_weights (TrackRewardWeights or mapping),
     success_error (m, [1e-4, 0.05]), and the arguments every task shares
-    (:class:`~pps_gym.envs.pps_env.PPSTaskEnv`): design, control_mode, shape_action, fixed_shape, start_shape,
+    (:class:`~pps_gym.envs.pps_env.PPSTaskEnv`): design, control_mode, shape_action, fixed_shape, start_shapes,
     render_mode, render_width, render_height, sim_config, render_target_position, render_distance,
     render_yaw, render_pitch, render_roll, scenery.
 

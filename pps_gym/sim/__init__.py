@@ -2,6 +2,16 @@
 
 from .config import LEGACY_SIM_CONFIG, Camera, PegSpec, SimConfig
 from .insertion import FixtureSpec, HoleSpec, InsertionSim
-from .pps_sim import PPSSim
+from .pps_sim import PPSSim, StartState
 
-__all__ = ["LEGACY_SIM_CONFIG", "Camera", "FixtureSpec", "HoleSpec", "InsertionSim", "PPSSim", "PegSpec", "SimConfig"]
+__all__ = [
+    "LEGACY_SIM_CONFIG",
+    "Camera",
+    "FixtureSpec",
+    "HoleSpec",
+    "InsertionSim",
+    "PPSSim",
+    "PegSpec",
+    "SimConfig",
+    "StartState",
+]

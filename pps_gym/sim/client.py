@@ -113,11 +113,17 @@ class PyBullet:
             self.client.removeState(self._state)
         self._state = self.client.saveState()
 
-    def restore(self) -> None:
-        """Restore the saved state (motor commands are not part of it: resend them)."""
-        if self._state is None:
+    def restore(self, state: int | None = None) -> None:
+        """Restore the saved state, or ``state`` (an id from :meth:`save_another`); motor commands are not
+        part of a state: resend them."""
+        if state is None and self._state is None:
             raise RuntimeError("no state saved: call save() after building the world")
-        self.client.restoreState(stateId=self._state)
+        self.client.restoreState(stateId=self._state if state is None else state)
+
+    def save_another(self) -> int:
+        """Save the current world as a further state, beside the one :meth:`restore` returns to; returns
+        its id for ``restore(state)``."""
+        return int(self.client.saveState())
 
     def close(self) -> None:
         """Disconnect; calling it again does nothing."""

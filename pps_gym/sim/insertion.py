@@ -150,6 +150,8 @@ class InsertionSim(PPSSim):
         state that :meth:`reset` restores; it waits 1 m below the origin until placed. Returns its body id."""
         if name in self.fixtures:
             raise RuntimeError(f"this simulation has its {name} fixture already")
+        if self._starts:  # PyBullet restores a state only into a world of the same bodies
+            raise RuntimeError("add fixtures before start shapes (add_start_shape): a saved state holds every body")
         body = self._build_fixture(name, spec)
         self._pb.save()
         return body

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -21,6 +22,17 @@ __all__ = ["PPSSim"]
 _POINT_UPDATE = 10  # physics steps between updates of an external force's world application point
 
 Array = NDArray[np.float64]
+
+
+@dataclass(frozen=True)
+class StartState:
+    """A saved start state of :class:`PPSSim` other than home: the home (z, psi, theta) at shape ``delta``
+    (rad), settled like home at the actuator inputs ``inputs`` (m, (3,)); ``index`` is its number for
+    :meth:`PPSSim.reset`."""
+
+    index: int
+    delta: float
+    inputs: Array
 
 
 class PPSSim:
@@ -76,8 +88,10 @@ class PPSSim:
         self._delta_target = design.delta
         self._wrench: tuple[Array, Array, Array] | None = None
         self._send_commands()
+        self._settle_steps = settle_steps
         self.step(settle_steps)
         self._pb.save()
+        self._starts: list[tuple[int, StartState]] = []  # (PyBullet state id, start state)
         self.reset()
 
     # ----------------------------------------------------------------- set-up
@@ -164,11 +178,31 @@ class PPSSim:
         )
 
     # ------------------------------------------------------------- commands
-    def reset(self) -> None:
-        """Return to the home pose and shape (restores the saved state, resends the commands)."""
-        self._pb.restore()
-        self._l_target = self.home_inputs.copy()
-        self._delta_target = self.design.delta
+    def add_start_shape(self, delta: float) -> StartState:
+        """Save a further start state: the home (z, psi, theta) at shape ``delta`` (rad, (0, pi/2]), its
+        joints written exactly and settled for the same physics steps as home, at its own targets.
+        Add every other body first (PyBullet restores a state only into a world of the same bodies); it
+        leaves the sim in the new state: :meth:`reset` returns home."""
+        delta = check_range("delta", delta, 0.0, math.pi / 2, low_open=True)
+        pose = np.asarray(complete_pose(self.design.with_shape(delta=delta), *self.home_pose[2:5]), dtype=float)
+        inputs = self._write_joint_state(pose, delta)
+        self._l_target, self._delta_target, self._wrench = inputs.copy(), delta, None
+        self._send_commands()
+        self.step(self._settle_steps)
+        start = StartState(len(self._starts), delta, inputs)
+        self._starts.append((self._pb.save_another(), start))
+        return start
+
+    def reset(self, start: int | None = None) -> None:
+        """Return to the home pose and shape, or to the start state ``start`` (an index from
+        :meth:`add_start_shape`): restores the saved state and resends the commands."""
+        if start is None:
+            self._pb.restore()
+            self._l_target, self._delta_target = self.home_inputs.copy(), self.design.delta
+        else:
+            state, saved = self._starts[start]
+            self._pb.restore(state)
+            self._l_target, self._delta_target = saved.inputs.copy(), saved.delta
         self._wrench = None
         self._send_commands()
 

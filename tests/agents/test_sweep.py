@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import json
 import os
+import secrets
 import shutil
 import socket
 import subprocess
@@ -124,7 +125,9 @@ def test_sweep_on_a_two_node_cluster_on_loopback(tmp_path):
     ray = shutil.which("ray", path=str(Path(sys.executable).parent))
     address = f"127.0.0.1:{_free_port()}"
     common = ["--num-cpus", "1", "--disable-usage-stats"]
-    env = {**os.environ, "RAY_ADDRESS": ""}
+    # recent Ray (2.61 here) starts clusters with token authentication: the nodes and the driver share this token
+    env = {**os.environ, "RAY_ADDRESS": "", "RAY_AUTH_TOKEN": secrets.token_hex(32)}
+    env.pop("RAY_AUTH_TOKEN_PATH", None)
     try:
         subprocess.run(
             [ray, "start", "--head", "--node-ip-address", "127.0.0.1", "--port", address.split(":")[1],

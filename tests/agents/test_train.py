@@ -182,13 +182,13 @@ def test_subprocess_workers_build_the_env(vec_env):
 def test_training_evaluations_start_at_the_tasks_own_shape_not_a_random_start_shape():
     from pps_agents.train import _vec_envs
 
-    overrides = ["n_envs=2", "vec_env=dummy", "eval_episodes=1", "env_kwargs.start_shape=[0.05, 0.3]"]
+    overrides = ["n_envs=2", "vec_env=dummy", "eval_episodes=1", "env_kwargs.start_shapes=[0.05, 0.3]"]
     venv, eval_env = _vec_envs(apply_overrides(load_train_config(), overrides), seed=0)
     try:
-        assert venv.get_attr("start_shape") == [(0.05, 0.3)] * 2
-        assert eval_env.get_attr("start_shape") == [None]
+        assert venv.get_attr("start_shapes") == [(0.05, 0.3)] * 2
+        assert eval_env.get_attr("start_shapes") == [None]
         venv.reset()
-        assert all(0.05 <= robot.delta_cmd <= 0.3 for robot in venv.get_attr("robot"))
+        assert all(robot.delta_cmd in (0.05, 0.3) for robot in venv.get_attr("robot"))
     finally:
         venv.close()
         eval_env.close()

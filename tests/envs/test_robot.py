@@ -54,40 +54,60 @@ def test_shape_rate_action_moves_the_shape_target_by_the_rate():
     rate.close()
 
 
+START_SHAPES = tuple(np.radians([2.0, 15.0, 30.0]))
+
+
 @pytest.mark.parametrize("control_mode", ["pose", "actuator"])
-def test_start_shape_is_drawn_from_np_random_and_reached_before_the_episode(control_mode):
-    low, high = np.radians(2.0), np.radians(30.0)
-    env = gym.make("PPS-Insert-v0", control_mode=control_mode, start_shape=(low, high))
+def test_start_shapes_are_drawn_from_np_random_and_settled_before_the_episode(control_mode):
+    no_push = {"disturbance_force": 0.0}  # so that the F/T reads only its noise in free space
+    env = gym.make("PPS-Insert-v0", control_mode=control_mode, start_shapes=START_SHAPES, randomisation=no_push)
     robot, task = env.unwrapped.robot, env.unwrapped.task
-    shapes = []
-    for seed in (0, 1, 2):
+    drawn = set()
+    for seed in range(20):
         _, info = env.reset(seed=seed)
-        shapes.append(info["delta"])
-        assert low - 0.01 <= info["delta"] <= high + 0.01  # reached, within the shape servo's settling
-        assert robot.delta_cmd == pytest.approx(info["delta"], abs=0.01)
+        k = int(np.argmin(np.abs(np.array(START_SHAPES) - info["delta"])))
+        drawn.add(k)
+        assert info["delta"] == pytest.approx(START_SHAPES[k], abs=1e-3) and robot.delta_cmd == START_SHAPES[k]
         assert task.steps == 0 and info["contact_force"] == 0.0 and info["physics_ok"]
+        np.testing.assert_allclose(robot.q_cmd, robot.sim.home_pose[2:5])  # the home (z, psi, theta)
         # the hole is placed from the tip where the episode starts
         sc = info["scenario"]
         hole_top = robot.sim.hole_frame()[0]
         np.testing.assert_allclose(hole_top - robot.sim.peg_tip()[0], [*sc.hole_offset, -sc.start_height], atol=1e-7)
         _, _, terminated, _, step_info = env.step(np.zeros(4, np.float32))
         assert step_info["physics_ok"] and not terminated
-        if control_mode == "pose":  # the commanded (z, psi, theta) were held while the shape moved
-            np.testing.assert_allclose(robot.q_cmd, robot.sim.home_pose[2:5])
-    assert len(set(np.round(shapes, 4))) == 3
-    assert env.reset(seed=1)[1]["delta"] == shapes[1]  # the draw is the env's np_random: seeded
+        assert np.linalg.norm(robot.ft[:3]) < 0.6  # tared at its own start state: only noise, N
+    assert drawn == {0, 1, 2}
+    first = env.reset(seed=4)[0]
+    np.testing.assert_array_equal(env.reset(seed=4)[0], first)  # seeded: the same start, the same scenario
     env.close()
 
 
-def test_without_start_shape_the_episode_starts_at_the_design_shape_and_draws_nothing():
-    # (tests/envs/test_insert_regression.py holds whole recorded episodes: without start_shape they are unchanged)
-    env = gym.make("PPS-Insert-v0")
-    _, info = env.reset(seed=0)
+def test_a_start_shape_state_is_the_state_of_an_env_built_at_that_shape():
+    from pps_gym.envs.pps_env import DEFAULT_DESIGN
+
+    shaped = gym.make("PPS-Insert-v0", start_shapes=(START_SHAPES[1],)).unwrapped
+    built = gym.make("PPS-Insert-v0", design=DEFAULT_DESIGN.with_shape(delta=START_SHAPES[1])).unwrapped
+    for env in (shaped, built):
+        env.reset(seed=0)
+    np.testing.assert_allclose(shaped.robot.sim.peg_tip()[0], built.robot.sim.peg_tip()[0], atol=1e-6)
+    np.testing.assert_allclose(shaped.robot.l_cmd, built.robot.l_cmd, atol=1e-9)
+    np.testing.assert_allclose(shaped.robot.ft_bias, built.robot.ft_bias, atol=1e-3)
+    shaped.close()
+    built.close()
+
+
+def test_start_shapes_take_one_draw_before_the_scenario_and_none_without_them():
+    # (tests/envs/test_insert_regression.py holds whole recorded episodes: without start_shapes they are unchanged)
+    plain = gym.make("PPS-Insert-v0")
+    shaped = gym.make("PPS-Insert-v0", start_shapes=START_SHAPES[:2])
+    rules = plain.unwrapped.task.rules
+    _, info = plain.reset(seed=0)
     assert info["delta"] == pytest.approx(np.radians(60.0), abs=1e-3)
-    with_shape = gym.make("PPS-Insert-v0", start_shape=(np.radians(60.0), np.radians(60.0)))
-    _, shaped = with_shape.reset(seed=0)
-    assert shaped["delta"] == pytest.approx(info["delta"], abs=1e-3)
-    # the start shape is drawn first, so the scenario comes one draw later in the same stream
-    assert not np.allclose(shaped["scenario"].hole_offset, info["scenario"].hole_offset)
-    env.close()
-    with_shape.close()
+    np.testing.assert_array_equal(info["scenario"].hole_offset, rules.sample(np.random.default_rng(0)).hole_offset)
+    _, info = shaped.reset(seed=0)
+    rng = np.random.default_rng(0)
+    assert info["delta"] == pytest.approx(START_SHAPES[int(rng.integers(2))], abs=1e-3)
+    np.testing.assert_array_equal(info["scenario"].hole_offset, rules.sample(rng).hole_offset)
+    plain.close()
+    shaped.close()
