@@ -4,7 +4,7 @@ VENV   := .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
 
-.PHONY: demo test lint bench profile-train fuzz media sweep-seeds sweep-warm-start sweep-scratch sweep-scratch-seeds sweep-scratch-target sweep-scratch-force sweep-scratch-start-shape sweep-scratch-ablation reproduce validate baselines suite-baselines robustness train train-robust ship install clean
+.PHONY: demo test lint bench profile-train fuzz media sweep-seeds sweep-warm-start sweep-scratch sweep-scratch-seeds sweep-scratch-target sweep-scratch-force sweep-scratch-start-shape sweep-scratch-ablation reproduce validate baselines suite-baselines robustness train train-robust train-robust-clearance ship install clean
 
 # torch first, pinned to the CPU build on disk: a bare `torch` requirement would fetch a CUDA build.
 # Xvfb (Debian's xvfb) is the virtual display of the GUI tests; it is installed when missing (as root).
@@ -115,6 +115,10 @@ train: $(STAMP)
 ## train-robust: fine-tune runs/ppo_insert with friction randomised in [0.2, 1.0] (configs/ppo_insert_robust.yaml) into runs/ppo_insert_robust
 train-robust: $(STAMP)
 	$(PY) -m pps_agents.train --config configs/ppo_insert_robust.yaml --run-dir runs/ppo_insert_robust
+
+## train-robust-clearance: fine-tune the shipped policy with the hole clearance randomised in 0.2-0.5 mm and friction in [0.2, 1.0] (configs/ppo_insert_robust_clearance.yaml) into runs/ppo_insert_robust_clearance
+train-robust-clearance: $(STAMP)
+	$(PY) -m pps_agents.train --config configs/ppo_insert_robust_clearance.yaml --run-dir runs/ppo_insert_robust_clearance
 
 ## ship: copy a trained run (RUN, default runs/ppo_insert) into agents/pretrained: its model, normalisation,
 ## config and logs, and the record of its warm start (pretrain.yaml) or of the policy it was fine-tuned from (init_from.yaml)

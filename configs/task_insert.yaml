@@ -5,6 +5,7 @@ env_kwargs:
   clearance: 0.0005          # diametral, m (1e-4 .. 2e-3)
   control_mode: actuator     # actuator | pose
   fixed_shape: null          # rad, or null to let the agent drive the shape
+  start_shapes: null         # rad, shapes an episode may start at (training only), or null: 60 deg
   damage_force: 50.0         # N
   randomisation:
     hole_offset_x: 0.004
@@ -18,6 +19,7 @@ env_kwargs:
     ft_noise_torque: 0.01
     disturbance_force: 3.0
     disturbance_period: 0.4
+    clearances: []           # m, diametral, one drawn per episode; empty: the clearance above
   reward_weights:
     positioning: 0.25
     force: 0.2

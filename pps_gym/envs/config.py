@@ -13,7 +13,7 @@ from numpy.typing import NDArray
 
 from ..core.checks import check_range
 
-__all__ = ["Randomisation", "RewardWeights", "from_mapping", "pair", "scenario_vector"]
+__all__ = ["CLEARANCE_RANGE", "Randomisation", "RewardWeights", "from_mapping", "pair", "scenario_vector"]
 
 T = TypeVar("T")
 
@@ -50,6 +50,10 @@ def pair(name: str, value: tuple[float, float], low: float, high: float) -> None
         raise ValueError(f"{name} must have min <= max, got {value!r}")
 
 
+CLEARANCE_RANGE = (1e-4, 2e-3)  # m, diametral: the hole clearances PPS-Insert-v0 builds
+MAX_CLEARANCES = 8  # hole bodies one env may build for clearance randomisation
+
+
 @dataclass(frozen=True)
 class Randomisation:
     """Per-episode randomisation, drawn from the environment's ``np_random`` only.
@@ -65,6 +69,8 @@ class Randomisation:
     ft_noise_force, ft_noise_torque : white noise of the F/T sensor, N and N m.
     disturbance_force : largest lateral force on the peg (at its middle) in free space, N; its
         direction and size are redrawn every ``disturbance_period`` s.
+    clearances : diametral hole clearances, m, one drawn uniformly per episode (each a hole body built
+        once with the env); empty (the default): every episode has the env's ``clearance``.
     """
 
     hole_offset_x: float = 0.004
@@ -78,6 +84,7 @@ class Randomisation:
     ft_noise_torque: float = 0.01
     disturbance_force: float = 3.0
     disturbance_period: float = 0.4
+    clearances: tuple[float, ...] = ()
 
     def __post_init__(self) -> None:
         check_range("hole_offset_x", self.hole_offset_x, 0.0, 0.02)
@@ -91,11 +98,16 @@ class Randomisation:
         check_range("ft_noise_torque", self.ft_noise_torque, 0.0, 1.0)
         check_range("disturbance_force", self.disturbance_force, 0.0, 50.0)
         check_range("disturbance_period", self.disturbance_period, 0.01, 100.0)
+        if not isinstance(self.clearances, tuple | list) or len(self.clearances) > MAX_CLEARANCES:
+            raise ValueError(f"clearances must be a sequence of at most {MAX_CLEARANCES} clearances (m)")
+        object.__setattr__(
+            self, "clearances", tuple(check_range("clearances", c, *CLEARANCE_RANGE) for c in self.clearances)
+        )
 
     def scaled(self, difficulty: float) -> Randomisation:
         """This randomisation with its uncertainties scaled by ``difficulty`` in [0, 1] (a curriculum's
         stage): the hole's offsets and tilt, the estimate noise and the disturbance force; 1 is itself.
-        Start heights, friction, the F/T noise and the disturbance period stay."""
+        Start heights, friction, the F/T noise, the disturbance period and the clearances stay."""
         d = check_range("difficulty", difficulty, 0.0, 1.0)
         return dataclasses.replace(
             self,

@@ -12,6 +12,7 @@ _COMMON = {
     "control_mode",
     "shape_action",
     "fixed_shape",
+    "start_shapes",
     "randomisation",
     "reward_weights",
     "render_mode",
@@ -24,9 +25,9 @@ _KWARGS = {
     "PPS-Track-v0": _COMMON | {"success_error"},
     "PPS-Flush-v0": _COMMON | {"damage_force"},
 }
-#: env kwargs that are not a task's conditions: the rendering, and the shape action (a trained policy acts
-#: as it was trained)
-_NOT_CONDITIONS = {"render_mode", "render_width", "render_height", "shape_action"}
+#: env kwargs that are not a task's conditions: the rendering, the shape action (a trained policy acts
+#: as it was trained) and the start shapes (a training device; every evaluation starts as the task does)
+_NOT_CONDITIONS = {"render_mode", "render_width", "render_height", "shape_action", "start_shapes"}
 #: keys that ``env_overrides`` accepts: the env kwargs that change a task's conditions (the physics too);
 #: a key the task does not take is reported when the env is built
 _OVERRIDABLE = (set().union(*_KWARGS.values()) - _NOT_CONDITIONS) | {"sim_config"}

@@ -6,7 +6,7 @@ from typing import Any
 
 from ..core.checks import check_range
 from ..sim import InsertionSim
-from .config import Randomisation, RewardWeights, from_mapping
+from .config import CLEARANCE_RANGE, Randomisation, RewardWeights, from_mapping
 from .pps_env import DEFAULT_DESIGN, PPSTaskEnv, task_layout
 from .task import INFO_KEYS, REWARD_TERMS, InsertTask
 
@@ -129,7 +129,7 @@ class PPSInsertEnv(PPSTaskEnv):
         damage_force: float = 50.0,
         **shared: Any,
     ) -> None:
-        self.clearance = check_range("clearance", clearance, 1e-4, 2e-3)
+        self.clearance = check_range("clearance", clearance, *CLEARANCE_RANGE)
         self.randomisation = from_mapping(Randomisation, randomisation, "randomisation")
         self.reward_weights = from_mapping(RewardWeights, reward_weights, "reward_weights")
         self.damage_force = check_range("damage_force", damage_force, 0.0, 1e4, low_open=True)

@@ -16,8 +16,9 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from ..sim import HoleSpec, InsertionSim
-from .config import Randomisation, RewardWeights, scenario_vector
+from ..core.checks import check_range
+from ..sim import FixtureSpec, HoleSpec, InsertionSim
+from .config import CLEARANCE_RANGE, Randomisation, RewardWeights, scenario_vector
 from .thresholds import COMPLIANT_SHAPE_DEG, CONTACT_FORCE, FREE_SPACE_HEIGHT, STAR_SHAPE_DEG
 
 __all__ = [
@@ -50,11 +51,12 @@ class Scenario:
     friction: float
     position_error: Array  # estimate minus truth, (3,)
     angle_error: Array  # estimate minus truth, (2,)
+    clearance: float | None = None  # diametral, m; None: the env's
 
     @classmethod
     def from_dict(cls, d: dict[str, object]) -> Scenario:
         """Explicit scenario for ``reset(options={"scenario": {...}})``; missing keys are zero."""
-        allowed = {"hole_offset", "start_height", "hole_tilt", "friction", "position_error", "angle_error"}
+        allowed = {"hole_offset", "start_height", "hole_tilt", "friction", "position_error", "angle_error", "clearance"}
         unknown = sorted(set(d) - allowed)
         if unknown:
             raise ValueError(f"scenario has unknown keys {unknown}; allowed: {sorted(allowed)}")
@@ -70,6 +72,7 @@ class Scenario:
             friction,
             scenario_vector(d, "position_error", 3),
             scenario_vector(d, "angle_error", 2),
+            None if d.get("clearance") is None else check_range("scenario clearance", d["clearance"], *CLEARANCE_RANGE),  # type: ignore[arg-type]
         )
 
 
@@ -109,9 +112,9 @@ class InsertRules:
             rng.normal(0.0, r.hole_noise_position, 3), -3 * r.hole_noise_position, 3 * r.hole_noise_position
         )
         ang_err = np.clip(rng.normal(0.0, r.hole_noise_angle, 2), -3 * r.hole_noise_angle, 3 * r.hole_noise_angle)
-        return Scenario(
-            offset, float(rng.uniform(*r.start_height)), tilt, float(rng.uniform(*r.friction)), pos_err, ang_err
-        )
+        height, friction = float(rng.uniform(*r.start_height)), float(rng.uniform(*r.friction))
+        clearance = r.clearances[int(rng.integers(len(r.clearances)))] if r.clearances else None  # drawn last
+        return Scenario(offset, height, tilt, friction, pos_err, ang_err, clearance)
 
     def disturbance(self, rng: np.random.Generator) -> Array:
         """A new lateral disturbance force (3,), N."""
@@ -212,7 +215,14 @@ class InsertTask:
         self, sim: InsertionSim, rand: Randomisation, weights: RewardWeights, clearance: float, damage_force: float
     ) -> None:
         self.sim = sim
+        self.clearance = clearance  # the env's
         self.hole = sim.add_hole(HoleSpec(clearance=clearance))  # the task's scene object
+        self.holes = {clearance: "hole"}  # fixture name by clearance; the others wait 1 m below the origin
+        for c in rand.clearances:
+            if c not in self.holes:
+                self.holes[c] = f"hole_{len(self.holes)}"
+                sim.add_fixture(self.holes[c], FixtureSpec.of_hole(sim.peg.width, HoleSpec(clearance=c)))
+        self._hole = "hole"  # this episode's
         self.rand = self.full_rand = rand
         self.difficulty = 1.0
         self.rules = InsertRules(rand, weights, clearance, damage_force)
@@ -243,12 +253,13 @@ class InsertTask:
         else:
             scenario = self.rules.sample(rng)
         self.scenario = scenario
-        sim = self.sim
+        self._use_hole(self.clearance if scenario.clearance is None else scenario.clearance)
+        sim, hole = self.sim, self._hole
         top = sim.peg_tip()[0] + np.array([scenario.hole_offset[0], scenario.hole_offset[1], -scenario.start_height])
-        sim.place_hole(top, (float(scenario.hole_tilt[0]), float(scenario.hole_tilt[1])))
-        sim.set_friction(scenario.friction)
+        sim.place_fixture(hole, top, (float(scenario.hole_tilt[0]), float(scenario.hole_tilt[1])))
+        sim.set_friction(scenario.friction, hole)
         sim.refresh_contacts()
-        self._hole_pos, hole_rot = sim.hole_frame()  # the fixture does not move during an episode
+        self._hole_pos, hole_rot = sim.fixture_frame(hole)  # the fixture does not move during an episode
         self._hole_axis = hole_rot[:, 2]
         self._hole_est_pos = top + scenario.position_error
         self._hole_est_tilt = scenario.hole_tilt + scenario.angle_error
@@ -262,6 +273,14 @@ class InsertTask:
         self.lateral, self.depth = self.hole_state(self._tip)
         self.force = 0.0
         self.rules.start(self.depth, self.lateral)
+
+    def _use_hole(self, clearance: float) -> None:
+        """This episode's hole: the one of ``clearance`` (the state just restored has parked the others)."""
+        if clearance not in self.holes:
+            built = ", ".join(f"{c:g}" for c in self.holes)
+            raise ValueError(f"scenario clearance must be one this env built ({built} m), got {clearance:g}")
+        self._hole = self.holes[clearance]
+        self.rules.clearance = clearance
 
     def hole_state(self, tip: Array) -> tuple[float, float]:
         """True (tip lateral distance to the hole axis, depth below the hole top along the axis), m."""
@@ -290,7 +309,7 @@ class InsertTask:
     def after_physics(self) -> None:
         """Read the true contact force and tip after the control step."""
         self.steps += 1
-        self.force = float(np.linalg.norm(self.sim.contact_wrench()))
+        self.force = float(np.linalg.norm(self.sim.contact_wrench(self._hole)))
         self.peak_force = max(self.peak_force, self.force)
         self._tip, self._peg_axis = self.sim.peg_tip()
         self.lateral, self.depth = self.hole_state(self._tip)

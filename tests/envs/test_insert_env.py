@@ -131,6 +131,8 @@ def test_explicit_scenario_and_fixed_shape():
         ({"control_mode": "torque"}, "control_mode must be"),
         ({"shape_action": "gain"}, r"shape_action must be one of \('rate', 'target'\), got 'gain'"),
         ({"fixed_shape": 0.0}, "fixed_shape must be in"),
+        ({"randomisation": {"clearances": [5e-5]}}, r"clearances must be in \[0.0001, 0.002\], got 5e-05"),
+        ({"randomisation": {"clearances": [3e-4] * 9}}, "clearances must be a sequence of at most 8"),
         ({"start_shapes": (0.0, 1.0)}, r"start_shapes must be in \[0.0349066, 1.5708\], got 0.0"),
         ({"start_shapes": ()}, "start_shapes must hold 1 to 32 shapes, got 0"),
         ({"start_shapes": 0.5}, "start_shapes must be None or a sequence of shapes in rad"),
@@ -219,3 +221,37 @@ def test_config_loader_rejects_unknown_keys(tmp_path):
     bad.write_text("env_id: PPS-Insert-v0\nenv_kwargs:\n  clearence: 0.001\n")
     with pytest.raises(ValueError, match=r"unknown env_kwargs \['clearence'\]"):
         load_env_config(bad)
+
+
+def test_clearance_randomisation_draws_a_built_hole_per_episode():
+    env = gym.make("PPS-Insert-v0", randomisation={"clearances": [2e-4, 3e-4]})
+    task, sim = env.unwrapped.task, env.unwrapped.robot.sim
+    assert task.holes == {5e-4: "hole", 2e-4: "hole_1", 3e-4: "hole_2"}  # the env's and the drawn ones
+    drawn = set()
+    for seed in range(8):
+        _, info = env.reset(seed=seed)
+        clearance = info["scenario"].clearance
+        drawn.add(clearance)
+        assert task.rules.clearance == clearance and task._hole == task.holes[clearance]
+        for c, name in task.holes.items():  # the episode's hole where the scenario puts it, the others parked
+            z = sim.fixture_frame(name)[0][2]
+            assert (z > 0.0) if c == clearance else (z == pytest.approx(-1.0))
+    assert drawn == {2e-4, 3e-4}
+    _, info = env.reset(seed=0, options={"scenario": {"clearance": 5e-4}})
+    assert task.rules.clearance == 5e-4 and task._hole == "hole"
+    with pytest.raises(ValueError, match=r"scenario clearance must be one this env built \(0.0005, 0.0002, 0.0003 m\)"):
+        env.reset(options={"scenario": {"clearance": 4e-4}})
+    env.close()
+
+
+def test_each_drawn_clearance_has_a_hole_body_of_its_geometry():
+    from pps_gym.sim import FixtureSpec, HoleSpec
+
+    env = gym.make("PPS-Insert-v0", randomisation={"clearances": [2e-4, 1e-3]})
+    task, sim = env.unwrapped.task, env.unwrapped.robot.sim
+    client = sim._pb.client
+    for clearance, name in task.holes.items():
+        spec = FixtureSpec.of_hole(sim.peg.width, HoleSpec(clearance=clearance))
+        built = [shape[3] for shape in client.getCollisionShapeData(sim.fixtures[name], -1)]  # box dimensions, m
+        np.testing.assert_allclose(sorted(map(tuple, built)), sorted(tuple(2 * np.array(h)) for h in spec.half_extents))
+    env.close()

@@ -43,7 +43,7 @@ def test_model_derived_entries_equal_the_cores_functions(control_mode, shape_act
     np.testing.assert_allclose(entry(obs, "mp_position_estimate"), pose[:3], atol=2e-6)
     np.testing.assert_allclose(entry(obs, "mp_orientation_estimate"), pose[3:], atol=2e-5)
     tip = pose[:3] + euler_zyx(*pose[3:]) @ np.array([0.0, 0.0, -unwrapped.robot.peg.length])
-    hole_top = unwrapped.task.tip_home + np.array([0.002, -0.0003, -0.012])
+    hole_top = unwrapped.robot.sim.hole_frame()[0]  # placed from the start tip (tests/envs/test_robot.py)
     hole_estimate = hole_top + np.array(SCENARIO["position_error"])
     np.testing.assert_allclose(entry(obs, "hole_position_estimate"), hole_estimate, atol=1e-6)
     np.testing.assert_allclose(entry(obs, "hole_tilt_estimate"), [0.006, 0.027], atol=1e-7)

@@ -154,3 +154,30 @@ def test_a_task_adds_its_hole_after_construction_and_reset_keeps_it():
     with pytest.raises(RuntimeError, match="has its hole fixture already"):
         sim.add_hole(HoleSpec())
     sim.close()
+
+
+def test_start_shape_states_are_settled_at_their_shape_and_restored_by_index():
+    from pps_gym.envs.insert_env import DEFAULT_DESIGN
+    from pps_gym.envs.robot import control_config
+    from pps_gym.sim import FixtureSpec, HoleSpec, InsertionSim
+
+    sim = InsertionSim(DEFAULT_DESIGN, control_config())
+    sim.add_hole(HoleSpec())
+    starts = [sim.add_start_shape(math.radians(deg)) for deg in (5.0, 30.0)]
+    assert [s.index for s in starts] == [0, 1]
+    np.testing.assert_allclose(
+        starts[0].inputs, inverse_position(DEFAULT_DESIGN.with_shape(delta=math.radians(5.0)), 0.3, 0.0, 0.0)
+    )
+    for start in (*starts, None):
+        sim.reset(None if start is None else start.index)
+        delta = DEFAULT_DESIGN.delta if start is None else start.delta
+        assert sim.shape_angle() == pytest.approx(delta, abs=1e-3)
+        settled = sim.platform_pose()
+        sim.control_step()  # at its own targets, settled: nothing moves
+        np.testing.assert_allclose(sim.platform_pose(), settled, atol=1e-5)
+        assert sim.shape_angle() == pytest.approx(delta, abs=1e-3)
+    with pytest.raises(RuntimeError, match="add fixtures before start shapes"):
+        sim.add_fixture("plate", FixtureSpec.of_hole(sim.peg.width, HoleSpec()))
+    with pytest.raises(ValueError, match=r"delta must be in \(0, 1.5708\]"):
+        sim.add_start_shape(0.0)
+    sim.close()
