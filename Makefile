@@ -33,7 +33,7 @@ demo: $(STAMP)
 test: $(STAMP)
 	$(VENV)/bin/ruff check pps_gym agents tests benchmarks
 	$(VENV)/bin/mypy
-	$(PY) -m pytest -q
+	$(PY) -m pytest -q --durations=10
 
 lint: $(STAMP)
 	$(VENV)/bin/ruff check pps_gym agents tests benchmarks

@@ -55,7 +55,8 @@ class Scenario:
 
     @classmethod
     def from_dict(cls, d: dict[str, object]) -> Scenario:
-        """Explicit scenario for ``reset(options={"scenario": {...}})``; missing keys are zero."""
+        """Explicit scenario for ``reset(options={"scenario": {...}})``; missing keys are zero (a missing
+        ``clearance``: the env's)."""
         allowed = {"hole_offset", "start_height", "hole_tilt", "friction", "position_error", "angle_error", "clearance"}
         unknown = sorted(set(d) - allowed)
         if unknown:
@@ -72,8 +73,17 @@ class Scenario:
             friction,
             scenario_vector(d, "position_error", 3),
             scenario_vector(d, "angle_error", 2),
-            None if d.get("clearance") is None else check_range("scenario clearance", d["clearance"], *CLEARANCE_RANGE),  # type: ignore[arg-type]
+            _scenario_clearance(d.get("clearance")),
         )
+
+
+def _scenario_clearance(value: object) -> float | None:
+    """An explicit scenario's clearance (m, in ``CLEARANCE_RANGE``), or None for the env's."""
+    if value is None:
+        return None
+    if not isinstance(value, int | float):
+        raise ValueError(f"scenario clearance must be a number of metres, got {value!r}")
+    return check_range("scenario clearance", value, *CLEARANCE_RANGE)
 
 
 @dataclass
@@ -247,7 +257,7 @@ class InsertTask:
     # ------------------------------------------------------------------ episode
     def reset(self, rng: np.random.Generator, options: dict[str, Any] | None) -> None:
         """Draw the scenario from ``rng`` (or take ``options["scenario"]``) and place the fixture, relative
-        to the tip where the robot starts (the home state, moved to the start shape if one was drawn)."""
+        to the tip where the robot starts (at home, or at the start shape the robot's reset drew)."""
         if options and "scenario" in options:
             scenario = Scenario.from_dict(options["scenario"])
         else:

@@ -241,6 +241,10 @@ def test_clearance_randomisation_draws_a_built_hole_per_episode():
     assert task.rules.clearance == 5e-4 and task._hole == "hole"
     with pytest.raises(ValueError, match=r"scenario clearance must be one this env built \(0.0005, 0.0002, 0.0003 m\)"):
         env.reset(options={"scenario": {"clearance": 4e-4}})
+    with pytest.raises(ValueError, match="scenario clearance must be a number of metres, got 'tight'"):
+        env.reset(options={"scenario": {"clearance": "tight"}})
+    with pytest.raises(ValueError, match=r"scenario clearance must be in \[0.0001, 0.002\], got 0.01"):
+        env.reset(options={"scenario": {"clearance": 0.01}})
     env.close()
 
 
