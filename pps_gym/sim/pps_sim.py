@@ -84,12 +84,9 @@ class PPSSim:
         self.home_inputs = self._write_joint_state(self.home_pose, design.delta)
         self._joints = self.mech.active + self.mech.constraint + self.mech.passive + self.mech.shape + self.mech.driver
         self._build_extras()
-        self._l_target = self.home_inputs.copy()
-        self._delta_target = design.delta
         self._wrench: tuple[Array, Array, Array] | None = None
-        self._send_commands()
         self._settle_steps = settle_steps
-        self.step(settle_steps)
+        self._settle_at(self.home_inputs, design.delta)
         self._pb.save()
         self._starts: list[tuple[int, StartState]] = []  # (PyBullet state id, start state)
         self.reset()
@@ -178,6 +175,13 @@ class PPSSim:
         )
 
     # ------------------------------------------------------------- commands
+    def _settle_at(self, inputs: Array, delta: float) -> None:
+        """Command the actuator ``inputs`` (m) and shape ``delta`` (rad), no external wrench, and run the
+        settle steps: how home and every start state come to rest before they are saved."""
+        self._l_target, self._delta_target, self._wrench = inputs.copy(), delta, None
+        self._send_commands()
+        self.step(self._settle_steps)
+
     def add_start_shape(self, delta: float) -> StartState:
         """Save a further start state: the home (z, psi, theta) at shape ``delta`` (rad, (0, pi/2]), its
         joints written exactly and settled for the same physics steps as home, at its own targets.
@@ -186,9 +190,7 @@ class PPSSim:
         delta = check_range("delta", delta, 0.0, math.pi / 2, low_open=True)
         pose = np.asarray(complete_pose(self.design.with_shape(delta=delta), *self.home_pose[2:5]), dtype=float)
         inputs = self._write_joint_state(pose, delta)
-        self._l_target, self._delta_target, self._wrench = inputs.copy(), delta, None
-        self._send_commands()
-        self.step(self._settle_steps)
+        self._settle_at(inputs, delta)
         start = StartState(len(self._starts), delta, inputs)
         self._starts.append((self._pb.save_another(), start))
         return start
