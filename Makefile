@@ -4,7 +4,7 @@ VENV   := .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
 
-.PHONY: demo test lint bench profile-train fuzz media sweep-seeds sweep-warm-start sweep-scratch sweep-scratch-seeds sweep-scratch-target sweep-scratch-force sweep-scratch-start-shape sweep-scratch-ablation reproduce validate baselines suite-baselines robustness train train-robust train-robust-clearance ship install clean
+.PHONY: demo test lint bench profile-train fuzz media sweep-seeds sweep-warm-start sweep-scratch sweep-scratch-seeds sweep-scratch-target sweep-scratch-force sweep-scratch-start-shape sweep-scratch-ablation reproduce validate baselines suite-baselines robustness train train-robust train-robust-clearance train-robust-force train-robust-peak ship install clean
 
 # torch first, pinned to the CPU build on disk: a bare `torch` requirement would fetch a CUDA build.
 # Xvfb (Debian's xvfb) is the virtual display of the GUI tests; it is installed when missing (as root).
@@ -71,7 +71,7 @@ sweep-scratch-target: $(STAMP)
 sweep-scratch-force: $(STAMP)
 	$(VENV)/bin/pps-sweep configs/sweeps/scratch_force.yaml --out out/sweep_scratch_force
 
-## sweep-scratch-start-shape: ablation, the same with every training episode starting at a random shape in [2, 90] deg (env_kwargs.start_shape), into out/sweep_scratch_start_shape
+## sweep-scratch-start-shape: ablation, the same with every training episode starting at a random shape in [2, 90] deg (env_kwargs.start_shapes), into out/sweep_scratch_start_shape
 sweep-scratch-start-shape: $(STAMP)
 	$(VENV)/bin/pps-sweep configs/sweeps/scratch_start_shape.yaml --out out/sweep_scratch_start_shape
 
@@ -119,6 +119,14 @@ train-robust: $(STAMP)
 ## train-robust-clearance: fine-tune the shipped policy with the hole clearance randomised in 0.2-0.5 mm and friction in [0.2, 1.0] (configs/ppo_insert_robust_clearance.yaml) into runs/ppo_insert_robust_clearance
 train-robust-clearance: $(STAMP)
 	$(PY) -m pps_agents.train --config configs/ppo_insert_robust_clearance.yaml --run-dir runs/ppo_insert_robust_clearance
+
+## train-robust-force: fine-tune the shipped policy with the contact-force penalty five times as heavy (reward_weights.force 1.0) and friction in [0.2, 1.0] (configs/ppo_insert_robust_force.yaml) into runs/ppo_insert_robust_force
+train-robust-force: $(STAMP)
+	$(PY) -m pps_agents.train --config configs/ppo_insert_robust_force.yaml --run-dir runs/ppo_insert_robust_force
+
+## train-robust-peak: the clearance fine-tune with the episode's peak contact force priced (reward_weights.peak 4.0; configs/ppo_insert_robust_peak.yaml) into runs/ppo_insert_robust_peak
+train-robust-peak: $(STAMP)
+	$(PY) -m pps_agents.train --config configs/ppo_insert_robust_peak.yaml --run-dir runs/ppo_insert_robust_peak
 
 ## ship: copy a trained run (RUN, default runs/ppo_insert) into agents/pretrained: its model, normalisation,
 ## config and logs, and the record of its warm start (pretrain.yaml) or of the policy it was fine-tuned from (init_from.yaml)

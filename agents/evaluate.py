@@ -23,7 +23,7 @@ import numpy as np
 from pps_gym.envs.config_io import env_overrides
 from pps_gym.envs.thresholds import COMPLIANT_SHAPE, CONTACT_FORCE, STIFF_SHAPE
 
-from .policies import PRETRAINED, TrainedPolicy, find_run, make_policy, trained_env_kwargs
+from .policies import PRETRAINED, TrainedPolicy, find_run, make_policy, start_episode, trained_env_kwargs
 from .tasks import INSERT_ID, task
 
 __all__ = [
@@ -130,7 +130,7 @@ def _outcome(info: dict[str, Any], touched: bool, damage_force: float) -> str:
 def _episode(env: Any, policy: Any, spec: str, seed: int, keep_trace: bool) -> dict[str, Any]:
     """One seeded episode's metrics (forces N, positioning error m, time s, deltas deg)."""
     obs, info = env.reset(seed=seed)
-    policy.reset(obs)
+    start_episode(policy, obs, seed)
     forces, deltas, touched = [], [], []
     while True:
         obs, _, terminated, truncated, info = env.step(policy(obs))
@@ -160,7 +160,7 @@ def _task_episode(env: Any, policy: Any, spec: str, seed: int, env_id: str) -> d
     """One seeded episode of a task other than PPS-Insert-v0: success, steps, mean delta (deg) and the
     task's metrics (:class:`~pps_agents.tasks.Metric`) from the final info."""
     obs, info = env.reset(seed=seed)
-    policy.reset(obs)
+    start_episode(policy, obs, seed)
     deltas = []
     while True:
         obs, _, terminated, truncated, info = env.step(policy(obs))

@@ -14,7 +14,7 @@ import gymnasium as gym
 import numpy as np
 from numpy.typing import NDArray
 
-from .policies import make_policy
+from .policies import make_policy, start_episode
 from .train import ENV_ID
 
 __all__ = ["InfoOverlay", "episode_frames", "record_video", "main"]
@@ -87,7 +87,7 @@ def _play(env: gym.Env, spec: str, seed: int, on_frame: Any = None) -> dict[str,
     """One seeded episode of policy ``spec``; ``on_frame`` gets every rendered frame. Returns the last info."""
     policy = make_policy(spec, env)
     obs, info = env.reset(seed=seed)
-    policy.reset(obs)
+    start_episode(policy, obs, seed)
     if on_frame is not None:
         on_frame(env.render())
     while True:

@@ -2,7 +2,9 @@
 
 A saved run is found from a spec: ``pretrained`` (the shipped policy, package data), a pps-train run
 directory (``model.zip``, ``vecnormalize.pkl``) or an rl-zoo3 experiment folder
-(``ppo/PPS-Insert-v0_1``: ``PPS-Insert-v0.zip`` and ``PPS-Insert-v0/vecnormalize.pkl``).
+(``ppo/PPS-Insert-v0_1``: ``PPS-Insert-v0.zip`` and ``PPS-Insert-v0/vecnormalize.pkl``). A trained
+spec followed by ``:stochastic`` (e.g. ``pretrained:stochastic``) samples its actions from the policy's
+Gaussian, seeded per episode, instead of acting with its mean.
 """
 
 from __future__ import annotations
@@ -21,15 +23,30 @@ __all__ = [
     "EXPLORATION_ENV_KWARGS",
     "POLICY_INTERFACE",
     "PRETRAINED",
+    "STOCHASTIC_SUFFIX",
     "SavedRun",
     "TrainedPolicy",
     "find_run",
     "make_policy",
+    "parse_spec",
+    "start_episode",
     "trained_env_kwargs",
 ]
 
 #: the shipped policy, a pps-train run directory; spec "pretrained"
 PRETRAINED = package_path("pretrained")
+#: after a trained-policy spec: act by sampling the policy's action distribution (as PPO does in training;
+#: rl-zoo3's ``enjoy --stochastic``) instead of with its mean (SB3's ``deterministic=True``, the default)
+STOCHASTIC_SUFFIX = ":stochastic"
+#: the sampling noise's stream, beside the episode seed: independent of the env's draws from that seed
+SAMPLING_STREAM = 0x5A3D
+
+
+def parse_spec(spec: str) -> tuple[str, bool]:
+    """(the spec without :data:`STOCHASTIC_SUFFIX`, whether it had it)."""
+    if spec.endswith(STOCHASTIC_SUFFIX):
+        return spec[: -len(STOCHASTIC_SUFFIX)], True
+    return spec, False
 
 
 @dataclass(frozen=True)
@@ -43,7 +60,11 @@ class SavedRun:
 
 
 def find_run(spec: str) -> SavedRun:
-    """The saved run of a trained-policy spec: ``pretrained``, a pps-train run or an rl-zoo3 folder."""
+    """The saved run of a trained-policy spec: ``pretrained``, a pps-train run or an rl-zoo3 folder (with or
+    without :data:`STOCHASTIC_SUFFIX`)."""
+    spec, stochastic = parse_spec(spec)
+    if stochastic and spec in POLICIES:
+        raise ValueError(f"policy {spec + STOCHASTIC_SUFFIX!r}: only a trained policy acts stochastically")
     folder = PRETRAINED if spec == "pretrained" else Path(spec)
     layouts = (  # (model, statistics): pps-train, then rl-zoo3
         (folder / "model.zip", folder / "vecnormalize.pkl"),
@@ -85,14 +106,18 @@ def trained_env_kwargs(spec: str) -> dict[str, Any]:
 
 
 class TrainedPolicy:
-    """A saved PPO run used as ``policy(obs) -> action``: deterministic actions on observations normalised
-    by the run's own ``VecNormalize`` (loaded through SB3's API, frozen: no statistics updates)."""
+    """A saved PPO run used as ``policy(obs) -> action`` on observations normalised by the run's own
+    ``VecNormalize`` (loaded through SB3's API, frozen: no statistics updates). Its actions are the mean of
+    its Gaussian (SB3's ``deterministic=True``) or, with ``stochastic``, a sample of it clipped to the
+    action space as SB3 clips, drawn from a generator that :meth:`reset` seeds per episode."""
 
-    def __init__(self, run: SavedRun, env: Any) -> None:
+    def __init__(self, run: SavedRun, env: Any, stochastic: bool = False) -> None:
         from stable_baselines3 import PPO
         from stable_baselines3.common.vec_env import DummyVecEnv, VecNormalize
 
         self.model = PPO.load(str(run.model), device="cpu")
+        self.stochastic = stochastic
+        self._rng = np.random.default_rng(SAMPLING_STREAM)
         self.normalisation: VecNormalize | None = None
         if run.vecnormalize is not None:
             # VecNormalize.load checks the statistics against the env's spaces; the env is not stepped here
@@ -100,13 +125,33 @@ class TrainedPolicy:
             self.normalisation.training = False
             self.normalisation.norm_reward = False
 
-    def reset(self, obs: np.ndarray) -> None:
-        pass
+    def reset(self, obs: np.ndarray, seed: int | None = None) -> None:
+        """A new episode; ``seed`` (the episode's) seeds the sampling noise (no effect when deterministic)."""
+        self._rng = np.random.default_rng([SAMPLING_STREAM] if seed is None else [seed, SAMPLING_STREAM])
 
     def __call__(self, obs: np.ndarray) -> np.ndarray:
         x = obs if self.normalisation is None else self.normalisation.normalize_obs(obs).astype(np.float32)
-        action, _ = self.model.predict(x, deterministic=True)
-        return action
+        if not self.stochastic:
+            action, _ = self.model.predict(x, deterministic=True)
+            return action
+        import torch
+
+        with torch.no_grad():
+            observation, _ = self.model.policy.obs_to_tensor(x)
+            gaussian = self.model.policy.get_distribution(observation).distribution
+            mean, std = gaussian.mean.numpy()[0], gaussian.stddev.numpy()[0]
+        space = self.model.action_space
+        sample = mean + std * self._rng.standard_normal(mean.shape)
+        return np.clip(sample, space.low, space.high).astype(np.float32)
+
+
+def start_episode(policy: Any, obs: np.ndarray, seed: int) -> None:
+    """Reset ``policy`` for the episode of ``seed`` whose first observation is ``obs``; a trained policy
+    also seeds its sampling from it, so that an episode's actions do not depend on the episodes before it."""
+    if isinstance(policy, TrainedPolicy):
+        policy.reset(obs, seed)
+    else:
+        policy.reset(obs)
 
 
 def make_policy(spec: str, env: Any, env_id: str = ENV_ID) -> Any:
@@ -117,4 +162,4 @@ def make_policy(spec: str, env: Any, env_id: str = ENV_ID) -> Any:
     scripted = task(env_id)
     if spec in scripted.policies:
         return scripted.scripted(spec, env)
-    return TrainedPolicy(find_run(spec), env)
+    return TrainedPolicy(find_run(spec), env, stochastic=parse_spec(spec)[1])

@@ -24,6 +24,7 @@ env_kwargs:
     positioning: 0.25
     force: 0.2
     force_free: 5.0
+    peak: 0.0                # the rise of the peak force above force_free; sums to the episode peak
     insertion: 1.0
     success: 10.0
     failure: 5.0

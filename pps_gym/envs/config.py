@@ -50,6 +50,22 @@ def pair(name: str, value: tuple[float, float], low: float, high: float) -> None
         raise ValueError(f"{name} must have min <= max, got {value!r}")
 
 
+def values_in_range(
+    name: str, value: Any, count: tuple[int, int], low: float, high: float, unit: str
+) -> tuple[float, ...]:
+    """``value`` as a tuple of ``count[0]`` to ``count[1]`` numbers (``unit``), each in [low, high]; the
+    errors name the parameter and the allowed count or range."""
+    try:
+        if isinstance(value, str | bytes):
+            raise TypeError
+        values = tuple(float(v) for v in value)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be a sequence of numbers ({unit}), got {value!r}") from None
+    if not count[0] <= len(values) <= count[1]:
+        raise ValueError(f"{name} must hold {count[0]} to {count[1]} values, got {len(values)}")
+    return tuple(check_range(name, v, low, high) for v in values)
+
+
 CLEARANCE_RANGE = (1e-4, 2e-3)  # m, diametral: the hole clearances PPS-Insert-v0 builds
 MAX_CLEARANCES = 8  # hole bodies one env may build for clearance randomisation
 
@@ -98,11 +114,8 @@ class Randomisation:
         check_range("ft_noise_torque", self.ft_noise_torque, 0.0, 1.0)
         check_range("disturbance_force", self.disturbance_force, 0.0, 50.0)
         check_range("disturbance_period", self.disturbance_period, 0.01, 100.0)
-        if not isinstance(self.clearances, tuple | list) or len(self.clearances) > MAX_CLEARANCES:
-            raise ValueError(f"clearances must be a sequence of at most {MAX_CLEARANCES} clearances (m)")
-        object.__setattr__(
-            self, "clearances", tuple(check_range("clearances", c, *CLEARANCE_RANGE) for c in self.clearances)
-        )
+        clearances = values_in_range("clearances", self.clearances, (0, MAX_CLEARANCES), *CLEARANCE_RANGE, "m")
+        object.__setattr__(self, "clearances", clearances)
 
     def scaled(self, difficulty: float) -> Randomisation:
         """This randomisation with its uncertainties scaled by ``difficulty`` in [0, 1] (a curriculum's
@@ -128,6 +141,9 @@ class RewardWeights:
         (capped at 10 mm) per millimetre; a decrease is credited in proportion to how stiff the shape
         is (0 at delta <= 20 deg, 1 at >= 60 deg), an increase always costs.
     force : per step, minus (contact force - force_free) / 10 N when above ``force_free`` N.
+    peak : per step, minus the rise of the episode's peak contact force above ``force_free`` N, / 10 N:
+        over an episode it sums to minus (peak - force_free) / 10 N, the evaluation's peak-force metric,
+        paid when the peak is reached (0, the default: off).
     insertion : per step, the depth gained (counted from 30 mm above the hole top to the success
         depth) divided by the success depth (15 mm): a potential difference.
     success : once, on success. failure : once, subtracted on damage or a physics fault.
@@ -137,6 +153,7 @@ class RewardWeights:
     positioning: float = 0.25
     force: float = 0.2
     force_free: float = 5.0
+    peak: float = 0.0
     insertion: float = 1.0
     success: float = 10.0
     failure: float = 5.0

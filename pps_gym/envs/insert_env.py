@@ -92,7 +92,7 @@ class PPSInsertEnv(PPSTaskEnv):
     tip depth below the hole top, negative above), ``delta`` (rad, measured shape), ``stiffness``
     (N m/rad, rotational stiffness about y at the estimated tip), ``physics_ok`` (bool) and
     ``physics_reason`` (str, '' when ok) from the physics guard, ``reward_terms`` (dict of the reward's
-    parts) and the same parts flat as ``reward_positioning``, ``reward_force``, ``reward_insertion``,
+    parts) and the same parts flat as ``reward_positioning``, ``reward_force``, ``reward_peak``, ``reward_insertion``,
     ``reward_success``, ``reward_failure`` and ``reward_action`` (zero at reset).
 
     Arguments

@@ -13,7 +13,7 @@ from typing import Any
 from ..core import Design
 from ..core.checks import check_range
 from ..sim import Camera, InsertionSim, PegSpec, SimConfig
-from .config import from_mapping
+from .config import from_mapping, values_in_range
 from .core import Layout, RobotTaskEnv
 from .robot import SHAPE_ACTIONS, SHAPE_RANGE, PPSRobot
 
@@ -74,15 +74,7 @@ def _start_shapes(value: Any, fixed_shape: float | None) -> tuple[float, ...] | 
         return None
     if fixed_shape is not None:
         raise ValueError("start_shapes needs a switchable shape: it must be None when fixed_shape is set")
-    try:
-        shapes = tuple(float(v) for v in value)
-    except (TypeError, ValueError):
-        raise ValueError(f"start_shapes must be None or a sequence of shapes in rad, got {value!r}") from None
-    if not 1 <= len(shapes) <= MAX_START_SHAPES:
-        raise ValueError(f"start_shapes must hold 1 to {MAX_START_SHAPES} shapes, got {len(shapes)}")
-    for v in shapes:
-        check_range("start_shapes", v, *SHAPE_RANGE)
-    return shapes
+    return values_in_range("start_shapes", value, (1, MAX_START_SHAPES), *SHAPE_RANGE, "rad")
 
 
 class PPSTaskEnv(RobotTaskEnv):

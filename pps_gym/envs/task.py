@@ -112,6 +112,7 @@ class InsertRules:
         self.success_depth = SUCCESS_DEPTH
         self._prev_depth = 0.0
         self._prev_lateral = 0.0
+        self._prev_peak = 0.0
 
     def sample(self, rng: np.random.Generator) -> Scenario:
         """Draw a scenario from ``rng`` (the environment's ``np_random``)."""
@@ -136,6 +137,7 @@ class InsertRules:
         """Begin an episode from the tip's depth and lateral error (m)."""
         self._prev_depth = depth
         self._prev_lateral = lateral
+        self._prev_peak = 0.0
 
     def is_success(self, s: StepState) -> bool:
         # within the clearance: half of it geometrically, the rest absorbs the contact margin
@@ -157,9 +159,11 @@ class InsertRules:
         # depth potential from APPROACH_DEPTH above the hole top down to the success depth
         depth_now = min(max(s.depth, -APPROACH_DEPTH), SUCCESS_DEPTH)
         depth_before = min(max(self._prev_depth, -APPROACH_DEPTH), SUCCESS_DEPTH)
+        peak = max(self._prev_peak, s.contact_force)
         terms = {
             "positioning": positioning,
             "force": -w.force * max(0.0, s.contact_force - w.force_free) / 10.0,
+            "peak": -w.peak * (max(0.0, peak - w.force_free) - max(0.0, self._prev_peak - w.force_free)) / 10.0,
             "insertion": w.insertion * (depth_now - depth_before) / SUCCESS_DEPTH,
             "success": w.success if success else 0.0,
             "failure": -w.failure if failure else 0.0,
@@ -167,11 +171,12 @@ class InsertRules:
         }
         self._prev_depth = s.depth
         self._prev_lateral = s.tip_lateral
+        self._prev_peak = peak
         return float(sum(terms.values())), terms
 
 
 #: reward term names, in the order of ``info["reward_terms"]``; each also appears flat as ``reward_<term>``
-REWARD_TERMS = ("positioning", "force", "insertion", "success", "failure", "action")
+REWARD_TERMS = ("positioning", "force", "peak", "insertion", "success", "failure", "action")
 
 #: info key -> meaning and unit; every step's info and the reset info carry exactly these keys (reset adds
 #: ``scenario``); values are floats, bools or str, so ``Monitor(info_keywords=...)`` can log any of them

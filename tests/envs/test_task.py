@@ -60,3 +60,19 @@ def test_force_penalty_above_the_free_force(task):
     assert terms["force"] == 0.0
     _, terms = task.reward(state(0.0, 0.005, COMPLIANT, force=25.0), False, False)
     assert terms["force"] == pytest.approx(-RewardWeights().force * 2.0)
+
+
+def test_peak_term_sums_to_the_episode_peak_and_is_off_by_default(task):
+    forces = [0.0, 3.0, 12.0, 8.0, 15.0, 15.0, 2.0, 9.0]
+    path = [state(0.0, 0.005, COMPLIANT, force=f) for f in forces]
+    assert run(task, path)["peak"] == 0.0  # RewardWeights().peak is 0
+    rules = InsertRules(Randomisation(), RewardWeights(peak=2.0), 5e-4, 50.0)
+    parts = []
+    rules.start(0.005, 0.0)
+    for s in path[1:]:
+        parts.append(rules.reward(s, False, False)[1]["peak"])
+    assert sum(parts) == pytest.approx(-2.0 * (15.0 - 5.0) / 10.0)
+    assert parts[0] == 0.0 and parts[1] == pytest.approx(-2.0 * 0.7) and parts[2] == 0.0  # below 5 N; a rise; not
+    assert parts[3] == pytest.approx(-2.0 * 0.3) and parts[4:] == [0.0, 0.0, 0.0]  # a new peak, then no more
+    rules.start(0.005, 0.0)  # a new episode starts from no peak
+    assert rules.reward(path[2], False, False)[1]["peak"] == pytest.approx(-2.0 * 0.7)
