@@ -42,6 +42,11 @@ STOCHASTIC_SUFFIX = ":stochastic"
 SAMPLING_STREAM = 0x5A3D
 
 
+def _sampling_rng(seed: int | None) -> np.random.Generator:
+    """The sampling noise's generator for the episode of ``seed`` (None: before any episode)."""
+    return np.random.default_rng([SAMPLING_STREAM] if seed is None else [seed, SAMPLING_STREAM])
+
+
 def parse_spec(spec: str) -> tuple[str, bool]:
     """(the spec without :data:`STOCHASTIC_SUFFIX`, whether it had it)."""
     if spec.endswith(STOCHASTIC_SUFFIX):
@@ -117,7 +122,7 @@ class TrainedPolicy:
 
         self.model = PPO.load(str(run.model), device="cpu")
         self.stochastic = stochastic
-        self._rng = np.random.default_rng(SAMPLING_STREAM)
+        self._rng = _sampling_rng(None)
         self.normalisation: VecNormalize | None = None
         if run.vecnormalize is not None:
             # VecNormalize.load checks the statistics against the env's spaces; the env is not stepped here
@@ -127,7 +132,7 @@ class TrainedPolicy:
 
     def reset(self, obs: np.ndarray, seed: int | None = None) -> None:
         """A new episode; ``seed`` (the episode's) seeds the sampling noise (no effect when deterministic)."""
-        self._rng = np.random.default_rng([SAMPLING_STREAM] if seed is None else [seed, SAMPLING_STREAM])
+        self._rng = _sampling_rng(seed)
 
     def __call__(self, obs: np.ndarray) -> np.ndarray:
         x = obs if self.normalisation is None else self.normalisation.normalize_obs(obs).astype(np.float32)
