@@ -7,7 +7,10 @@ that the robot and the task provide.
 
 from __future__ import annotations
 
+import math
 import time
+from collections.abc import Callable
+from dataclasses import dataclass
 from typing import Any, ClassVar
 
 import gymnasium as gym
@@ -17,10 +20,34 @@ from numpy.typing import NDArray
 
 from .robot import CONTROL_PERIOD, Health
 
-__all__ = ["RobotTaskEnv", "Layout"]
+__all__ = ["RobotTaskEnv", "Layout", "FramePacer"]
 
 #: name -> (slice, low, high, unit) of each observation entry
 Layout = dict[str, tuple[slice, float, float, str]]
+
+
+@dataclass
+class FramePacer:
+    """Holds frames to at most ``fps`` per second of real time (human-mode rendering).
+
+    ``wait`` sleeps until one period (1 / ``fps`` s) after the last frame, or not at all when that moment
+    has passed (a slow step is not made slower), then takes the time of this frame. ``clock`` (s) and
+    ``sleep`` are ``time.perf_counter`` and ``time.sleep`` unless a test passes its own.
+    """
+
+    fps: float
+    clock: Callable[[], float] = time.perf_counter
+    sleep: Callable[[float], None] = time.sleep
+    #: ``clock()`` at the last frame, s; -inf before the first, which therefore never waits
+    last_frame: float = -math.inf
+
+    def wait(self) -> float:
+        """Wait for this frame's moment; returns the seconds slept (0 if the caller was late)."""
+        wait = self.last_frame + 1.0 / self.fps - self.clock()
+        if wait > 0:
+            self.sleep(wait)
+        self.last_frame = self.clock()
+        return max(wait, 0.0)
 
 
 class RobotTaskEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
@@ -50,7 +77,7 @@ class RobotTaskEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
             low[sl], high[sl] = lo, hi
         self.observation_space = spaces.Box(low, high, (size,), np.float32)
         self.action_space = spaces.Box(-1.0, 1.0, (4,), np.float32)
-        self._last_frame = 0.0  # time.perf_counter() of the last human-mode frame
+        self._pacer = FramePacer(self.metadata["render_fps"])
         self._started = False
         self._closed = False
         if render_mode == "human":
@@ -98,10 +125,7 @@ class RobotTaskEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
         if self.render_mode == "rgb_array":
             return self.robot.sim.render(*self.render_size, self.camera)
         if self.render_mode == "human":
-            wait = self._last_frame + 1.0 / self.metadata["render_fps"] - time.perf_counter()
-            if wait > 0:
-                time.sleep(wait)
-            self._last_frame = time.perf_counter()
+            self._pacer.wait()
         return None
 
     def close(self) -> None:
