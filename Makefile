@@ -4,7 +4,7 @@ VENV   := .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
 
-.PHONY: demo test lint bench profile-train fuzz media sweep-seeds sweep-warm-start sweep-scratch sweep-scratch-seeds sweep-scratch-target sweep-scratch-force sweep-scratch-start-shape sweep-scratch-ablation reproduce validate baselines suite-baselines robustness train train-robust train-robust-clearance train-robust-force train-robust-peak ship install clean
+.PHONY: demo test lint bench profile-train fuzz media sweep-seeds sweep-warm-start sweep-scratch sweep-scratch-seeds sweep-scratch-target sweep-scratch-force sweep-scratch-start-shape sweep-scratch-ablation reproduce validate baselines suite-baselines robustness train train-robust train-robust-clearance train-robust-force train-robust-peak train-robust-tight ship install clean
 
 # torch first, pinned to the CPU build on disk: a bare `torch` requirement would fetch a CUDA build.
 # Xvfb (Debian's xvfb) is the virtual display of the GUI tests; it is installed when missing (as root).
@@ -119,6 +119,13 @@ train-robust: $(STAMP)
 ## train-robust-clearance: fine-tune the shipped policy with the hole clearance randomised in 0.2-0.5 mm and friction in [0.2, 1.0] (configs/ppo_insert_robust_clearance.yaml) into runs/ppo_insert_robust_clearance
 train-robust-clearance: $(STAMP)
 	$(PY) -m pps_agents.train --config configs/ppo_insert_robust_clearance.yaml --run-dir runs/ppo_insert_robust_clearance
+
+## train-robust-tight: fine-tune runs/ppo_insert_robust_clearance with four of six clearances at 0.3 mm or tighter (0.15-0.5 mm; configs/ppo_insert_robust_tight.yaml) into runs/ppo_insert_robust_tight
+train-robust-tight: $(STAMP) runs/ppo_insert_robust_clearance/model.zip
+	$(PY) -m pps_agents.train --config configs/ppo_insert_robust_tight.yaml --run-dir runs/ppo_insert_robust_tight
+
+runs/ppo_insert_robust_clearance/model.zip: | $(STAMP)
+	$(MAKE) train-robust-clearance
 
 ## train-robust-force: fine-tune the shipped policy with the contact-force penalty five times as heavy (reward_weights.force 1.0) and friction in [0.2, 1.0] (configs/ppo_insert_robust_force.yaml) into runs/ppo_insert_robust_force
 train-robust-force: $(STAMP)

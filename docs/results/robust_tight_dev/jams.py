@@ -1,0 +1,49 @@
+"""How the misses at clearance 0.2 mm end (development seeds 2200-2259).
+
+Run from the repository root: `.venv/bin/python docs/results/robust_tight_dev/jams.py [SPEC ...]` (default:
+pretrained). For each policy: the missed episodes and, over them, the range of the tip's last depth below the
+hole top (mm), its distance from the hole axis (mm; the radial clearance is 0.1 mm), the contact force over
+the last 50 steps (N) and the last shape (deg); then the hole tilt about y (deg) in the missed and in the
+inserted episodes.
+"""
+
+import sys
+
+import gymnasium as gym
+import numpy as np
+from pps_agents.policies import make_policy, start_episode
+
+import pps_gym  # noqa: F401
+
+SEEDS = range(2200, 2260)
+
+
+def _episode(env, policy, seed):
+    obs, info = env.reset(seed=seed)
+    start_episode(policy, obs, seed)
+    tilt_y = float(np.degrees(info["scenario"].hole_tilt[1]))
+    trace = []
+    while True:
+        obs, _, terminated, truncated, info = env.step(policy(obs))
+        trace.append((info["depth"], info["tip_lateral_error"], info["contact_force"], np.degrees(info["delta"])))
+        if terminated or truncated:
+            return info["is_success"], tilt_y, np.array(trace)
+
+
+def _span(values, scale=1.0):
+    v = np.asarray(values) * scale
+    return f"{v.min():.2f}-{v.max():.2f} (median {np.median(v):.2f})"
+
+
+env = gym.make("PPS-Insert-v0", clearance=2e-4)
+for spec in sys.argv[1:] or ["pretrained"]:
+    policy = make_policy(spec, env.unwrapped)
+    runs = [_episode(env, policy, seed) for seed in SEEDS]
+    missed = [t for ok, _, t in runs if not ok]
+    tilt_missed = [abs(y) for ok, y, _ in runs if not ok]
+    tilt_inserted = [abs(y) for ok, y, _ in runs if ok]
+    print(f"{spec}: {len(missed)} of {len(runs)} missed")
+    if missed:
+        print(f"  last depth {_span([t[-1, 0] for t in missed], 1e3)} mm; off the axis {_span([t[-1, 1] for t in missed], 1e3)} mm")
+        print(f"  force over the last 50 steps {_span([t[-50:, 2].mean() for t in missed])} N; last shape {_span([t[-1, 3] for t in missed])} deg")
+        print(f"  |hole tilt about y|: missed {np.mean(tilt_missed):.2f} deg, inserted {np.mean(tilt_inserted):.2f} deg (means)")
