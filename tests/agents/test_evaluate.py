@@ -58,11 +58,14 @@ def test_env_set_changes_the_episodes_and_the_summary_names_the_conditions(tmp_p
     assert [r["peak_force"] for r in changed] != [r["peak_force"] for r in default]
 
 
-def test_chunked_jobs_in_workers_give_the_episodes_of_one_process():
-    one = evaluate(["switch", "compliant"], 12, 778000, workers=1, keep_traces=0)
-    two = evaluate(["switch", "compliant"], 12, 778000, workers=2, keep_traces=0)
+def test_chunked_jobs_in_workers_give_the_episodes_of_one_process(monkeypatch):
+    import pps_agents.evaluate as evaluation
+
+    monkeypatch.setattr(evaluation, "CHUNK", 4)  # 6 episodes: chunks of 4 and 2, four jobs over two workers
+    one = evaluate(["switch", "compliant"], 6, 778000, workers=1, keep_traces=0)
+    two = evaluate(["switch", "compliant"], 6, 778000, workers=2, keep_traces=0)
     assert [(r["policy"], r["seed"]) for r in one] == [
-        (p, s) for p in ("switch", "compliant") for s in range(778000, 778012)
+        (p, s) for p in ("switch", "compliant") for s in range(778000, 778006)
     ]
     np.testing.assert_equal(one, two)  # NaN (no insertion time) counts as equal
 

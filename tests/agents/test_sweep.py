@@ -59,6 +59,18 @@ def test_bad_sweep_files_name_the_key(tmp_path, change, match):
         load_sweep(path)
 
 
+def _test_sweep(tmp_path: Path) -> Path:
+    """configs/sweeps/tiny.yaml cut for the tests: 2048 steps a trial (evaluations at 1024 and 2048) and
+    final evaluations of 2 episodes."""
+    data = yaml.safe_load(TINY.read_text())
+    data["n_timesteps"] = 2048
+    data["evaluation"] = {"episodes": 2, "seed": 3_000_000}
+    tmp_path.mkdir(parents=True, exist_ok=True)
+    path = tmp_path / "sweep.yaml"
+    path.write_text(yaml.safe_dump(data))
+    return path
+
+
 def fail_once(config, spec, out):
     """The trial function, except that seed 1's first attempt raises (as a crashed trial would)."""
     marker = Path(out) / f"failed_once_s{config['seed']}"
@@ -69,25 +81,26 @@ def fail_once(config, spec, out):
 
 
 def test_embedded_sweep_retries_a_failed_trial_reports_resumes_and_summarises(tmp_path):
-    spec = load_sweep(TINY)
-    results = run_sweep(spec, tmp_path, trainable=fail_once)
-    assert (tmp_path / "failed_once_s1").exists() and not results.errors
+    spec = load_sweep(_test_sweep(tmp_path / "in"))
+    out = tmp_path / "out"
+    results = run_sweep(spec, out, trainable=fail_once)
+    assert (out / "failed_once_s1").exists() and not results.errors
     finals = sorted(r.metrics["configuration"] + str(r.config["seed"]) for r in results)
     assert finals == ["default0", "default1"] and all(r.metrics["phase"] == "final" for r in results)
     for seed in (0, 1):  # ordinary pps-train runs, reporting at every evaluation
-        run = tmp_path / "runs" / f"default_s{seed}"
+        run = out / "runs" / f"default_s{seed}"
         for name in ("config.yaml", "model.zip", "vecnormalize.pkl", "eval_log.csv", "final_eval.csv", "tb"):
             assert (run / name).exists(), name
         assert len((run / "eval_log.csv").read_text().splitlines()) >= 1 + 2  # evaluations every 1024 steps
-    progress = [json.loads(line) for p in (tmp_path / "tune").glob("*/result.json") for line in p.open()]
+    progress = [json.loads(line) for p in (out / "tune").glob("*/result.json") for line in p.open()]
     assert sum(p["phase"] == "training" for p in progress) >= 4 and sum(p["phase"] == "final" for p in progress) == 2
-    assert (tmp_path / "scripted_eval.csv").read_text().count("\n") == 1 + 3 * 4
-    summary = write_summary(spec, tmp_path, "pps-sweep tiny").read_text()
+    assert (out / "scripted_eval.csv").read_text().count("\n") == 1 + 3 * 2
+    summary = write_summary(spec, out, "pps-sweep tiny").read_text()
     assert "`pps-sweep tiny`" in summary and "| default | 0 1 |" in summary and "switch (scripted)" in summary
-    assert (tmp_path / "learning_curves.png").exists() and (tmp_path / "summary.csv").exists()
+    assert (out / "learning_curves.png").exists() and (out / "summary.csv").exists()
     with pytest.raises(ValueError, match="holds a sweep already"):
-        run_sweep(spec, tmp_path)
-    again = run_sweep(spec, tmp_path, resume=True, trainable=fail_once)  # finished trials are kept, not rerun
+        run_sweep(spec, out)
+    again = run_sweep(spec, out, resume=True, trainable=fail_once)  # finished trials are kept, not rerun
     assert len(again) == 2 and not again.errors
 
 
@@ -138,10 +151,7 @@ def test_sweep_on_a_two_node_cluster_on_loopback(tmp_path):
             [ray, "start", "--address", address, "--node-ip-address", "127.0.0.1", *common],
             check=True, capture_output=True, env=env, timeout=120,
         )  # fmt: skip
-        sweep = tmp_path / "sweep.yaml"
-        data = yaml.safe_load(TINY.read_text())
-        data["evaluation"] = {"episodes": 2, "seed": 3_000_000}
-        sweep.write_text(yaml.safe_dump(data))
+        sweep = _test_sweep(tmp_path)
         done = subprocess.run(
             [str(Path(sys.executable).parent / "pps-sweep"), str(sweep), "--out", str(tmp_path / "out"),
              "--address", address],

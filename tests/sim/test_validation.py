@@ -1,9 +1,11 @@
-"""The issue's validation experiments, at the issue's sizes (about 30 s in all)."""
+"""The issue's validation experiments, at the issue's sizes (about 90 s in all)."""
 
 import math
 
 import numpy as np
+import pytest
 
+from pps_gym.sim import validate
 from pps_gym.sim.validate import (
     check_compliance,
     check_determinism,
@@ -28,8 +30,14 @@ def test_pose_at_gamma_60():
     assert max(out["pos_err"]) < 1e-4 and max(out["ang_err"]) < 0.01 and max(out["grav_err"]) < 2e-4
 
 
-def test_compliance_matches_the_6x6_model():
-    rows = check_compliance()
+@pytest.fixture(scope="module")
+def compliance_rows():
+    """The compliance experiment (about 30 s), run once for its test and the report's."""
+    return check_compliance()
+
+
+def test_compliance_matches_the_6x6_model(compliance_rows):
+    rows = compliance_rows
     assert len(rows) == 2 * 4 * 2
     for row in rows:
         mask = compared_terms(row)
@@ -69,10 +77,10 @@ def test_determinism():
     assert set(out) == {"two_instances_identical", "reset_replay_identical", "interleaved_identical", "moved"}
 
 
-def test_validation_report(tmp_path):
-    from pps_gym.sim.validate import main
-
-    assert main(["--out", str(tmp_path), "--cases", "3"]) == 0
+def test_validation_report(tmp_path, monkeypatch, compliance_rows):
+    # every experiment runs for the report, the compliance one as its own test ran it
+    monkeypatch.setattr(validate, "check_compliance", lambda: compliance_rows)
+    assert validate.main(["--out", str(tmp_path), "--cases", "3"]) == 0
     text = (tmp_path / "validation.md").read_text()
     assert "## 2. Compliance" in text and "interleaved identical: True" in text
     assert (tmp_path / "compliance.png").stat().st_size > 10_000
