@@ -297,11 +297,17 @@ class InsertTask:
         self._hole = self.holes[clearance]
         self.rules.clearance = clearance
 
-    def hole_state(self, tip: Array) -> tuple[float, float]:
-        """True (tip lateral distance to the hole axis, depth below the hole top along the axis), m."""
+    def axis_offset(self, tip: Array) -> tuple[Array, float]:
+        """True (offset (3,) of ``tip`` from the hole axis, perpendicular to it; depth below the hole top
+        along the axis), m, in the world frame."""
         v = tip - self._hole_pos
         along = float(v @ self._hole_axis)
-        return float(np.linalg.norm(v - along * self._hole_axis)), -along
+        return v - along * self._hole_axis, -along
+
+    def hole_state(self, tip: Array) -> tuple[float, float]:
+        """True (tip lateral distance to the hole axis, depth below the hole top along the axis), m."""
+        offset, depth = self.axis_offset(tip)
+        return float(np.linalg.norm(offset)), depth
 
     @property
     def in_free_space(self) -> bool:

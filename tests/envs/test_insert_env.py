@@ -261,3 +261,14 @@ def test_each_drawn_clearance_has_a_hole_body_of_its_geometry():
         built = [shape[3] for shape in client.getCollisionShapeData(sim.fixtures[name], -1)]  # box dimensions, m
         np.testing.assert_allclose(sorted(map(tuple, built)), sorted(tuple(2 * np.array(h)) for h in spec.half_extents))
     env.close()
+
+
+def test_axis_offset_is_the_tips_perpendicular_offset_behind_the_info(env):
+    env.reset(seed=31)
+    _, _, _, _, info = env.step(np.zeros(4, np.float32))
+    unwrapped = env.unwrapped
+    tip, _ = unwrapped.robot.sim.peg_tip()
+    offset, depth = unwrapped.task.axis_offset(tip)
+    _, hole_rot = unwrapped.robot.sim.fixture_frame(unwrapped.task._hole)
+    assert abs(offset @ hole_rot[:, 2]) < 1e-12  # perpendicular to the hole axis
+    assert np.linalg.norm(offset) == info["tip_lateral_error"] and depth == info["depth"]

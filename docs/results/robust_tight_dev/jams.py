@@ -25,16 +25,16 @@ def _episode(env, policy, seed):
     trace = []
     while True:
         obs, _, terminated, truncated, info = env.step(policy(obs))
-        off = _offset(env.unwrapped.task)
+        off = _offset(env.unwrapped)
         trace.append((info["depth"], info["tip_lateral_error"], info["contact_force"], np.degrees(info["delta"]), *off))
         if terminated or truncated:
             return info["is_success"], tilt_y, np.array(trace)
 
 
-def _offset(task):
+def _offset(unwrapped):
     """The tip's offset from the hole axis along x and y (m): the mechanism is compliant along x only."""
-    v = task._tip - task._hole_pos
-    lateral = v - (v @ task._hole_axis) * task._hole_axis
+    tip, _ = unwrapped.robot.sim.peg_tip()
+    lateral, _ = unwrapped.task.axis_offset(tip)
     return abs(lateral[0]), abs(lateral[1])
 
 
