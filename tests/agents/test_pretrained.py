@@ -27,6 +27,17 @@ def test_shipped_policy_is_the_robust_fine_tuning_of_the_default_config():
     assert demo == 0 and 0 < ppo <= saved["PPS-Insert-v0"]["n_timesteps"] + 2048  # PPO rounds up to a rollout
 
 
+def test_shipped_policy_records_its_whole_budget():
+    """The base's steps (its demonstrations and PPO) are in init_from.yaml, so the budget target is checked."""
+    from pps_agents.evaluate import TARGET_BUDGET, _budget_check, source_steps
+
+    demo, ppo = training_steps("pretrained")
+    assert source_steps("pretrained") == 21_313 + 978_944  # the base's pretrain.yaml and model.zip, a7a8f5c
+    text, met = _budget_check("pretrained", demo, ppo)
+    assert met and demo + ppo + source_steps("pretrained") <= TARGET_BUDGET
+    assert "of the policy it was fine-tuned from" in text
+
+
 def test_shipped_policy_normalises_through_sb3s_vecnormalize():
     import gymnasium as gym
     from stable_baselines3.common.vec_env import VecNormalize
