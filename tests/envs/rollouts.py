@@ -2,7 +2,8 @@
 
 ``python -m tests.envs.rollouts --write`` records them into ``tests/envs/data/insert_rollouts.npz``: only
 when the env's behaviour is meant to change (say so in the commit). ``test_insert_regression.py`` checks
-that the env still produces them exactly, so refactors cannot change the task unnoticed.
+that the env still produces them (bit for bit on the CPU that recorded them, to a tight tolerance on
+others), so refactors cannot change the task unnoticed.
 """
 
 from __future__ import annotations
