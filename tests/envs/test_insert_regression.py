@@ -1,7 +1,8 @@
 """PPS-Insert-v0 keeps its behaviour: seeded rollouts equal those recorded before a refactor.
 
-On the machine that recorded them they are equal bit for bit. On another CPU numpy's and torch's
-vectorised kernels round the last bits differently: on 2026-12-17 (an AMD EPYC) the scripted and random
+On the machine that recorded them they are equal bit for bit. On another CPU the math libraries
+(numpy, the C library, torch) pick other kernels for its instruction set and round the last bits
+differently: on 2026-12-17 (an AMD EPYC) the scripted and random
 cases differed by at most 1.4e-11 of each array's largest magnitude, and the shipped policy's, whose
 float32 network carries such differences on through its actions, by 9.5e-7. So floats are compared to a
 tolerance relative to the array's scale, 70x and 10x those; episode lengths, ends and flags exactly.
