@@ -12,7 +12,7 @@ seeds: [0, 1, 2]
 variants:
   start_shapes:
     env_kwargs.start_shapes: [0.0349066, 0.0872665, 0.1745329, 0.3490659, 0.5235988, 0.7853982, 1.0471976, 1.3089969, 1.5707963]
-cpus_per_trial: 2          # one trial at a time on both cores: 1 M steps in about 30 min at 2026-12-17 speed, against about 58 with 1 CPU (an in-process vec env)
+cpus_per_trial: 2          # one trial at a time on both cores (a pinned vec env): 477 env steps/s on 2026-12-17, against 288 with 1 CPU (envs in-process)
 max_failures: 2
 evaluation: {episodes: 200, seed: 4000000}   # held-out seeds, used by no other sweep or figure
 baseline: start_shapes

@@ -32,9 +32,10 @@ def test_shipped_policy_records_its_whole_budget():
     from pps_agents.evaluate import TARGET_BUDGET, _budget_check, source_steps
 
     demo, ppo = training_steps("pretrained")
-    assert source_steps("pretrained") == 21_313 + 978_944  # the base's pretrain.yaml and model.zip, a7a8f5c
+    base = source_steps("pretrained")
+    assert base == 21_313 + 978_944  # the base's pretrain.yaml and model.zip, a7a8f5c
     text, met = _budget_check("pretrained", demo, ppo)
-    assert met and demo + ppo + source_steps("pretrained") <= TARGET_BUDGET
+    assert met and demo + ppo + base <= TARGET_BUDGET
     assert "of the policy it was fine-tuned from" in text
 
 
