@@ -59,7 +59,7 @@ sweep-warm-start: $(STAMP)
 sweep-scratch: $(STAMP)
 	$(VENV)/bin/pps-sweep configs/sweeps/scratch.yaml --out out/sweep_scratch
 
-## sweep-scratch-seeds: PPO from scratch (configs/ppo_insert_scratch.yaml) over training seeds 0-2 at 1 M steps, into out/sweep_scratch_seeds
+## sweep-scratch-seeds: PPO from scratch (configs/ppo_insert_scratch.yaml) with every episode at 60 deg, as until 2026-12-17, over training seeds 0-2 at 1 M steps, into out/sweep_scratch_seeds
 sweep-scratch-seeds: $(STAMP)
 	$(VENV)/bin/pps-sweep configs/sweeps/scratch_seeds.yaml --out out/sweep_scratch_seeds
 
@@ -71,7 +71,7 @@ sweep-scratch-target: $(STAMP)
 sweep-scratch-force: $(STAMP)
 	$(VENV)/bin/pps-sweep configs/sweeps/scratch_force.yaml --out out/sweep_scratch_force
 
-## sweep-scratch-start-shape: ablation, the same with every training episode starting at a random shape in [2, 90] deg (env_kwargs.start_shapes), into out/sweep_scratch_start_shape
+## sweep-scratch-start-shape: the from-scratch config as it is (every training episode starting at a random shape in [2, 90] deg, env_kwargs.start_shapes) over training seeds 0-2 at 1 M steps, into out/sweep_scratch_start_shape
 sweep-scratch-start-shape: $(STAMP)
 	$(VENV)/bin/pps-sweep configs/sweeps/scratch_start_shape.yaml --out out/sweep_scratch_start_shape
 

@@ -3,9 +3,14 @@
 # (pps_agents.callbacks.CurriculumCallback): training starts with the hole straight below the tip and a
 # success depth of 2 mm, and each stage (+0.1) widens the hole's offsets, tilt, estimate noise and
 # disturbances and deepens the success depth towards 15 mm, whenever 70 % of the last 200 training
-# episodes succeed; evaluation always runs the full task. The learning rate decays linearly to 0 (rl-zoo3's
-# lin_3e-4); the training evaluations (50 episodes) pick nothing. Not the shipped policy (see the README).
-# The first from-scratch results (2026-12-15) used a constant 3e-4 and 20 evaluation episodes.
+# episodes succeed; evaluation always runs the full task. Every training episode starts at one of nine
+# shapes from 2 to 90 deg, drawn uniformly (env_kwargs.start_shapes, rad: 2, 5, 10, 20, 30, 45, 60, 75,
+# 90 deg), so that every seed meets contact at compliant shapes early; the training evaluations start at
+# 60 deg, as the task does. The learning rate decays linearly to 0 (rl-zoo3's lin_3e-4); the training
+# evaluations (50 episodes) pick nothing. Not the shipped policy (see the README).
+# History: the first from-scratch results (2026-12-15) used a constant 3e-4 and 20 evaluation episodes;
+# until 2026-12-17 every episode started at 60 deg (the sweeps of that config set env_kwargs.start_shapes
+# to null).
 PPS-Insert-v0:
   n_envs: 16
   n_timesteps: 1000000
@@ -37,6 +42,7 @@ PPS-Insert-v0:
     window: 200
   env_kwargs:
     control_mode: pose
+    start_shapes: [0.0349066, 0.0872665, 0.1745329, 0.3490659, 0.5235988, 0.7853982, 1.0471976, 1.3089969, 1.5707963]
   vec_env: pinned
   eval_freq: 50000
   eval_episodes: 50

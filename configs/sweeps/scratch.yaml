@@ -7,7 +7,7 @@ base_config: ppo_insert_scratch.yaml
 n_timesteps: 800000
 seeds: [1, 2]
 variants:
-  default: {hyperparameters.learning_rate: 0.0003, eval_episodes: 20}
+  default: {hyperparameters.learning_rate: 0.0003, eval_episodes: 20, env_kwargs.start_shapes: null}   # every episode at 60 deg, as then
 cpus_per_trial: 1
 max_failures: 2
 evaluation: {episodes: 200, seed: 3200000}   # held-out seeds, used by no other sweep or figure

@@ -9,7 +9,7 @@ base_config: ppo_insert_scratch.yaml
 n_timesteps: 1000000
 seeds: [0, 1, 2]
 variants:
-  force_1: {env_kwargs.reward_weights: {force: 1.0}}
+  force_1: {env_kwargs.reward_weights: {force: 1.0}, env_kwargs.start_shapes: null}   # at 60 deg, as then
 cpus_per_trial: 1
 max_failures: 2
 evaluation: {episodes: 200, seed: 3500000}   # held-out seeds, shared only with the ablations of this config

@@ -5,6 +5,8 @@
 base_config: ppo_insert_scratch.yaml
 n_timesteps: 1000000
 seeds: [0, 1, 2]
+variants:
+  default: {env_kwargs.start_shapes: null}   # every episode at 60 deg, as the config was then
 cpus_per_trial: 1
 max_failures: 2
 evaluation: {episodes: 200, seed: 3300000}   # held-out seeds, used by no other sweep or figure

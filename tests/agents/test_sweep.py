@@ -187,3 +187,21 @@ def test_every_shipped_sweep_file_loads(name):
 
     spec = load_sweep(REPO / "configs" / "sweeps" / name)
     check_seeds_disjoint(spec)
+
+
+def test_the_sweeps_of_the_60_deg_config_still_start_at_60_deg():
+    """The from-scratch config gained start shapes on 2026-12-17; the sweeps run before must still make the
+    trials they reported, and those after train with the config's start shapes."""
+    from pps_agents.sweep import trial_config
+
+    from pps_gym.envs.robot import SHAPE_RANGE
+
+    def start_shapes(name: str) -> list[object | None]:
+        spec = load_sweep(REPO / "configs" / "sweeps" / f"{name}.yaml")
+        return [trial_config(spec, v, {})["env_kwargs"].get("start_shapes") for v in spec.variants.values()]
+
+    for name in ("scratch", "scratch_seeds", "scratch_target", "scratch_force"):
+        assert start_shapes(name) == [None], name
+    for name in ("scratch_start_shape", "scratch_ablation"):
+        (shapes,) = start_shapes(name)
+        assert len(shapes) == 9 and (min(shapes), max(shapes)) == pytest.approx(SHAPE_RANGE, abs=1e-6), name
