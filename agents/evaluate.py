@@ -449,7 +449,8 @@ def _parse(argv: list[str] | None) -> tuple[argparse.Namespace, dict[str, Any]]:
         nargs="+",
         help="the task's scripted policies (PPS-Insert-v0: stiff, compliant, switch; PPS-Flush-v0: the same and "
         "stiff_active; PPS-Track-v0: stiff, compliant), 'pretrained' (the shipped PPS-Insert-v0 policy), pps-train "
-        "run directories and rl-zoo3 experiment folders",
+        "run directories, their checkpoints (RUN@STEPS, e.g. runs/ppo_insert@300000) and rl-zoo3 experiment folders; "
+        "any trained policy with ':stochastic' samples its actions",
     )
     parser.add_argument("--env-id", default=INSERT_ID, help=f"the task (default {INSERT_ID})")
     parser.add_argument("--episodes", type=int, default=200)

@@ -1,7 +1,8 @@
 """Policies that pps-eval runs: the scripted shape policies and saved PPO runs (pps-train or rl-zoo3).
 
 A saved run is found from a spec: ``pretrained`` (the shipped policy, package data), a pps-train run
-directory (``model.zip``, ``vecnormalize.pkl``) or an rl-zoo3 experiment folder
+directory (``model.zip``, ``vecnormalize.pkl``), one of its checkpoints (``RUN@STEPS``: the policy after
+STEPS env steps) or an rl-zoo3 experiment folder
 (``ppo/PPS-Insert-v0_1``: ``PPS-Insert-v0.zip`` and ``PPS-Insert-v0/vecnormalize.pkl``). A trained
 spec followed by ``:stochastic`` (e.g. ``pretrained:stochastic``) samples its actions from the policy's
 Gaussian, seeded per episode, instead of acting with its mean.
@@ -17,9 +18,10 @@ import numpy as np
 
 from .baselines import POLICIES
 from .resources import package_path
-from .train import ENV_ID
+from .train import ENV_ID, checkpoints
 
 __all__ = [
+    "CHECKPOINT_SEPARATOR",
     "EXPLORATION_ENV_KWARGS",
     "POLICY_INTERFACE",
     "PRETRAINED",
@@ -38,6 +40,8 @@ PRETRAINED = package_path("pretrained")
 #: after a trained-policy spec: act by sampling the policy's action distribution (as PPO does in training;
 #: rl-zoo3's ``enjoy --stochastic``) instead of with its mean (SB3's ``deterministic=True``, the default)
 STOCHASTIC_SUFFIX = ":stochastic"
+#: between a pps-train run directory and a checkpoint's env steps: ``runs/x@300000`` (rl-zoo3's --load-checkpoint)
+CHECKPOINT_SEPARATOR = "@"
 #: the sampling noise's stream, beside the episode seed: independent of the env's draws from that seed
 SAMPLING_STREAM = 0x5A3D
 
@@ -70,6 +74,8 @@ def find_run(spec: str) -> SavedRun:
     spec, stochastic = parse_spec(spec)
     if stochastic and spec in POLICIES:
         raise ValueError(f"policy {spec + STOCHASTIC_SUFFIX!r}: only a trained policy acts stochastically")
+    if CHECKPOINT_SEPARATOR in spec and not Path(spec).exists():
+        return _find_checkpoint(spec)
     folder = PRETRAINED if spec == "pretrained" else Path(spec)
     layouts = (  # (model, statistics): pps-train, then rl-zoo3
         (folder / "model.zip", folder / "vecnormalize.pkl"),
@@ -82,6 +88,20 @@ def find_run(spec: str) -> SavedRun:
         f"policy {spec!r} is neither one of {list(POLICIES)}, nor 'pretrained', nor a run directory with "
         f"model.zip (pps-train) or {ENV_ID}.zip (rl-zoo3)"
     )
+
+
+def _find_checkpoint(spec: str) -> SavedRun:
+    """``RUN@STEPS``: pps-train run RUN's checkpoint after STEPS env steps (``checkpoints/ppo_<STEPS>_steps.zip``
+    and its normalisation), evaluated with RUN's ``config.yaml`` like the run itself."""
+    folder, _, steps = spec.rpartition(CHECKPOINT_SEPARATOR)
+    found = checkpoints(Path(folder))
+    if not steps.isdigit() or int(steps) not in found:
+        raise ValueError(
+            f"policy {spec!r}: STEPS in RUN{CHECKPOINT_SEPARATOR}STEPS must be one of the checkpoints in "
+            f"{Path(folder) / 'checkpoints'}: {sorted(found) or 'none'}"
+        )
+    model, stats = found[int(steps)]
+    return SavedRun(Path(folder), model, stats)
 
 
 #: the env kwargs that say what a trained policy's actions mean (its interface to the robot); a trained
@@ -104,7 +124,7 @@ def trained_env_kwargs(spec: str) -> dict[str, Any]:
     except ValueError:
         return {}
     saved = run.folder / "config.yaml"
-    if run.model.name != "model.zip" or not saved.exists():
+    if run.model.name == f"{ENV_ID}.zip" or not saved.exists():
         return {}
     trained = saved_run_config(saved)[1].get("env_kwargs") or {}
     return {key: trained[key] for key in POLICY_INTERFACE if key in trained}

@@ -304,11 +304,17 @@ def _scripted(spec: SweepSpec, out: Path) -> Path:
     return path
 
 
+def unfinished_trials(results: Any) -> list[Any]:
+    """The trials of a ``ResultGrid`` that errored or stopped (e.g. by Ctrl-C) before their final report."""
+    return [r for r in results if r.error is not None or (r.metrics or {}).get("phase") != "final"]
+
+
 def run_sweep(
     spec: SweepSpec, out: Path, address: str | None = None, resume: bool = False, trainable: Any = run_trial
 ) -> Any:
     """Run (or ``resume``) the sweep into ``out`` on embedded Ray or the cluster at ``address``; returns
-    Tune's ``ResultGrid``. ``trainable`` is the trial function (``run_trial``)."""
+    Tune's ``ResultGrid``. ``trainable`` is the trial function (``run_trial``). The scripted policies are
+    evaluated only once every trial has finished, so an interrupted sweep stops at once."""
     import ray
 
     out = out.resolve()
@@ -319,7 +325,8 @@ def run_sweep(
         tuner = _tuner(spec, out, resume, trainable)
         (out / "sweep.yaml").write_text(yaml.safe_dump(asdict(spec), sort_keys=False))
         results = tuner.fit()
-        _scripted(spec, out)
+        if not unfinished_trials(results):  # fit() also returns normally after Ctrl-C
+            _scripted(spec, out)
     finally:
         ray.shutdown()
     return results
@@ -345,7 +352,7 @@ def main(argv: list[str] | None = None) -> int:
         parser.error(str(exc))
     command = " ".join(["pps-sweep", *(argv if argv is not None else sys.argv[1:])])
     summary = write_summary(spec, args.out.resolve(), command)
-    unfinished = [r for r in results if r.error is not None or (r.metrics or {}).get("phase") != "final"]
+    unfinished = unfinished_trials(results)
     print(f"wrote {summary}")
     if unfinished:
         print(f"{len(unfinished)} trial(s) did not finish; continue: pps-sweep {args.sweep} --out {args.out} --resume")

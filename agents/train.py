@@ -158,18 +158,26 @@ def hyperparameters(hp: dict[str, Any]) -> dict[str, Any]:
     return out
 
 
+#: a checkpoint's model in a run's ``checkpoints/`` (SB3's CheckpointCallback with ``name_prefix`` "ppo")
+CHECKPOINT_NAME = re.compile(r"ppo_(\d+)_steps\.zip")
+
+
+def checkpoints(run: Path) -> dict[int, tuple[Path, Path | None]]:
+    """A run's checkpoints by env steps: ``checkpoints/ppo_<N>_steps.zip`` and its normalisation stats (or None)."""
+    found: dict[int, tuple[Path, Path | None]] = {}
+    for p in (run / "checkpoints").glob("ppo_*_steps.zip"):
+        if m := CHECKPOINT_NAME.fullmatch(p.name):
+            stats = run / "checkpoints" / f"ppo_vecnormalize_{m.group(1)}_steps.pkl"
+            found[int(m.group(1))] = (p, stats if stats.exists() else None)
+    return found
+
+
 def latest_checkpoint(run: Path) -> tuple[Path, Path | None]:
     """Newest ``checkpoints/ppo_<N>_steps.zip`` of a run and its normalisation stats."""
-    found = []
-    for p in (run / "checkpoints").glob("ppo_*_steps.zip"):
-        m = re.fullmatch(r"ppo_(\d+)_steps\.zip", p.name)
-        if m:
-            found.append((int(m.group(1)), p))
+    found = checkpoints(run)
     if not found:
         raise FileNotFoundError(f"no checkpoint in {run / 'checkpoints'} to resume from")
-    steps, path = max(found)
-    stats = run / "checkpoints" / f"ppo_vecnormalize_{steps}_steps.pkl"
-    return path, stats if stats.exists() else None
+    return found[max(found)]
 
 
 def _pretrain(model: Any, venv: Any, cfg: dict[str, Any], run: Path, seed: int) -> None:

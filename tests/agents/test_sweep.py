@@ -18,7 +18,7 @@ import numpy as np
 import pytest
 import yaml
 from pps_agents.stats import improvement_estimate, iqm, iqm_estimate, probability_of_improvement
-from pps_agents.sweep import load_sweep, run_sweep, run_trial
+from pps_agents.sweep import load_sweep, run_sweep, run_trial, unfinished_trials
 from pps_agents.sweep_report import write_summary
 
 REPO = Path(__file__).resolve().parents[2]
@@ -102,6 +102,27 @@ def test_embedded_sweep_retries_a_failed_trial_reports_resumes_and_summarises(tm
         run_sweep(spec, out)
     again = run_sweep(spec, out, resume=True, trainable=fail_once)  # finished trials are kept, not rerun
     assert len(again) == 2 and not again.errors
+
+
+def always_fails(config, spec, out):
+    """A trial that crashes on every attempt."""
+    raise RuntimeError("injected failure")
+
+
+def stops_before_final(config, spec, out):
+    """A trial that ends after a training report without its final one, as an interrupted trial does."""
+    from ray import tune
+
+    tune.report({"phase": "training", "timesteps": 0})
+
+
+@pytest.mark.parametrize("trainable", [always_fails, stops_before_final])
+def test_a_sweep_with_unfinished_trials_does_not_evaluate_the_scripted_policies(tmp_path, trainable):
+    spec = replace(load_sweep(_test_sweep(tmp_path / "in")), max_failures=0)
+    out = tmp_path / "out"
+    results = run_sweep(spec, out, trainable=trainable)
+    assert len(unfinished_trials(results)) == 2
+    assert not (out / "scripted_eval.csv").exists()
 
 
 def _free_port() -> int:

@@ -46,6 +46,12 @@ def test_train_resume_evaluate_end_to_end(tmp_path):
     assert [r["policy"] for r in rows] == ["stiff", "stiff", str(run), str(run)]
     table = summary(rows)
     assert "| stiff | 2 |" in table and "| run | 2 |" in table
+    last = evaluate([f"{run}@1536"], episodes=2, seed=123, workers=1)  # the last checkpoint is the final policy
+    assert [(r["success"], r["peak_force"]) for r in last] == [(r["success"], r["peak_force"]) for r in rows[2:]]
+    first = evaluate([f"{run}@512"], episodes=2, seed=123, workers=1)
+    assert [r["policy"] for r in first] == [f"{run}@512"] * 2
+    with pytest.raises(ValueError, match=r"STEPS .* must be one of the checkpoints in .*: \[512, 1024, 1536\]"):
+        evaluate([f"{run}@1000"], episodes=1, seed=123, workers=1)
     out = tmp_path / "eval"
     assert eval_main(["stiff", "--episodes", "1", "--workers", "1", "--out", str(out)]) == 0
     for name in ("episodes.csv", "summary.md", "traces.png", "success_vs_force.png"):
@@ -256,11 +262,13 @@ def test_a_trained_policy_is_evaluated_under_the_evaluation_conditions_not_its_t
     from pps_agents.evaluate import _close_cached, _env_and_policy
     from pps_agents.policies import trained_env_kwargs
 
-    cfg = apply_overrides(load_train_config(), [*SMALL, "n_envs=1", "n_timesteps=256", "pretrain=null"])
+    small = [*SMALL, "n_envs=1", "n_timesteps=256", "checkpoint_freq=256", "pretrain=null"]
+    cfg = apply_overrides(load_train_config(), small)
     overrides = ["env_kwargs.randomisation={friction: [0.8, 1.0]}", "env_kwargs.reward_weights={force: 1.0}"]
     run = tmp_path / "dr"
     train(apply_overrides(cfg, [*overrides, "env_kwargs.control_mode=pose"]), run, 0, progress_bar=False)
     assert trained_env_kwargs(str(run)) == {"control_mode": "pose"}
+    assert trained_env_kwargs(f"{run}@256") == {"control_mode": "pose"}  # a checkpoint acts as its run does
     env, _ = _env_and_policy(str(run), {}, "PPS-Insert-v0")
     try:
         assert env.unwrapped.robot.control_mode == "pose"
