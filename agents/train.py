@@ -43,6 +43,10 @@ from .pretrain import DEMO_SEED, RECORD, collect_demonstrations, demo_steps, war
 __all__ = ["TrainingRun", "prepare", "learn", "train", "main", "latest_checkpoint"]
 
 ENV_ID = "PPS-Insert-v0"  # the default task
+#: the name prefix of a run's checkpoints (SB3's CheckpointCallback): ``checkpoints/ppo_<N>_steps.zip`` and
+#: ``ppo_vecnormalize_<N>_steps.pkl``
+CHECKPOINT_PREFIX = "ppo"
+CHECKPOINT_NAME = re.compile(rf"{CHECKPOINT_PREFIX}_(\d+)_steps\.zip")
 
 
 def make_id(env_id: str) -> str:
@@ -75,7 +79,7 @@ def _callbacks(cfg: dict[str, Any], run: Path, eval_env: Any, on_evaluation: Cal
         CheckpointCallback(
             save_freq=max(cfg["checkpoint_freq"] // n_envs, 1),
             save_path=str(run / "checkpoints"),
-            name_prefix="ppo",
+            name_prefix=CHECKPOINT_PREFIX,
             save_vecnormalize=True,
         ),
     ]
@@ -158,16 +162,12 @@ def hyperparameters(hp: dict[str, Any]) -> dict[str, Any]:
     return out
 
 
-#: a checkpoint's model in a run's ``checkpoints/`` (SB3's CheckpointCallback with ``name_prefix`` "ppo")
-CHECKPOINT_NAME = re.compile(r"ppo_(\d+)_steps\.zip")
-
-
 def checkpoints(run: Path) -> dict[int, tuple[Path, Path | None]]:
     """A run's checkpoints by env steps: ``checkpoints/ppo_<N>_steps.zip`` and its normalisation stats (or None)."""
     found: dict[int, tuple[Path, Path | None]] = {}
-    for p in (run / "checkpoints").glob("ppo_*_steps.zip"):
+    for p in (run / "checkpoints").glob(f"{CHECKPOINT_PREFIX}_*_steps.zip"):
         if m := CHECKPOINT_NAME.fullmatch(p.name):
-            stats = run / "checkpoints" / f"ppo_vecnormalize_{m.group(1)}_steps.pkl"
+            stats = run / "checkpoints" / f"{CHECKPOINT_PREFIX}_vecnormalize_{m.group(1)}_steps.pkl"
             found[int(m.group(1))] = (p, stats if stats.exists() else None)
     return found
 
