@@ -4,7 +4,7 @@ VENV   := .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
 
-.PHONY: demo test lint bench profile-train fuzz media sweep-seeds sweep-warm-start sweep-scratch sweep-scratch-seeds sweep-scratch-target sweep-scratch-force sweep-scratch-start-shape sweep-scratch-ablation sweep-scratch-pose-ablation reproduce validate baselines suite-baselines robustness train train-robust train-robust-clearance train-robust-force train-robust-peak train-robust-tight ship install clean
+.PHONY: demo test lint bench profile-train fuzz media sweep-seeds sweep-warm-start sweep-scratch sweep-scratch-seeds sweep-scratch-target sweep-scratch-force sweep-scratch-start-shape sweep-scratch-ablation sweep-scratch-pose-ablation sweep-scratch-pose-ablation-1m reproduce validate baselines suite-baselines robustness train train-robust train-robust-clearance train-robust-force train-robust-peak train-robust-tight ship install clean
 
 # torch first, pinned to the CPU build on disk: a bare `torch` requirement would fetch a CUDA build.
 # Xvfb (Debian's xvfb) is the virtual display of the GUI tests; it is installed when missing (as root).
@@ -82,6 +82,10 @@ sweep-scratch-ablation: $(STAMP)
 ## sweep-scratch-pose-ablation: the from-scratch config in actuator control, seeds 0-1, 300 000 steps, into out/sweep_scratch_pose_ablation
 sweep-scratch-pose-ablation: $(STAMP)
 	$(VENV)/bin/pps-sweep configs/sweeps/scratch_pose_ablation.yaml --out out/sweep_scratch_pose_ablation
+
+## sweep-scratch-pose-ablation-1m: the same at the config's budget, 1 M steps, evaluated on the config's held-out block, into out/sweep_scratch_pose_ablation_1m
+sweep-scratch-pose-ablation-1m: $(STAMP)
+	$(VENV)/bin/pps-sweep configs/sweeps/scratch_pose_ablation_1m.yaml --out out/sweep_scratch_pose_ablation_1m
 
 ## fuzz: 1 M physics steps of adversarial input in both control modes, every step checked (about 2 min)
 fuzz: $(STAMP)
