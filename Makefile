@@ -4,7 +4,7 @@ VENV   := .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
 
-.PHONY: demo test lint bench profile-train fuzz media sweep-seeds sweep-warm-start sweep-scratch sweep-scratch-seeds sweep-scratch-target sweep-scratch-force sweep-scratch-start-shape sweep-scratch-ablation sweep-scratch-pose-ablation sweep-scratch-pose-ablation-1m reproduce validate baselines suite-baselines robustness train train-robust train-robust-clearance train-robust-force train-robust-peak train-robust-tight ship install clean
+.PHONY: demo test lint bench profile-train fuzz media sweep-seeds sweep-warm-start sweep-scratch sweep-scratch-seeds sweep-scratch-target sweep-scratch-force sweep-scratch-start-shape sweep-scratch-ablation sweep-scratch-pose-ablation sweep-scratch-pose-ablation-1m reproduce validate baselines suite-baselines robustness train train-early train-robust train-robust-clearance train-robust-force train-robust-peak train-robust-tight ship install clean
 
 # torch first, pinned to the CPU build on disk: a bare `torch` requirement would fetch a CUDA build.
 # Xvfb (Debian's xvfb) is the virtual display of the GUI tests; it is installed when missing (as root).
@@ -24,10 +24,10 @@ $(BENCH_STAMP): $(STAMP)
 	touch $(BENCH_STAMP)
 
 ## demo: the main job on defaults: the paper reproduction into out/demo, then the shipped PPO policy
-## against the three scripted shape policies on 200 fresh seeded episodes each, report in out/demo/eval
+## against the four scripted shape policies on 200 fresh seeded episodes each, report in out/demo/eval
 demo: $(STAMP)
 	$(PY) -m pps_gym.maps --out out/demo
-	$(PY) -m pps_agents.evaluate pretrained stiff compliant switch --episodes 200 --out out/demo/eval
+	$(PY) -m pps_agents.evaluate pretrained stiff compliant switch early_switch --episodes 200 --out out/demo/eval
 
 ## test: lint, type-check the core, run the test suite
 test: $(STAMP)
@@ -119,6 +119,10 @@ robustness: $(STAMP)
 ## train: the shipped policy from configs/ppo_insert.yaml into runs/ppo_insert (see the README for the time)
 train: $(STAMP)
 	$(PY) -m pps_agents.train --run-dir runs/ppo_insert
+
+## train-early: the warm start from early_switch, friction in [0.2, 1.0] (configs/ppo_insert_early.yaml) into runs/ppo_insert_early
+train-early: $(STAMP)
+	$(PY) -m pps_agents.train --config configs/ppo_insert_early.yaml --run-dir runs/ppo_insert_early
 
 ## train-robust: fine-tune runs/ppo_insert with friction randomised in [0.2, 1.0] (configs/ppo_insert_robust.yaml) into runs/ppo_insert_robust
 train-robust: $(STAMP)

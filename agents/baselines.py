@@ -7,7 +7,13 @@ target moves along the measured lateral contact force), and differ only in the b
 - ``stiff``: delta held at 60 deg (star shape) throughout;
 - ``compliant``: delta held near the singular shape (3 deg) throughout;
 - ``switch``: 60 deg in free space, 3 deg from the first contact (F/T force along the hole axis
-  above 1.5 N) on.
+  above 1.5 N) on;
+- ``early_switch``: 60 deg in free space, 3 deg from the approach height on (4 mm above the hole top):
+  it descends from there only once the shape has arrived, so the peg touches in the compliant shape, and
+  its lateral admittance yields 3.3 times as readily. Both were tuned on development seeds 2400-2439
+  (``docs/results/admittance_dev/``) to lower the peak contact force, which is the peg pressing sideways
+  against the chamfer and the wall (the admittance relieves it) and a shape still turning when the peg
+  touches. The three reference policies keep the gain of every figure before it.
 """
 
 from __future__ import annotations
@@ -18,6 +24,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from pps_gym.core import InfeasiblePoseError, inverse_position, tool_inverse
+from pps_gym.core.checks import check_range
 from pps_gym.core.rotations import euler_zyx
 from pps_gym.envs import OBS_LAYOUT
 from pps_gym.envs.thresholds import COMPLIANT_TARGET, STAR_SHAPE
@@ -28,15 +35,18 @@ __all__ = ["POLICIES", "ScriptedPolicy"]
 
 Array = NDArray[np.float64]
 STIFF, COMPLIANT = STAR_SHAPE, COMPLIANT_TARGET  # rad: the shapes the scripted policies hold
-POLICIES = ("stiff", "compliant", "switch")
+POLICIES = ("stiff", "compliant", "switch", "early_switch")
 APPROACH_HEIGHT = 0.004  # m above the hole top before descending
 DESCENT_SPEED = 0.008  # m/s along the hole axis
 FINAL_DEPTH = 0.022  # m
 SENSED_CONTACT_FORCE = 1.5  # N along the hole axis on the F/T sensor: the scripted policies sense contact
 PUSH_FORCE = 30.0  # N: descend only below it
 RETREAT_FORCE = 40.0  # N: back off above it
-ADMITTANCE = 6e-5  # m per N per control step, lateral
+ADMITTANCE = 6e-5  # m per N per control step, lateral: stiff, compliant and switch
+EARLY_ADMITTANCE = 2e-4  # m per N per control step, lateral: early_switch
+ADMITTANCE_RANGE = (0.0, 1e-3)  # m per N per control step; above about 5e-4 the target chases the noise
 SETTLE = 8  # control steps to wait above the hole for the lateral error to settle
+SHAPE_SETTLED = 0.02  # rad: early_switch descends from the approach height once delta is this close to its target
 
 
 def _get(obs: Array, name: str) -> Array:
@@ -48,9 +58,14 @@ class ScriptedPolicy(ScriptedBase):
 
     kinds = POLICIES
 
-    def __init__(self, kind: str, env: Any) -> None:
+    def __init__(self, kind: str, env: Any, *, admittance: float | None = None) -> None:
+        """``admittance``: lateral admittance gain (m per N per control step, in ``ADMITTANCE_RANGE``);
+        None for the kind's own (``EARLY_ADMITTANCE`` for ``early_switch``, else ``ADMITTANCE``)."""
         super().__init__(kind, env)
         self.tool = env.unwrapped.robot.tool.copy()
+        if admittance is None:
+            admittance = EARLY_ADMITTANCE if kind == "early_switch" else ADMITTANCE
+        self.admittance = check_range("admittance", admittance, *ADMITTANCE_RANGE)
 
     def reset(self, obs: Array) -> None:
         self.start(float(_get(obs, "delta")[0]))
@@ -65,6 +80,8 @@ class ScriptedPolicy(ScriptedBase):
             return STIFF
         if self.kind == "compliant":
             return COMPLIANT
+        if self.kind == "early_switch":
+            return COMPLIANT if self.contact or (self.h is not None and self.h <= APPROACH_HEIGHT) else STIFF
         return COMPLIANT if self.contact else STIFF
 
     def __call__(self, obs: Array) -> NDArray[np.float32]:
@@ -82,17 +99,10 @@ class ScriptedPolicy(ScriptedBase):
             self.h = float(-(rel @ axis))  # start where the tip is
         lateral = float(np.linalg.norm(rel - (rel @ axis) * axis))
         if touching:
-            self.shift += ADMITTANCE * (f_ext - (f_ext @ axis) * axis)
-        if self.h > APPROACH_HEIGHT:
-            self.h = max(APPROACH_HEIGHT, self.h - 2 * DESCENT_SPEED * self.dt)
-        elif force > RETREAT_FORCE:
-            self.h += 0.5 * DESCENT_SPEED * self.dt
-        elif force < PUSH_FORCE and (lateral < 5e-4 or self.h < APPROACH_HEIGHT or self.waited >= SETTLE):
-            self.h = max(-FINAL_DEPTH, self.h - DESCENT_SPEED * self.dt)
-        else:
-            self.waited += 1
-        target = hole + self.shift + self.h * axis
+            self.shift += self.admittance * (f_ext - (f_ext @ axis) * axis)
         delta = float(_get(obs, "delta")[0])
+        self.descend(force, lateral, delta)
+        target = hole + self.shift + self.h * axis
         design = self.design.with_shape(delta=max(delta, 1e-3))
         try:
             self.q = tool_inverse(design, self.tool, target, guess=self.q)
@@ -100,6 +110,22 @@ class ScriptedPolicy(ScriptedBase):
         except InfeasiblePoseError:
             l_des = self.l_cmd
         return self.action(l_des, self.shape_target())
+
+    def descend(self, force: float, lateral: float, delta: float) -> None:
+        """Move the tip target's height ``self.h`` (m): fast to the approach height, then (once the lateral
+        error has settled and, for ``early_switch``, the shape has arrived) down at the descent speed
+        while the contact force (N) is below ``PUSH_FORCE``, up when it is above ``RETREAT_FORCE``."""
+        assert self.h is not None
+        below = self.h < APPROACH_HEIGHT
+        shaped = self.kind != "early_switch" or abs(delta - self.shape_target()) < SHAPE_SETTLED
+        if self.h > APPROACH_HEIGHT:
+            self.h = max(APPROACH_HEIGHT, self.h - 2 * DESCENT_SPEED * self.dt)
+        elif force > RETREAT_FORCE:
+            self.h += 0.5 * DESCENT_SPEED * self.dt
+        elif force < PUSH_FORCE and (below or (shaped and (lateral < 5e-4 or self.waited >= SETTLE))):
+            self.h = max(-FINAL_DEPTH, self.h - DESCENT_SPEED * self.dt)
+        else:
+            self.waited += 1
 
 
 def run_episodes(
@@ -155,7 +181,7 @@ def summary_table(results: dict[str, list[dict[str, float]]]) -> str:
 
 
 def main(argv: list[str] | None = None) -> int:
-    """``python -m pps_agents.baselines --episodes 200``: evaluate the three scripted policies."""
+    """``python -m pps_agents.baselines --episodes 200``: evaluate the scripted policies."""
     import argparse
 
     parser = argparse.ArgumentParser(prog="python -m pps_agents.baselines", description="scripted shape policies")

@@ -10,6 +10,7 @@ import yaml
 
 from pps_gym.envs.config_io import parse_value
 
+from .baselines import POLICIES
 from .resources import package_path
 
 __all__ = [
@@ -63,7 +64,7 @@ VEC_ENV_KWARGS = {
     "subproc": {"start_method"},
     "dummy": set(),
 }
-_PRETRAIN = {"policy": ("stiff", "compliant", "switch"), "episodes": (1, 10**5), "epochs": (1, 10**4)}
+_PRETRAIN = {"policy": POLICIES, "episodes": (1, 10**5), "epochs": (1, 10**4)}
 _NORMALIZE = {"norm_obs", "norm_reward", "clip_obs", "clip_reward", "gamma"}
 _POLICY_KWARGS = {"net_arch", "log_std_init", "ortho_init", "activation_fn"}
 

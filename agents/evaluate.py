@@ -447,8 +447,9 @@ def _parse(argv: list[str] | None) -> tuple[argparse.Namespace, dict[str, Any]]:
     parser.add_argument(
         "policies",
         nargs="+",
-        help="the task's scripted policies (PPS-Insert-v0: stiff, compliant, switch; PPS-Flush-v0: the same and "
-        "stiff_active; PPS-Track-v0: stiff, compliant), 'pretrained' (the shipped PPS-Insert-v0 policy), pps-train "
+        help="the task's scripted policies (PPS-Insert-v0: stiff, compliant, switch, early_switch; PPS-Flush-v0: "
+        "stiff, compliant, switch, stiff_active; PPS-Track-v0: stiff, compliant), 'pretrained' (the shipped "
+        "PPS-Insert-v0 policy), pps-train "
         "run directories, their checkpoints (RUN@STEPS, e.g. runs/ppo_insert@300000) and rl-zoo3 experiment folders; "
         "any trained policy with ':stochastic' samples its actions",
     )

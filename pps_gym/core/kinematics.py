@@ -394,7 +394,8 @@ def tool_inverse(
 
     The 3-PPS controls three coordinates, so a tool point such as a peg tip can be placed anywhere
     in reach: its lateral position is reached by tilting. Newton iteration from ``guess`` (default
-    level at the target height); raises :class:`InfeasiblePoseError` when it does not converge.
+    level at the target height); raises :class:`InfeasiblePoseError` when it does not converge or would
+    tilt to +-pi/2.
     """
     tool, target = np.asarray(tool, dtype=float), np.asarray(target, dtype=float)
     for name, v in (("tool", tool), ("target", target)):
@@ -414,4 +415,6 @@ def tool_inverse(
         step = np.linalg.solve(jac, -err)
         scale = min(1.0, 0.2 / max(float(np.max(np.abs(step[1:]))), 1e-12))
         q = q + scale * step
+        if np.max(np.abs(q[1:])) >= _ANGLE_LIMIT:  # the iteration left the coordinates' domain
+            break
     raise InfeasiblePoseError(f"no pose puts the tool point {tool} at {target}")

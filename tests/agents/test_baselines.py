@@ -42,8 +42,10 @@ def test_scripted_policies_insert_with_their_shape(kind):
         assert np.allclose(deltas, math.radians(60), atol=1e-3)
     elif kind == "compliant":
         assert contact.max() < math.radians(3.1)
-    else:
+    elif kind == "switch":
         assert free.min() > math.radians(59) and contact[-1] < math.radians(3.1)
+    else:  # early_switch: stiff at the start, compliant before the first touch
+        assert deltas[0] > math.radians(59) and contact.max() < math.radians(3.1)
 
 
 def test_run_episodes_and_table():
@@ -59,6 +61,14 @@ def test_policy_rejects_bad_arguments():
         ScriptedPolicy("soft", env)
     with pytest.raises(ValueError, match="control_mode='actuator'"):
         ScriptedPolicy("stiff", env)
+    env.close()
+    env = gym.make("PPS-Insert-v0")
+    for gain in (-1e-5, 2e-3, math.nan):
+        with pytest.raises(ValueError, match=r"admittance must be in \[0, 0.001\]"):
+            ScriptedPolicy("early_switch", env, admittance=gain)
+    assert ScriptedPolicy("early_switch", env).admittance == 2e-4
+    assert ScriptedPolicy("switch", env).admittance == 6e-5
+    assert ScriptedPolicy("switch", env, admittance=1e-4).admittance == 1e-4
     env.close()
     env = gym.make("PPS-Insert-v0", shape_action="target")
     with pytest.raises(ValueError, match="shape_action='rate'"):

@@ -85,7 +85,7 @@ def test_same_seed_same_training(tmp_path):
         ("hyperparameters.learning_rate=2", r"learning_rate must be a number in \(0, 1\]"),
         ("hyperparameters.lr=0.1", r"unknown hyperparameters keys \['lr'\]"),
         ("env_kwargs", "must look like key=value"),
-        ("pretrain.policy=expert", r"pretrain.policy must be one of \['stiff', 'compliant', 'switch'\]"),
+        ("pretrain.policy=expert", r"pretrain.policy must be one of \['stiff', 'compliant', 'switch', 'early_switch'"),
         ("pretrain.episodes=0", r"pretrain.episodes must be an integer in \[1, 100000\]"),
         ("pretrain.lr=0.1", "pretrain must have exactly the keys"),
         ("vec_env_kwargs={workers: 2}", r"vec_env_kwargs must be a mapping with keys from \['n_workers', 'pin_cpus'"),
@@ -115,6 +115,15 @@ def test_linear_schedules_decay_from_their_start_to_zero():
 
 def test_config_accepts_no_pretrain():
     assert apply_overrides(load_train_config(), ["pretrain=null"])["pretrain"] is None
+
+
+def test_early_switch_config_loads():
+    """make train-early's config demonstrates early_switch (the other names are checked above)."""
+    from pps_agents.resources import package_path
+
+    cfg = load_train_config(package_path("configs", "ppo_insert_early.yaml"))
+    assert cfg["pretrain"]["policy"] == "early_switch"
+    assert cfg["env_kwargs"]["randomisation"]["friction"] == [0.2, 1.0]
 
 
 def test_warm_start_fits_the_demonstrations():

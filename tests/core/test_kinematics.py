@@ -222,3 +222,10 @@ def test_tool_inverse_places_a_tip_by_tilting(rng):
         assert abs(q[2]) > 0 or abs(target[0]) < 1e-4  # lateral x needs a tilt about y
     with pytest.raises(ValueError, match=r"target must have shape \(3,\)"):
         tool_inverse(design, tool, [0.0, 0.0])
+
+
+def test_tool_inverse_out_of_reach_is_infeasible():
+    """A tip target far to the side asks for a tilt past pi/2: InfeasiblePoseError, not a coordinate error."""
+    design = Design.from_degrees(0.125, 0.125, 60, 60)
+    with pytest.raises(InfeasiblePoseError, match="no pose puts the tool point"):
+        tool_inverse(design, [0.0, 0.0, -0.094], [0.3, 0.0, 0.2])
