@@ -85,7 +85,10 @@ def test_same_seed_same_training(tmp_path):
         ("hyperparameters.learning_rate=2", r"learning_rate must be a number in \(0, 1\]"),
         ("hyperparameters.lr=0.1", r"unknown hyperparameters keys \['lr'\]"),
         ("env_kwargs", "must look like key=value"),
-        ("pretrain.policy=expert", r"pretrain.policy must be one of \['stiff', 'compliant', 'switch', 'early_switch'"),
+        (
+            "pretrain.policy=expert",
+            r"pretrain.policy must be one of \['stiff', 'compliant', 'switch', 'early_switch'\]",
+        ),
         ("pretrain.episodes=0", r"pretrain.episodes must be an integer in \[1, 100000\]"),
         ("pretrain.lr=0.1", "pretrain must have exactly the keys"),
         ("vec_env_kwargs={workers: 2}", r"vec_env_kwargs must be a mapping with keys from \['n_workers', 'pin_cpus'"),

@@ -10,13 +10,12 @@ largest force in the first two contact steps and after them (N), and the mean ep
 
 import gymnasium as gym
 import numpy as np
-from pps_agents.baselines import ScriptedPolicy
+from pps_agents.baselines import POLICIES, ScriptedPolicy
 
 import pps_gym  # noqa: F401
 
 SEEDS = range(2400, 2440)
 GAINS = (6e-5, 1.2e-4, 2e-4, 3e-4)
-KINDS = ("stiff", "compliant", "switch", "early_switch")
 CONTACT = 0.5  # N: the first contact step, as peak_limit_dev/what_if.py
 
 
@@ -43,12 +42,13 @@ def row(env, kind: str, gain: float) -> str:
     s, peak, first, after, steps = np.array(results, dtype=float).T
     return (
         f"{kind}, admittance {gain:.1e}: success {s.mean():.0%}, peak {peak.mean():.1f} N, "
-        f"first two contact steps {first.mean():.1f} N, after them {after.mean():.1f} N, length {steps.mean():.0f} steps"
+        f"first two contact steps {first.mean():.1f} N, after them {after.mean():.1f} N, "
+        f"length {steps.mean():.0f} steps"
     )
 
 
 if __name__ == "__main__":
     env = gym.make("PPS-Insert-v0")
-    for kind in KINDS:
+    for kind in POLICIES:
         for gain in GAINS:
             print(row(env, kind, gain), flush=True)
