@@ -4,7 +4,7 @@ VENV   := .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
 
-.PHONY: demo test lint bench profile-train fuzz media sweep-seeds sweep-warm-start sweep-scratch sweep-scratch-seeds sweep-scratch-target sweep-scratch-force sweep-scratch-start-shape sweep-scratch-ablation sweep-scratch-pose-ablation sweep-scratch-pose-ablation-1m reproduce validate baselines suite-baselines robustness train train-early train-robust train-robust-clearance train-robust-force train-robust-peak train-robust-tight ship install clean
+.PHONY: demo test lint bench profile-train fuzz media sweep-seeds sweep-warm-start sweep-scratch sweep-scratch-seeds sweep-scratch-target sweep-scratch-force sweep-scratch-start-shape sweep-scratch-ablation sweep-scratch-pose-ablation sweep-scratch-pose-ablation-1m reproduce validate baselines suite-baselines robustness train train-early train-residual train-robust train-robust-clearance train-robust-force train-robust-peak train-robust-tight ship install clean
 
 # torch first, pinned to the CPU build on disk: a bare `torch` requirement would fetch a CUDA build.
 # Xvfb (Debian's xvfb) is the virtual display of the GUI tests; it is installed when missing (as root).
@@ -123,6 +123,10 @@ train: $(STAMP)
 ## train-early: the warm start from early_switch, friction in [0.2, 1.0] (configs/ppo_insert_early.yaml) into runs/ppo_insert_early
 train-early: $(STAMP)
 	$(PY) -m pps_agents.train --config configs/ppo_insert_early.yaml --run-dir runs/ppo_insert_early
+
+## train-residual: PPO corrections of early_switch, priced on the peak force (configs/ppo_insert_residual.yaml) into runs/ppo_insert_residual
+train-residual: $(STAMP)
+	$(PY) -m pps_agents.train --config configs/ppo_insert_residual.yaml --run-dir runs/ppo_insert_residual
 
 ## train-robust: fine-tune runs/ppo_insert with friction randomised in [0.2, 1.0] (configs/ppo_insert_robust.yaml) into runs/ppo_insert_robust
 train-robust: $(STAMP)

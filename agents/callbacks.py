@@ -1,5 +1,5 @@
-"""stable-baselines3 callbacks of ``pps-train``: evaluation on held-out seeds with contact forces, and the
-curriculum."""
+"""stable-baselines3 callbacks of ``pps-train``: evaluation on held-out seeds with contact forces, the
+curriculum and the critic's warm-up."""
 
 from __future__ import annotations
 
@@ -13,7 +13,7 @@ from typing import Any
 import numpy as np
 from stable_baselines3.common.callbacks import BaseCallback, EvalCallback
 
-__all__ = ["EVAL_LOG_COLUMNS", "Curriculum", "CurriculumCallback", "EvalRecord", "InsertEvalCallback"]
+__all__ = ["EVAL_LOG_COLUMNS", "CriticWarmup", "Curriculum", "CurriculumCallback", "EvalRecord", "InsertEvalCallback"]
 
 
 @dataclass(frozen=True)
@@ -127,4 +127,36 @@ class CurriculumCallback(BaseCallback):
             if rate >= c.success_threshold:
                 self._set(self.difficulty + c.step)
                 self._outcomes.clear()
+        return True
+
+
+class CriticWarmup(BaseCallback):
+    """In the PPO updates before the run's ``steps``-th env step only the critic learns: the actor's parameters
+    (its network, action layer and log-std) are frozen (``requires_grad`` off, so PPO's Adam leaves them), as
+    residual RL burns in the critic before the policy moves (Johannink et al., 2019). PPO's first updates
+    otherwise follow the advantages of an untrained value function away from a good initial policy."""
+
+    def __init__(self, steps: int) -> None:
+        super().__init__()
+        self.steps = steps
+
+    def _actor(self) -> list[Any]:
+        policy = self.model.policy
+        return [*policy.mlp_extractor.policy_net.parameters(), *policy.action_net.parameters(), policy.log_std]
+
+    def _freeze(self, frozen: bool) -> None:
+        for p in self._actor():
+            p.requires_grad_(not frozen)
+        self.logger.record("train/actor_frozen", float(frozen))
+
+    def _on_training_start(self) -> None:
+        self.frozen = self.num_timesteps < self.steps
+        self._freeze(self.frozen)
+
+    def _on_rollout_end(self) -> None:  # before the update of this rollout
+        if self.frozen and self.num_timesteps >= self.steps:
+            self.frozen = False
+            self._freeze(False)
+
+    def _on_step(self) -> bool:
         return True

@@ -19,6 +19,7 @@ __all__ = [
     "config_env_id",
     "linear_schedule_start",
     "load_train_config",
+    "merge_config",
     "apply_overrides",
     "validate_train_config",
 ]
@@ -57,7 +58,8 @@ _HYPER = {
     "target_kl",
     "normalize_advantage",
 }
-_OPTIONAL = {"pretrain", "init_from", "torch_threads", "vec_env_kwargs", "curriculum"}  # may be absent or null
+#: may be absent or null
+_OPTIONAL = {"pretrain", "init_from", "torch_threads", "vec_env_kwargs", "curriculum", "residual", "critic_warmup"}
 #: keyword arguments each vector env accepts in ``vec_env_kwargs``
 VEC_ENV_KWARGS = {
     "pinned": {"n_workers", "spin_wait", "pin_cpus", "start_method"},
@@ -95,12 +97,19 @@ def validate_train_config(cfg: dict[str, Any]) -> dict[str, Any]:
     _validate_pretrain(cfg.get("pretrain"))
     _validate_init_from(cfg.get("init_from"), cfg.get("pretrain"))
     _validate_curriculum(cfg.get("curriculum"))
+    _validate_residual(cfg.get("residual"), cfg.get("pretrain"))
     kwargs = cfg.get("vec_env_kwargs") or {}
     allowed_kwargs = VEC_ENV_KWARGS[cfg["vec_env"]]
     if not isinstance(kwargs, dict) or set(kwargs) - allowed_kwargs:
         raise ValueError(
             f"vec_env_kwargs must be a mapping with keys from {sorted(allowed_kwargs)} for vec_env "
             f"{cfg['vec_env']!r}, got {kwargs!r}"
+        )
+    warmup = cfg.get("critic_warmup")
+    if warmup is not None and (isinstance(warmup, bool) or not isinstance(warmup, int) or not 0 <= warmup <= 10**9):
+        raise ValueError(
+            f"critic_warmup must be null or an integer in [0, 1000000000] (env steps in which only the critic "
+            f"learns), got {warmup!r}"
         )
     threads = cfg.get("torch_threads")
     if threads is not None and (isinstance(threads, bool) or not isinstance(threads, int) or not 1 <= threads <= 64):
@@ -164,6 +173,21 @@ def _validate_init_from(source: Any, pre: Any) -> None:
         raise ValueError("init_from and pretrain are both warm starts: set one of them to null")
 
 
+def _validate_residual(section: Any, pre: Any) -> None:
+    """``residual``: null, or {policy, scale} of a residual policy (``pps_agents.residual.ResidualSpec``); not
+    with a ``pretrain`` warm start, whose demonstrations are the scripted policy's actions, not corrections."""
+    if section is None:
+        return
+    from .residual import ResidualSpec
+
+    ResidualSpec.from_config(section)
+    if pre is not None:
+        raise ValueError(
+            "residual and pretrain do not combine (a residual policy starts as its scripted policy): "
+            "set pretrain to null"
+        )
+
+
 def _validate_pretrain(pre: Any) -> None:
     """``pretrain``: null, or {policy, episodes, epochs, learning_rate} of the behaviour-cloning warm start."""
     if pre is None:
@@ -197,9 +221,53 @@ def _env_id_key(data: Any, path: str | Path) -> str:
     return keys[0]
 
 
+#: a training config's optional top-level key: the config file it changes (a path relative to its own folder)
+BASE_KEY = "base"
+
+
 def config_env_id(path: str | Path) -> str:
-    """The env id a YAML training config is keyed by (its one top-level key, a registered id)."""
-    return _env_id_key(yaml.safe_load(Path(path).read_text()), path)
+    """The env id a YAML training config is keyed by (its one top-level key besides ``base``, a registered id)."""
+    data = yaml.safe_load(Path(path).read_text())
+    return _env_id_key({k: v for k, v in data.items() if k != BASE_KEY} if isinstance(data, dict) else data, path)
+
+
+def merge_config(base: dict[str, Any], changes: dict[str, Any]) -> dict[str, Any]:
+    """``base`` with ``changes`` applied: a mapping in both is merged key by key, anything else (a list, a
+    value, a null) replaces what ``base`` has."""
+    out = copy.deepcopy(base)
+    for key, value in changes.items():
+        if isinstance(value, dict) and isinstance(out.get(key), dict):
+            out[key] = merge_config(out[key], value)
+        else:
+            out[key] = copy.deepcopy(value)
+    return out
+
+
+def _config_section(path: Path, env_id: str, seen: tuple[Path, ...] = ()) -> dict[str, Any]:
+    """The unvalidated section ``env_id`` of the config file ``path``, merged over its ``base``'s."""
+    if path.resolve() in seen:
+        chain = " -> ".join(str(p) for p in (*seen, path.resolve()))
+        raise ValueError(f"{path}: its base configs form a cycle: {chain}")
+    data = yaml.safe_load(path.read_text())
+    if not isinstance(data, dict) or env_id not in data:
+        raise ValueError(f"{path}: expected a mapping with the env id {env_id!r} as its top-level key")
+    unknown = sorted(set(data) - {env_id, BASE_KEY})
+    if unknown:
+        raise ValueError(f"{path}: unknown top-level keys {unknown}; only {env_id!r} and {BASE_KEY!r} are allowed")
+    section = data[env_id]
+    if not isinstance(section, dict):
+        raise ValueError(f"{path}: {env_id} must be a mapping of config keys, got {section!r}")
+    if BASE_KEY not in data:
+        return copy.deepcopy(section)
+    base = data[BASE_KEY]
+    if not isinstance(base, str) or not base:
+        raise ValueError(
+            f"{path}: {BASE_KEY} must be the path of a config file (relative to {path.parent}), got {base!r}"
+        )
+    base_path = path.parent / base
+    if not base_path.is_file():
+        raise ValueError(f"{path}: {BASE_KEY} {base!r} is not a file ({base_path})")
+    return merge_config(_config_section(base_path, env_id, (*seen, path.resolve())), section)
 
 
 def saved_run_config(path: str | Path) -> tuple[str, dict[str, Any], int | None]:
@@ -212,14 +280,10 @@ def saved_run_config(path: str | Path) -> tuple[str, dict[str, Any], int | None]
 
 
 def load_train_config(path: str | Path = DEFAULT_CONFIG, env_id: str = "PPS-Insert-v0") -> dict[str, Any]:
-    """The validated section ``env_id`` of a YAML training config."""
-    data = yaml.safe_load(Path(path).read_text())
-    if not isinstance(data, dict) or env_id not in data:
-        raise ValueError(f"{path}: expected a mapping with the env id {env_id!r} as its top-level key")
-    unknown = sorted(set(data) - {env_id})
-    if unknown:
-        raise ValueError(f"{path}: unknown top-level keys {unknown}; only {env_id!r} is trained here")
-    return validate_train_config(copy.deepcopy(data[env_id]))
+    """The validated section ``env_id`` of a YAML training config. A top-level ``base: <file>`` (relative to
+    the config's folder) names a config this one changes: its section is merged over the base's
+    (:func:`merge_config`), bases of bases too; a run's saved ``config.yaml`` is the merged result."""
+    return validate_train_config(_config_section(Path(path), env_id))
 
 
 def apply_overrides(cfg: dict[str, Any], overrides: list[str]) -> dict[str, Any]:

@@ -3,7 +3,8 @@
 A saved run is found from a spec: ``pretrained`` (the shipped policy, package data), a pps-train run
 directory (``model.zip``, ``vecnormalize.pkl``), one of its checkpoints (``RUN@STEPS``: the policy after
 STEPS env steps) or an rl-zoo3 experiment folder
-(``ppo/PPS-Insert-v0_1``: ``PPS-Insert-v0.zip`` and ``PPS-Insert-v0/vecnormalize.pkl``). A trained
+(``ppo/PPS-Insert-v0_1``: ``PPS-Insert-v0.zip`` and ``PPS-Insert-v0/vecnormalize.pkl``). A run trained
+with a ``residual`` section acts as its scripted policy plus its correction (``pps_agents.residual``). A trained
 spec followed by ``:stochastic`` (e.g. ``pretrained:stochastic``) samples its actions from the policy's
 Gaussian, seeded per episode, instead of acting with its mean.
 """
@@ -15,6 +16,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+import yaml
 
 from .baselines import POLICIES
 from .resources import package_path
@@ -33,6 +35,7 @@ __all__ = [
     "parse_spec",
     "start_episode",
     "trained_env_kwargs",
+    "trained_residual",
 ]
 
 #: the shipped policy, a pps-train run directory; spec "pretrained"
@@ -130,6 +133,46 @@ def trained_env_kwargs(spec: str) -> dict[str, Any]:
     return {key: trained[key] for key in POLICY_INTERFACE if key in trained}
 
 
+#: rl-zoo3 names a residual run's env wrapper so in its ``env_wrapper`` hyperparameter
+RESIDUAL_WRAPPER = "pps_agents.residual.ResidualWrapper"
+
+
+class _ZooConfigLoader(yaml.SafeLoader):
+    """Reads rl-zoo3's saved ``config.yml``, an OrderedDict in PyYAML's Python tag, as a plain dict (and
+    nothing else of Python's tags)."""
+
+
+_ZooConfigLoader.add_constructor(
+    "tag:yaml.org,2002:python/object/apply:collections.OrderedDict",
+    lambda loader, node: dict(loader.construct_sequence(node.value[0], deep=True)),  # type: ignore[arg-type]
+)
+
+
+def _zoo_residual(stats_folder: Path) -> dict[str, Any] | None:
+    """The residual wrapper's kwargs in an rl-zoo3 experiment's ``config.yml`` (its ``env_wrapper``), or None."""
+    path = stats_folder / "config.yml"
+    if not path.exists():
+        return None
+    wrappers = (yaml.load(path.read_text(), Loader=_ZooConfigLoader) or {}).get("env_wrapper") or []
+    for wrapper in wrappers if isinstance(wrappers, list) else [wrappers]:
+        if isinstance(wrapper, dict) and RESIDUAL_WRAPPER in wrapper:
+            return dict(wrapper[RESIDUAL_WRAPPER])
+    return None
+
+
+def trained_residual(spec: str) -> dict[str, Any] | None:
+    """The ``residual`` section ({policy, scale}, ``pps_agents.residual``) a trained-policy spec was trained
+    with: from its pps-train ``config.yaml``, or for an rl-zoo3 folder from its ``config.yml``'s
+    ``env_wrapper``; None when it acts alone."""
+    from .config import saved_run_config
+
+    run = find_run(spec)
+    if run.model.name == f"{ENV_ID}.zip":
+        return _zoo_residual(run.folder / ENV_ID)
+    saved = run.folder / "config.yaml"
+    return saved_run_config(saved)[1].get("residual") if saved.exists() else None
+
+
 class TrainedPolicy:
     """A saved PPO run used as ``policy(obs) -> action`` on observations normalised by the run's own
     ``VecNormalize`` (loaded through SB3's API, frozen: no statistics updates). Its actions are the mean of
@@ -187,4 +230,10 @@ def make_policy(spec: str, env: Any, env_id: str = ENV_ID) -> Any:
     scripted = task(env_id)
     if spec in scripted.policies:
         return scripted.scripted(spec, env)
-    return TrainedPolicy(find_run(spec), env, stochastic=parse_spec(spec)[1])
+    run, stochastic = find_run(spec), parse_spec(spec)[1]
+    residual = trained_residual(spec)
+    if residual is None:
+        return TrainedPolicy(run, env, stochastic=stochastic)
+    from .residual import ResidualPolicy, ResidualSpec
+
+    return ResidualPolicy(run, env, ResidualSpec.from_config(residual), stochastic=stochastic)

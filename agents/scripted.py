@@ -41,6 +41,12 @@ class ScriptedBase:
         self.l_cmd = self.home_inputs.copy()
         self.delta_cmd = delta
 
+    def follow(self, l_cmd: Array, delta_cmd: float) -> None:
+        """Continue from the commanded inputs ``l_cmd`` (m) and shape ``delta_cmd`` (rad) the robot has, where
+        someone else changed this policy's last action (``pps_agents.residual``)."""
+        self.l_cmd = np.array(l_cmd, dtype=float)
+        self.delta_cmd = float(delta_cmd)
+
     def inputs(self, q: Array, delta: float) -> Array:
         """Actuator inputs of the pose q = (z, psi, theta) at the shape ``delta`` (the commanded ones when
         the pose is out of reach)."""

@@ -7,7 +7,8 @@ Each run directory holds ``config.yaml`` (the resolved configuration), ``checkpo
 ``vecnormalize.pkl``, ``eval_log.csv`` (success rate, contact forces and the evaluation's wall time on
 held-out seeds, ``pps_agents.callbacks.EVAL_LOG_COLUMNS``), ``tb/``
 (TensorBoard) and, with a ``pretrain`` section, ``pretrain.yaml`` (the behaviour-cloning warm start:
-demonstration steps, their success rate, the fit's losses); with ``init_from`` (a saved policy:
+demonstration steps, their success rate, the fit's losses); with ``residual`` ({policy, scale}), the policy
+learns a correction of a scripted policy's actions (``pps_agents.residual``); with ``init_from`` (a saved policy:
 ``pretrained`` or a run directory, as pps-eval names it), the run starts from that policy's parameters and
 normalisation and writes ``init_from.yaml``. ``n_timesteps`` is the run's whole budget of
 environment steps, demonstrations included. ``--resume RUN_DIR`` continues from the newest checkpoint;
@@ -17,6 +18,7 @@ Ctrl-C saves before exiting.
 from __future__ import annotations
 
 import argparse
+import functools
 import re
 import sys
 import time
@@ -57,12 +59,14 @@ def make_id(env_id: str) -> str:
 def _callbacks(cfg: dict[str, Any], run: Path, eval_env: Any, on_evaluation: Callable[[Any], None] | None) -> list[Any]:
     from stable_baselines3.common.callbacks import CheckpointCallback
 
-    from .callbacks import Curriculum, CurriculumCallback, InsertEvalCallback
+    from .callbacks import CriticWarmup, Curriculum, CurriculumCallback, InsertEvalCallback
 
     n_envs = cfg["n_envs"]
-    extra = []
+    extra: list[Any] = []
     if cfg.get("curriculum"):
         extra.append(CurriculumCallback(Curriculum(**cfg["curriculum"]), run / "curriculum.csv"))
+    if cfg.get("critic_warmup"):
+        extra.append(CriticWarmup(cfg["critic_warmup"]))
     return [
         *extra,
         InsertEvalCallback(
@@ -104,6 +108,21 @@ def _stepping_processes(cfg: dict[str, Any]) -> int:
     return (cfg.get("vec_env_kwargs") or {}).get("n_workers") or default_workers(cfg["n_envs"])
 
 
+def _wrap_twice(env: Any, inner: Callable[[Any], Any], outer: Callable[[Any], Any]) -> Any:
+    return outer(inner(env))
+
+
+def _env_wrapper(cfg: dict[str, Any], env_wrapper: Callable[[Any], Any] | None) -> Callable[[Any], Any] | None:
+    """What wraps each env: the config's ``residual`` (``pps_agents.residual.ResidualWrapper``, innermost),
+    then ``env_wrapper``; picklable for the subprocess workers."""
+    if not cfg.get("residual"):
+        return env_wrapper
+    from .residual import ResidualWrapper
+
+    residual = functools.partial(ResidualWrapper, **cfg["residual"])
+    return residual if env_wrapper is None else functools.partial(_wrap_twice, inner=residual, outer=env_wrapper)
+
+
 def _vec_envs(
     cfg: dict[str, Any], seed: int, env_wrapper: Callable[[Any], Any] | None = None, env_id: str = ENV_ID
 ) -> tuple[Any, Any]:
@@ -119,6 +138,7 @@ def _vec_envs(
     cls = _vec_env_cls(cfg["vec_env"])
     kwargs = cfg.get("vec_env_kwargs") or {}
     monitor_keys = task(env_id).monitor_keys
+    env_wrapper = _env_wrapper(cfg, env_wrapper)
 
     def make(n_envs: int, first_seed: int, vec_env_kwargs: dict[str, Any], env_kwargs: dict[str, Any]) -> Any:
         return make_vec_env(
@@ -220,10 +240,15 @@ def _interface(env_kwargs: dict[str, Any]) -> dict[str, Any]:
 def check_init_from(cfg: dict[str, Any]) -> Any:
     """The :class:`~pps_agents.policies.SavedRun` of ``cfg``'s ``init_from``; ``ValueError`` when there is
     none, or when it was trained with other :data:`~pps_agents.policies.POLICY_INTERFACE` env kwargs."""
-    from .policies import find_run, trained_env_kwargs
+    from .policies import find_run, trained_env_kwargs, trained_residual
 
     source = cfg["init_from"]
     saved = find_run(source)
+    if trained_residual(source) != cfg.get("residual"):
+        raise ValueError(
+            f"init_from {source!r} was trained with residual={trained_residual(source)!r}, this config has "
+            f"{cfg.get('residual')!r}: a policy's actions mean what they meant in training"
+        )
     theirs, mine = _interface(trained_env_kwargs(source)), _interface(cfg["env_kwargs"])
     for key in theirs:
         if theirs[key] != mine[key]:
@@ -320,6 +345,8 @@ def prepare(
     cfg = validate_train_config(cfg)
     if cfg.get("pretrain") and env_id != ENV_ID:
         raise ValueError(f"pretrain must be null for {env_id}: the warm start's demonstrations are {ENV_ID}'s")
+    if cfg.get("residual") and env_id != ENV_ID:
+        raise ValueError(f"residual must be null for {env_id}: its scripted policies are {ENV_ID}'s")
     if cfg.get("curriculum") and env_id != ENV_ID:
         raise ValueError(f"curriculum must be null for {env_id}: only {ENV_ID} has a difficulty to raise")
     # the saved policy to start from, checked before anything is built or written

@@ -8,7 +8,8 @@ the zoo's folder layout so that ``rl_zoo3.enjoy`` plays it with its normalisatio
 
     python -m rl_zoo3.enjoy --algo ppo --env PPS-Insert-v0 --gym-packages pps_gym -f logs --exp-id <N>
 
-What the zoo's format cannot express: the behaviour-cloning warm start (``pretrain``), the pinned
+A residual run (``residual``) becomes the zoo's ``env_wrapper``. What the zoo's format cannot express:
+the behaviour-cloning warm start (``pretrain``), the critic's warm-up (``critic_warmup``), the pinned
 vector env (``vec_env``, ``vec_env_kwargs``, ``torch_threads``) and the held-out evaluation seeds
 (``eval_*``); see the README.
 """
@@ -25,7 +26,7 @@ from typing import Any
 import yaml
 
 from .config import load_train_config
-from .policies import ENV_ID, find_run
+from .policies import ENV_ID, RESIDUAL_WRAPPER, find_run
 from .resources import package_path
 
 __all__ = ["ZOO_CONFIG", "export_run", "zoo_hyperparameters", "main"]
@@ -46,6 +47,8 @@ def zoo_hyperparameters(cfg: dict[str, Any]) -> dict[str, Any]:
     }
     if cfg["env_kwargs"]:
         flat["env_kwargs"] = dict(cfg["env_kwargs"])
+    if cfg.get("residual"):  # the zoo wraps each env with it, in training and in enjoy
+        flat["env_wrapper"] = [{RESIDUAL_WRAPPER: dict(cfg["residual"])}]
     flat.update(cfg["hyperparameters"])
     return flat
 

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 import yaml
-from pps_agents.config import apply_overrides, load_train_config, validate_train_config
+from pps_agents.config import DEFAULT_CONFIG, apply_overrides, config_env_id, load_train_config, validate_train_config
 from pps_agents.evaluate import evaluate, summary, wilson_interval
 from pps_agents.evaluate import main as eval_main
 from pps_agents.train import latest_checkpoint, train
@@ -98,6 +98,9 @@ def test_same_seed_same_training(tmp_path):
         ("hyperparameters.gamma=lin_0.9", r"gamma must be a number in \(0, 1\], got 'lin_0.9'"),
         ("init_from=pretrained", "init_from and pretrain are both warm starts"),
         ("init_from=3", r"init_from must be null or a saved policy"),
+        ("critic_warmup=-1", r"critic_warmup must be null or an integer in \[0, 1000000000\]"),
+        ("residual={policy: switch, scale: 0.3}", "residual and pretrain do not combine"),
+        ("residual={policy: switch, scale: 2}", r"residual.scale must be a number in \(0, 1\], got 2"),
     ],
 )
 def test_config_rejects_bad_keys_and_values(override, match):
@@ -170,6 +173,46 @@ def test_config_file_errors(tmp_path):
         load_train_config(bad)
     with pytest.raises(ValueError, match="missing config keys"):
         validate_train_config({"n_envs": 2})
+
+
+def test_a_config_changes_its_base(tmp_path):
+    base = load_train_config()
+    (tmp_path / "child.yaml").write_text(
+        f"base: {DEFAULT_CONFIG}\n"  # an absolute path: joined to the child's folder, it stays itself
+        "PPS-Insert-v0:\n  n_timesteps: 4096\n  pretrain:\n    policy: early_switch\n"
+        "  env_kwargs:\n    randomisation:\n      friction: [0.2, 1.0]\n"
+    )
+    (tmp_path / "grandchild.yaml").write_text("base: child.yaml\nPPS-Insert-v0:\n  pretrain: null\n")
+    child = load_train_config(tmp_path / "child.yaml")
+    assert child["n_timesteps"] == 4096 and child["env_kwargs"] == {"randomisation": {"friction": [0.2, 1.0]}}
+    assert child["pretrain"] == {**base["pretrain"], "policy": "early_switch"}  # a mapping is merged key by key
+    assert child["hyperparameters"] == base["hyperparameters"]
+    grandchild = load_train_config(tmp_path / "grandchild.yaml")
+    assert grandchild["pretrain"] is None and grandchild["n_timesteps"] == 4096  # null replaces
+    assert config_env_id(tmp_path / "grandchild.yaml") == "PPS-Insert-v0"
+
+
+@pytest.mark.parametrize(
+    "text, match",
+    [
+        ("base: missing.yaml\nPPS-Insert-v0: {}\n", r"base 'missing.yaml' is not a file"),
+        ("base: 3\nPPS-Insert-v0: {}\n", r"base must be the path of a config file"),
+        ("base: self.yaml\nPPS-Insert-v0: {}\n", r"its base configs form a cycle: .*self.yaml -> .*self.yaml"),
+        ("PPS-Insert-v0: [1]\n", r"PPS-Insert-v0 must be a mapping of config keys"),
+    ],
+)
+def test_a_bad_base_is_named(tmp_path, text, match):
+    path = tmp_path / "self.yaml"
+    path.write_text(text)
+    with pytest.raises(ValueError, match=match):
+        load_train_config(path)
+
+
+@pytest.mark.parametrize("name", ["ppo_insert_early", "ppo_insert_residual", "ppo_insert_robust_peak"])
+def test_the_configs_that_change_a_base_say_which(name):
+    text = (DEFAULT_CONFIG.parent / f"{name}.yaml").read_text()
+    assert "\nbase: " in text
+    load_train_config(DEFAULT_CONFIG.parent / f"{name}.yaml")
 
 
 def test_wilson_interval():
