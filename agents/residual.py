@@ -98,7 +98,10 @@ class ResidualControl:
 
     def act(self, correction: NDArray[np.floating]) -> NDArray[np.float32]:
         """The env's action: the base action plus ``scale`` times ``correction`` (clipped to [-1, 1])."""
-        correction = np.clip(np.asarray(correction, dtype=np.float32).reshape(self.base_action.shape), -1.0, 1.0)
+        correction = np.asarray(correction, dtype=np.float32)
+        if correction.size != self.base_action.size:
+            raise ValueError(f"action must have {self.base_action.size} entries, got shape {correction.shape}")
+        correction = np.clip(correction.reshape(self.base_action.shape), -1.0, 1.0)
         return np.clip(self.base_action + self.spec.scale * correction, -1.0, 1.0).astype(np.float32)
 
 

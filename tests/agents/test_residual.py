@@ -105,6 +105,8 @@ def test_a_correction_is_added_scaled_and_the_base_follows_the_robot(env):
     correction = np.array([1.0, -1.0, 0.5, 2.0], dtype=np.float32)  # 2.0 is clipped to 1 first
     action = wrapped.control.act(correction)
     np.testing.assert_allclose(action, np.clip(base + 0.3 * np.array([1.0, -1.0, 0.5, 1.0]), -1, 1), atol=1e-6)
+    with pytest.raises(ValueError, match=r"action must have 4 entries, got shape \(3,\)"):
+        wrapped.control.act(np.zeros(3))
     robot = env.unwrapped.robot
     l_before = robot.l_cmd.copy()
     wrapped.step(correction)
