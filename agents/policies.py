@@ -120,17 +120,22 @@ def trained_env_kwargs(spec: str) -> dict[str, Any]:
     """The :data:`POLICY_INTERFACE` env kwargs a trained-policy spec was trained with (from its pps-train
     ``config.yaml``; {} for an rl-zoo3 folder or a scripted policy): an evaluation builds its env with
     them, so that, for example, a policy trained in pose control acts in pose control."""
-    from .config import saved_run_config
-
     try:
         run = find_run(spec)
     except ValueError:
         return {}
+    trained = (_pps_train_config(run) or {}).get("env_kwargs") or {}
+    return {key: trained[key] for key in POLICY_INTERFACE if key in trained}
+
+
+def _pps_train_config(run: SavedRun) -> dict[str, Any] | None:
+    """The config a pps-train run saved (its ``config.yaml``); None for an rl-zoo3 folder and without one."""
+    from .config import saved_run_config
+
     saved = run.folder / "config.yaml"
     if run.model.name == f"{ENV_ID}.zip" or not saved.exists():
-        return {}
-    trained = saved_run_config(saved)[1].get("env_kwargs") or {}
-    return {key: trained[key] for key in POLICY_INTERFACE if key in trained}
+        return None
+    return saved_run_config(saved)[1]
 
 
 #: rl-zoo3 names a residual run's env wrapper so in its ``env_wrapper`` hyperparameter
@@ -164,13 +169,14 @@ def trained_residual(spec: str) -> dict[str, Any] | None:
     """The ``residual`` section ({policy, scale}, ``pps_agents.residual``) a trained-policy spec was trained
     with: from its pps-train ``config.yaml``, or for an rl-zoo3 folder from its ``config.yml``'s
     ``env_wrapper``; None when it acts alone."""
-    from .config import saved_run_config
+    return _run_residual(find_run(spec))
 
-    run = find_run(spec)
+
+def _run_residual(run: SavedRun) -> dict[str, Any] | None:
+    """:func:`trained_residual` of a run already found."""
     if run.model.name == f"{ENV_ID}.zip":
         return _zoo_residual(run.folder / ENV_ID)
-    saved = run.folder / "config.yaml"
-    return saved_run_config(saved)[1].get("residual") if saved.exists() else None
+    return (_pps_train_config(run) or {}).get("residual")
 
 
 class TrainedPolicy:
@@ -231,7 +237,7 @@ def make_policy(spec: str, env: Any, env_id: str = ENV_ID) -> Any:
     if spec in scripted.policies:
         return scripted.scripted(spec, env)
     run, stochastic = find_run(spec), parse_spec(spec)[1]
-    residual = trained_residual(spec)
+    residual = _run_residual(run)
     if residual is None:
         return TrainedPolicy(run, env, stochastic=stochastic)
     from .residual import ResidualPolicy, ResidualSpec

@@ -244,9 +244,10 @@ def check_init_from(cfg: dict[str, Any]) -> Any:
 
     source = cfg["init_from"]
     saved = find_run(source)
-    if trained_residual(source) != cfg.get("residual"):
+    theirs_residual = trained_residual(source)
+    if theirs_residual != cfg.get("residual"):
         raise ValueError(
-            f"init_from {source!r} was trained with residual={trained_residual(source)!r}, this config has "
+            f"init_from {source!r} was trained with residual={theirs_residual!r}, this config has "
             f"{cfg.get('residual')!r}: a policy's actions mean what they meant in training"
         )
     theirs, mine = _interface(trained_env_kwargs(source)), _interface(cfg["env_kwargs"])
