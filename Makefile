@@ -4,7 +4,7 @@ VENV   := .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
 
-.PHONY: demo test lint bench profile-train fuzz media sweep-seeds sweep-warm-start sweep-scratch sweep-scratch-seeds sweep-scratch-target sweep-scratch-force sweep-scratch-start-shape sweep-scratch-ablation sweep-scratch-pose-ablation sweep-scratch-pose-ablation-1m reproduce validate baselines suite-baselines robustness train train-early train-residual train-robust train-robust-clearance train-robust-force train-robust-peak train-robust-tight ship install clean
+.PHONY: demo test lint bench profile-train fuzz media sweep-seeds sweep-warm-start sweep-scratch sweep-scratch-seeds sweep-scratch-target sweep-scratch-force sweep-scratch-start-shape sweep-scratch-ablation sweep-scratch-pose-ablation sweep-scratch-pose-ablation-1m reproduce validate baselines suite-baselines robustness train train-early train-residual train-robust train-robust-clearance train-robust-force train-robust-peak train-robust-patient train-robust-tight ship install clean
 
 # torch first, pinned to the CPU build on disk: a bare `torch` requirement would fetch a CUDA build.
 # Xvfb (Debian's xvfb) is the virtual display of the GUI tests; it is installed when missing (as root).
@@ -132,8 +132,8 @@ train-residual: $(STAMP)
 train-robust: $(STAMP)
 	$(PY) -m pps_agents.train --config configs/ppo_insert_robust.yaml --run-dir runs/ppo_insert_robust
 
-## train-robust-clearance: fine-tune the shipped policy with the hole clearance randomised in 0.2-0.5 mm and friction in [0.2, 1.0] (configs/ppo_insert_robust_clearance.yaml) into runs/ppo_insert_robust_clearance
-train-robust-clearance: $(STAMP)
+## train-robust-clearance: fine-tune runs/ppo_insert_robust with the hole clearance randomised in 0.2-0.5 mm and friction in [0.2, 1.0] (configs/ppo_insert_robust_clearance.yaml) into runs/ppo_insert_robust_clearance
+train-robust-clearance: $(STAMP) runs/ppo_insert_robust/model.zip
 	$(PY) -m pps_agents.train --config configs/ppo_insert_robust_clearance.yaml --run-dir runs/ppo_insert_robust_clearance
 
 ## train-robust-tight: fine-tune runs/ppo_insert_robust_clearance with four of six clearances at 0.3 mm or tighter (0.15-0.5 mm; configs/ppo_insert_robust_tight.yaml) into runs/ppo_insert_robust_tight
@@ -143,13 +143,20 @@ train-robust-tight: $(STAMP) runs/ppo_insert_robust_clearance/model.zip
 runs/ppo_insert_robust_clearance/model.zip: | $(STAMP)
 	$(MAKE) train-robust-clearance
 
-## train-robust-force: fine-tune the shipped policy with the contact-force penalty five times as heavy (reward_weights.force 1.0) and friction in [0.2, 1.0] (configs/ppo_insert_robust_force.yaml) into runs/ppo_insert_robust_force
-train-robust-force: $(STAMP)
+runs/ppo_insert_robust/model.zip: | $(STAMP)
+	$(MAKE) train-robust
+
+## train-robust-force: fine-tune runs/ppo_insert_robust with the contact-force penalty five times as heavy (reward_weights.force 1.0) and friction in [0.2, 1.0] (configs/ppo_insert_robust_force.yaml) into runs/ppo_insert_robust_force
+train-robust-force: $(STAMP) runs/ppo_insert_robust/model.zip
 	$(PY) -m pps_agents.train --config configs/ppo_insert_robust_force.yaml --run-dir runs/ppo_insert_robust_force
 
 ## train-robust-peak: the clearance fine-tune with the episode's peak contact force priced (reward_weights.peak 4.0; configs/ppo_insert_robust_peak.yaml) into runs/ppo_insert_robust_peak
-train-robust-peak: $(STAMP)
+train-robust-peak: $(STAMP) runs/ppo_insert_robust/model.zip
 	$(PY) -m pps_agents.train --config configs/ppo_insert_robust_peak.yaml --run-dir runs/ppo_insert_robust_peak
+
+## train-robust-patient: fine-tune runs/ppo_insert_robust with the discount 0.999 and the peak contact force priced (reward_weights.peak 8.0; configs/ppo_insert_robust_patient.yaml) into runs/ppo_insert_robust_patient, with training seed 2: the shipped policy
+train-robust-patient: $(STAMP) runs/ppo_insert_robust/model.zip
+	$(PY) -m pps_agents.train --config configs/ppo_insert_robust_patient.yaml --seed 2 --run-dir runs/ppo_insert_robust_patient
 
 ## ship: copy a trained run (RUN, default runs/ppo_insert) into agents/pretrained: its model, normalisation,
 ## config and logs, and the record of its warm start (pretrain.yaml) or of the policy it was fine-tuned from (init_from.yaml)

@@ -4,7 +4,7 @@
 # short of the success depth (it commands the depth that is enough at the default friction; the springs
 # hold the peg back), so pps-robust's friction cells were its largest miss. `init_from` starts from the
 # base policy's parameters (its exploration noise too) and normalisation; the hyperparameters are the base
-# config's conservative ones. `make train-robust`, then `make ship-robust`.
+# config's conservative ones. `make train-robust` (shipped until 2026-12-18 with `make ship RUN=runs/ppo_insert_robust`).
 PPS-Insert-v0:
   n_envs: 16
   n_timesteps: 500000        # fine-tuning steps

@@ -1,6 +1,6 @@
 PPS-Insert-v0:
   n_envs: 16
-  n_timesteps: 500000
+  n_timesteps: 450000
   policy: MlpPolicy
   policy_kwargs:
     net_arch:
@@ -10,28 +10,31 @@ PPS-Insert-v0:
     norm_obs: true
     norm_reward: true
     clip_obs: 10.0
-    gamma: 0.99
+    gamma: 0.999
   hyperparameters:
     learning_rate: 0.0001
     n_steps: 128
     batch_size: 256
     n_epochs: 5
-    gamma: 0.99
+    gamma: 0.999
     gae_lambda: 0.95
     clip_range: 0.1
     ent_coef: 0.0
     max_grad_norm: 0.5
     target_kl: 0.02
   pretrain: null
-  init_from: runs/ppo_insert
+  init_from: pretrained
   env_kwargs:
     randomisation:
       friction:
       - 0.2
       - 1.0
+    reward_weights:
+      peak: 8.0
   vec_env: pinned
   eval_freq: 50000
   eval_episodes: 20
   eval_seed: 900000
   checkpoint_freq: 50000
-seed: 0
+  critic_warmup: 50000
+seed: 2

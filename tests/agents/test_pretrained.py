@@ -1,4 +1,4 @@
-"""The shipped policy: present, small, reproducible from the default config, and runnable."""
+"""The shipped policy: present, small, reproducible from its config, and runnable."""
 
 import numpy as np
 import yaml
@@ -16,26 +16,34 @@ def test_shipped_run_is_complete_and_small():
     assert run.vecnormalize == PRETRAINED / "vecnormalize.pkl"
 
 
-def test_shipped_policy_is_the_robust_fine_tuning_of_the_default_config():
+#: sha256 of agents/pretrained/model.zip at commit 93ed6f6: the friction fine-tune (configs/ppo_insert_robust.yaml,
+#: `make train-robust`) shipped until 2026-12-18, which the patient fine-tune started from as ``pretrained``
+PREVIOUS_SHIPPED_SHA256 = "693a277a0f28da26699b8074bd11489125902d2d9a1a8324ef47513a61bee6e3"
+PREVIOUS_SHIPPED_STEPS = 21_313 + 978_944 + 501_760  # its base's demonstrations and PPO, and its own PPO
+
+
+def test_shipped_policy_is_the_patient_fine_tuning_of_the_policy_shipped_before():
     from pps_agents.resources import package_path
 
     saved = yaml.safe_load((PRETRAINED / "config.yaml").read_text())
-    assert saved["PPS-Insert-v0"] == load_train_config(package_path("configs", "ppo_insert_robust.yaml"))
+    config = load_train_config(package_path("configs", "ppo_insert_robust_patient.yaml"))
+    # the config names that policy by the run that `make train-robust` writes; the shipped run found it shipped
+    assert saved["PPS-Insert-v0"] == {**config, "init_from": "pretrained"} and saved["seed"] == 2
     record = yaml.safe_load((PRETRAINED / "init_from.yaml").read_text())
-    assert record["init_from"] == "runs/ppo_insert" and record["env_kwargs"] == {}  # `make train`'s run
+    assert record["model_sha256"] == PREVIOUS_SHIPPED_SHA256 and record["env_kwargs"] == {}
     demo, ppo = training_steps("pretrained")
     assert demo == 0 and 0 < ppo <= saved["PPS-Insert-v0"]["n_timesteps"] + 2048  # PPO rounds up to a rollout
 
 
 def test_shipped_policy_records_its_whole_budget():
-    """The base's steps (its demonstrations and PPO) are in init_from.yaml, so the budget target is checked."""
+    """The steps of the policy it was fine-tuned from (and of that one's own source) are in init_from.yaml,
+    so the budget target is checked."""
     from pps_agents.evaluate import TARGET_BUDGET, _budget_check, source_steps
 
     demo, ppo = training_steps("pretrained")
-    base = source_steps("pretrained")
-    assert base == 21_313 + 978_944  # the base's pretrain.yaml and model.zip, a7a8f5c
+    assert source_steps("pretrained") == PREVIOUS_SHIPPED_STEPS
     text, met = _budget_check("pretrained", demo, ppo)
-    assert met and demo + ppo + base <= TARGET_BUDGET
+    assert met and demo + ppo + PREVIOUS_SHIPPED_STEPS <= TARGET_BUDGET
     assert "of the policy it was fine-tuned from" in text
 
 

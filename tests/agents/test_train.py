@@ -208,11 +208,20 @@ def test_a_bad_base_is_named(tmp_path, text, match):
         load_train_config(path)
 
 
-@pytest.mark.parametrize("name", ["ppo_insert_early", "ppo_insert_residual", "ppo_insert_robust_peak"])
+@pytest.mark.parametrize(
+    "name", ["ppo_insert_early", "ppo_insert_residual", "ppo_insert_robust_peak", "ppo_insert_robust_patient"]
+)
 def test_the_configs_that_change_a_base_say_which(name):
     text = (DEFAULT_CONFIG.parent / f"{name}.yaml").read_text()
     assert "\nbase: " in text
     load_train_config(DEFAULT_CONFIG.parent / f"{name}.yaml")
+
+
+def test_the_patient_fine_tune_discounts_alike_in_ppo_and_the_return_normalisation():
+    cfg = load_train_config(DEFAULT_CONFIG.parent / "ppo_insert_robust_patient.yaml")
+    assert cfg["hyperparameters"]["gamma"] == cfg["normalize"]["gamma"] == 0.999
+    assert cfg["init_from"] == "runs/ppo_insert_robust" and cfg["critic_warmup"] == 50_000
+    assert cfg["env_kwargs"] == {"randomisation": {"friction": [0.2, 1.0]}, "reward_weights": {"peak": 8.0}}
 
 
 def test_wilson_interval():

@@ -1,9 +1,10 @@
 """Seeded reference rollouts of PPS-Insert-v0 (observations, rewards, info values) for a regression test.
 
 ``python -m tests.envs.rollouts --write`` records them into ``tests/envs/data/insert_rollouts.npz``: only
-when the env's behaviour is meant to change (say so in the commit). ``test_insert_regression.py`` checks
-that the env still produces them (bit for bit on the CPU that recorded them, to a tight tolerance on
-others), so refactors cannot change the task unnoticed.
+when the env's behaviour is meant to change (say so in the commit). ``--case NAME`` records that case alone
+and keeps the others as they were recorded: for a new shipped policy, ``--write --case pretrained``.
+``test_insert_regression.py`` checks that the env still produces them (bit for bit on the CPU that recorded
+them, to a tight tolerance on others), so refactors cannot change the task unnoticed.
 """
 
 from __future__ import annotations
@@ -55,20 +56,27 @@ def rollout(policy: str, control_mode: str, seed: int) -> dict[str, np.ndarray]:
     return {k: np.asarray(v, dtype=np.float64) for k, v in rows.items()}
 
 
-def record() -> dict[str, np.ndarray]:
-    """Every case's arrays, keyed ``<case>/<array>``."""
+def record(names: tuple[str, ...] | None = None) -> dict[str, np.ndarray]:
+    """The arrays of the cases ``names`` (default: every case), keyed ``<case>/<array>``."""
     out = {}
     for name, policy, mode, seed in CASES:
-        for key, value in rollout(policy, mode, seed).items():
-            out[f"{name}/{key}"] = value
+        if names is None or name in names:
+            for key, value in rollout(policy, mode, seed).items():
+                out[f"{name}/{key}"] = value
     return out
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--write", action="store_true", help=f"record into {DATA}")
+    parser.add_argument("--case", choices=[c[0] for c in CASES], help="record this case only, keep the others")
     args = parser.parse_args()
-    data = record()
+    if args.case is None:
+        data = record()
+    else:
+        with np.load(DATA) as kept:
+            data = {k: kept[k] for k in kept.files if not k.startswith(f"{args.case}/")}
+        data.update(record((args.case,)))
     if args.write:
         DATA.parent.mkdir(parents=True, exist_ok=True)
         np.savez_compressed(DATA, **data)
