@@ -129,7 +129,7 @@ train-residual: $(STAMP)
 	$(PY) -m pps_agents.train --config configs/ppo_insert_residual.yaml --run-dir runs/ppo_insert_residual
 
 ## train-robust: fine-tune runs/ppo_insert with friction randomised in [0.2, 1.0] (configs/ppo_insert_robust.yaml) into runs/ppo_insert_robust
-train-robust: $(STAMP)
+train-robust: $(STAMP) runs/ppo_insert/model.zip
 	$(PY) -m pps_agents.train --config configs/ppo_insert_robust.yaml --run-dir runs/ppo_insert_robust
 
 ## train-robust-clearance: fine-tune runs/ppo_insert_robust with the hole clearance randomised in 0.2-0.5 mm and friction in [0.2, 1.0] (configs/ppo_insert_robust_clearance.yaml) into runs/ppo_insert_robust_clearance
@@ -145,6 +145,9 @@ runs/ppo_insert_robust_clearance/model.zip: | $(STAMP)
 
 runs/ppo_insert_robust/model.zip: | $(STAMP)
 	$(MAKE) train-robust
+
+runs/ppo_insert/model.zip: | $(STAMP)
+	$(MAKE) train
 
 ## train-robust-force: fine-tune runs/ppo_insert_robust with the contact-force penalty five times as heavy (reward_weights.force 1.0) and friction in [0.2, 1.0] (configs/ppo_insert_robust_force.yaml) into runs/ppo_insert_robust_force
 train-robust-force: $(STAMP) runs/ppo_insert_robust/model.zip
