@@ -72,6 +72,17 @@ def rollout(env: Any, teacher: ScriptedPolicy, student: Student | None, seed: in
             return observations, labels, info
 
 
+def collect(env: Any, teacher: ScriptedPolicy, student: Student | None, seed: int, episodes: int) -> tuple:
+    """The observations and the teacher's labels of ``episodes`` episodes (seeds from ``seed``) acted by
+    ``student`` (the teacher when None), as float32 arrays."""
+    xs, ys = [], []
+    for ep in range(episodes):
+        x, y, _ = rollout(env, teacher, student, seed + ep)
+        xs += x
+        ys += y
+    return np.array(xs, np.float32), np.array(ys, np.float32)
+
+
 def fit(student: Student, x: np.ndarray, y: np.ndarray, epochs: int, batch: int = 512) -> float:
     """Least-squares fit of the student's action to the labels; the last epoch's mean squared error."""
     optimiser = torch.optim.Adam(student.parameters(), lr=1e-3)
@@ -106,26 +117,16 @@ def main(rounds: int) -> None:
     env = gym.make("PPS-Insert-v0")
     teacher = ScriptedPolicy("early_switch", env)
     start, seed = time.time(), TEACHER_SEED
-    xs, ys = [], []
-    for _ in range(150):
-        x, y, _ = rollout(env, teacher, None, seed)
-        seed += 1
-        xs += x
-        ys += y
-    x_all, y_all = np.array(xs, np.float32), np.array(ys, np.float32)
+    x_all, y_all = collect(env, teacher, None, seed, 150)
+    seed += 150
     student = Student(x_all.mean(0), x_all.std(0) + 1e-3)
     mse = fit(student, x_all, y_all, 30)
     print(f"round 0 (the teacher's episodes): {len(x_all)} labels, mse {mse:.4f}, {time.time() - start:.0f} s")
     print("  student:", evaluate(env, teacher, student), flush=True)
     for k in range(1, rounds + 1):
-        xs, ys = [], []
-        for _ in range(100):
-            x, y, _ = rollout(env, teacher, student, seed)
-            seed += 1
-            xs += x
-            ys += y
-        x_all = np.concatenate([x_all, np.array(xs, np.float32)])
-        y_all = np.concatenate([y_all, np.array(ys, np.float32)])
+        x, y = collect(env, teacher, student, seed, 100)
+        seed += 100
+        x_all, y_all = np.concatenate([x_all, x]), np.concatenate([y_all, y])
         mse = fit(student, x_all, y_all, 15)
         print(f"round {k}: {len(x_all)} labels, mse {mse:.4f}, {time.time() - start:.0f} s")
         print("  student:", evaluate(env, teacher, student), flush=True)
