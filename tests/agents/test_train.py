@@ -209,7 +209,14 @@ def test_a_bad_base_is_named(tmp_path, text, match):
 
 
 @pytest.mark.parametrize(
-    "name", ["ppo_insert_early", "ppo_insert_residual", "ppo_insert_robust_peak", "ppo_insert_robust_patient"]
+    "name",
+    [
+        "ppo_insert_early",
+        "ppo_insert_residual",
+        "ppo_insert_robust_peak",
+        "ppo_insert_robust_patient",
+        "ppo_insert_robust_patient_tight",
+    ],
 )
 def test_the_configs_that_change_a_base_say_which(name):
     text = (DEFAULT_CONFIG.parent / f"{name}.yaml").read_text()
@@ -222,6 +229,14 @@ def test_the_patient_fine_tune_discounts_alike_in_ppo_and_the_return_normalisati
     assert cfg["hyperparameters"]["gamma"] == cfg["normalize"]["gamma"] == 0.999
     assert cfg["init_from"] == "runs/ppo_insert_robust" and cfg["critic_warmup"] == 50_000
     assert cfg["env_kwargs"] == {"randomisation": {"friction": [0.2, 1.0]}, "reward_weights": {"peak": 8.0}}
+
+
+def test_the_tight_patient_fine_tune_differs_from_the_patient_one_in_the_clearances_only():
+    patient = load_train_config(DEFAULT_CONFIG.parent / "ppo_insert_robust_patient.yaml")
+    tight = load_train_config(DEFAULT_CONFIG.parent / "ppo_insert_robust_patient_tight.yaml")
+    clearances = tight["env_kwargs"]["randomisation"].pop("clearances")
+    assert tight == patient
+    assert min(clearances) == 1.5e-4 and max(clearances) == 5e-4 and sum(c <= 3e-4 for c in clearances) == 4
 
 
 def test_wilson_interval():
