@@ -4,8 +4,8 @@ Run from the repository root: `.venv/bin/python docs/results/patient_tight_dev/y
 pretrained early_switch), development seeds 2900-2959. For each policy and each of x and y, the tip's offset from
 the true hole axis at the first touch (contact force above 0.5 N) is fitted by least squares as
 ``a * (-hole offset) + b * (estimate error) + c``: a policy that does not move along that axis from its start has
-a = 1, b = 0; one that goes to the estimate has a = 0, b = 1. Then the spread of the offset at the first touch and
-at the end, and the success rate. The hole offset along y is drawn within +-0.5 mm, the estimate's error has a
+a = 1, b = 0; one that goes to the estimate has a = 0, b = 1. Then the median size of the offset at the first touch
+and at the end, and the success rate. The hole offset along y is drawn within +-0.5 mm, the estimate's error has a
 standard deviation of 1 mm along each axis.
 """
 
