@@ -43,13 +43,16 @@ CHUNK = 10  # episodes per job: the progress bar advances by one job
 
 
 def wilson_interval(successes: int, n: int, z: float = 1.96) -> tuple[float, float]:
-    """95 % Wilson score interval of a success rate."""
+    """95 % Wilson score interval of a success rate; exactly 1 above all successes and 0 below none (the
+    formula's rounding would put them a few ulps inside, so 100 % would count as below 100 %)."""
     if n == 0:
         return (float("nan"), float("nan"))
     p = successes / n
     centre = (p + z * z / (2 * n)) / (1 + z * z / n)
     half = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / (1 + z * z / n)
-    return (max(0.0, centre - half), min(1.0, centre + half))
+    low = 0.0 if successes == 0 else max(0.0, centre - half)
+    high = 1.0 if successes == n else min(1.0, centre + half)
+    return (low, high)
 
 
 @dataclass(frozen=True)

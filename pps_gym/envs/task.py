@@ -297,6 +297,16 @@ class InsertTask:
         self._hole = self.holes[clearance]
         self.rules.clearance = clearance
 
+    @property
+    def hole_fixture(self) -> str:
+        """The sim fixture name of this episode's hole (one per clearance the env built)."""
+        return self._hole
+
+    @property
+    def hole_axis(self) -> Array:
+        """The true hole axis (3,), a unit vector in the world frame pointing out of the hole (up)."""
+        return self._hole_axis.copy()
+
     def axis_offset(self, tip: Array) -> tuple[Array, float]:
         """True (offset (3,) of ``tip`` from the hole axis, perpendicular to it; depth below the hole top
         along the axis), m, in the world frame."""

@@ -65,7 +65,8 @@ class PyBullet:
     """A private PyBullet client (DIRECT by default, GUI on request), never the global one.
 
     Holds the physics time step ``dt`` (s), the physics steps per control step ``substeps``, the
-    bodies by name and one saved state to restore on reset. ``close()`` is idempotent.
+    bodies by name and one saved state to restore on reset. ``close()`` is idempotent. The solver and
+    contact parameters are PyBullet's (:class:`~pps_gym.sim.SimConfig` documents the env's choices).
     """
 
     def __init__(
@@ -76,6 +77,7 @@ class PyBullet:
         solver_iterations: int = 100,
         erp: float = 0.8,
         solver_residual_threshold: float = 1e-7,
+        contact_breaking_threshold: float = 0.02,
     ) -> None:
         if gui and (problem := display_problem()):
             raise RuntimeError(
@@ -100,6 +102,7 @@ class PyBullet:
             numSolverIterations=solver_iterations,
             erp=erp,
             solverResidualThreshold=solver_residual_threshold,
+            contactBreakingThreshold=contact_breaking_threshold,
             deterministicOverlappingPairs=1,
             enableConeFriction=1,
         )

@@ -55,6 +55,13 @@ class SimConfig:
         closures converge within 15 iterations (the same compliance as with 30), while contacts use
         every iteration they are given: 15 instead of 30 made an insertion episode's physics about
         18 % cheaper.
+    contact_breaking_threshold : a contact point stays in Bullet's persistent manifold until its two points
+        drift apart by more than this, m (PyBullet's ``contactBreakingThreshold``). PyBullet's default, 0.02 m,
+        suits metre-sized bodies; against 0.1-1 mm clearances it keeps points that the peg slid past: at 0.2 mm
+        clearance the peg's corner, already below the rim, was still pushed by a funnel plate it had left up to
+        0.8 mm behind, and that stale contact wedged it against the opposite wall (the shipped policy on development
+        seeds 3300-3399 at 0.2 mm: 79 % inserted with 0.02 m, 100 % with 2e-4 m; docs/results/contacts_dev/).
+        2e-4 m is 5 times the farthest a contact moves in one 2 ms step at the fastest command (0.04 mm).
     max_closure_error, max_constraint_force, max_spring_force, max_joint_speed : guard thresholds
         (m, N, N, m/s or rad/s) above which :meth:`PPSSim.health` reports a failure.
     limit_margin : a joint closer than this to a hard stop (actuator range, passive stroke) counts as
@@ -86,6 +93,7 @@ class SimConfig:
     solver_iterations: int = 15
     erp: float = 0.8
     solver_residual_threshold: float = 1e-10
+    contact_breaking_threshold: float = 2e-4
     max_closure_error: float = 5e-4
     max_constraint_force: float = 1e4
     max_spring_force: float = 3e3
@@ -134,9 +142,12 @@ class SimConfig:
                 )
 
 
+#: PyBullet's default contact breaking threshold, m: the env's until 2026-12-18 (see SimConfig)
+PYBULLET_CONTACT_BREAKING_THRESHOLD = 0.02
+
 #: The settings before the 2 ms physics step (1 ms, 0.5 kg carriages and constraint links, 10 physics
-#: steps per control step, 30 solver iterations, PyBullet's default solver residual threshold): the reference of the
-#: benchmarks' real-time-factor comparison.
+#: steps per control step, 30 solver iterations, PyBullet's default solver residual threshold and contact
+#: breaking threshold): the reference of the benchmarks' real-time-factor comparison.
 LEGACY_SIM_CONFIG = SimConfig(
     dt=1e-3,
     carriage_mass=0.5,
@@ -144,6 +155,7 @@ LEGACY_SIM_CONFIG = SimConfig(
     substeps=10,
     solver_iterations=30,
     solver_residual_threshold=1e-7,
+    contact_breaking_threshold=PYBULLET_CONTACT_BREAKING_THRESHOLD,
 )
 
 

@@ -17,9 +17,27 @@ from .config import Camera, PegSpec, SimConfig
 from .pps_sim import PPSSim
 from .scenery import FLOOR_Z, add_floor, pedestal_visual
 
-__all__ = ["FixtureSpec", "HoleSpec", "InsertionSim"]
+__all__ = ["Contact", "FixtureSpec", "HoleSpec", "InsertionSim"]
 
 Array = NDArray[np.float64]
+
+
+@dataclass(frozen=True)
+class Contact:
+    """One contact point between the peg (and the mechanism) and a fixture, after the last physics step.
+
+    ``position``: on the fixture and ``peg_position`` on the peg (or another link of the mechanism), world
+    frame (m) (3,); ``normal``: unit, from the fixture to the peg, world frame (3,): the direction of the
+    normal force on the peg; ``normal_force`` (N); ``distance``: signed separation along ``normal`` (m),
+    negative for penetration. A point Bullet keeps from earlier steps may have drifted: its two positions
+    are then apart across the normal too, by up to ``SimConfig.contact_breaking_threshold``.
+    """
+
+    position: Array
+    peg_position: Array
+    normal: Array
+    normal_force: float
+    distance: float
 
 
 @dataclass(frozen=True)
@@ -217,6 +235,13 @@ class InsertionSim(PPSSim):
             # normal on B points from B to A: the force on the peg (A) is +normal
             total += pt[9] * np.array(pt[7]) + pt[10] * np.array(pt[11]) + pt[12] * np.array(pt[13])
         return total
+
+    def contacts(self, name: str = "hole") -> list[Contact]:
+        """The contact points between the mechanism and fixture ``name`` (see :class:`Contact`)."""
+        return [
+            Contact(np.array(pt[6]), np.array(pt[5]), np.array(pt[7]), float(pt[9]), float(pt[8]))
+            for pt in self._pb.client.getContactPoints(bodyA=self.mech.body, bodyB=self.fixtures[name])
+        ]
 
     def set_friction(self, mu: float, name: str = "hole") -> None:
         """Lateral friction coefficient of the peg and fixture ``name``."""

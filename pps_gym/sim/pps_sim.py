@@ -72,7 +72,15 @@ class PPSSim:
         self.config = config or SimConfig()
         self.peg = peg
         cfg = self.config
-        self._pb = PyBullet(cfg.dt, cfg.substeps, gui, cfg.solver_iterations, cfg.erp, cfg.solver_residual_threshold)
+        self._pb = PyBullet(
+            cfg.dt,
+            cfg.substeps,
+            gui,
+            cfg.solver_iterations,
+            cfg.erp,
+            cfg.solver_residual_threshold,
+            cfg.contact_breaking_threshold,
+        )
         c = self._pb.client
         c.setGravity(0.0, 0.0, self.config.gravity)
         self.mech: Mechanism = build_mechanism(c, design, self.config, peg, scenery)

@@ -81,6 +81,15 @@ def test_the_checks_use_the_threshold_and_the_interval():
     assert passes(worse, ref, 0.9) == (False, False)
 
 
+def test_a_perfect_cell_is_not_below_a_perfect_reference():
+    from pps_agents.robustness import _cells
+
+    rows = [{"policy": p, "success": True, "peak_force": 5.0} for p in ("p", "switch") for _ in range(100)]
+    cell, ref = _cells(rows, "a", "1", ("p", "switch"))
+    assert cell.success_high == 1.0  # the Wilson formula alone gives 0.9999999999999999 here
+    assert passes(cell, ref, 0.9) == (True, True)
+
+
 def test_the_command_line_replaces_the_seed_block_and_refuses_a_bad_one(tmp_path, monkeypatch, capsys):
     seen = []
 

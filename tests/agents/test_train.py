@@ -242,6 +242,8 @@ def test_the_tight_patient_fine_tune_differs_from_the_patient_one_in_the_clearan
 def test_wilson_interval():
     lo, hi = wilson_interval(180, 200)
     assert lo < 0.9 < hi and 0.84 < lo and hi < 0.94
+    assert wilson_interval(100, 100) == (pytest.approx(0.963, abs=1e-3), 1.0)  # exactly 1, not a few ulps short
+    assert wilson_interval(0, 100) == (0.0, pytest.approx(0.037, abs=1e-3))
 
 
 @pytest.mark.parametrize("vec_env", ["subproc", "pinned"])

@@ -7,7 +7,12 @@ penetration must stay below ``PENETRATION_TOL``, under the 0.25 mm radial cleara
 never pass through the floor. (Measured on 2026-12-14: 0.16 mm at the chamfer with a 1 mm offset and
 0.04 mm on the floor; with 30 solver iterations instead of 15, 0.11 mm at the chamfer; with the 1 ms
 physics, 0.02-0.05 mm.)
+
+Also: what the sim reports of the contacts on the chamfer (their normal and force), and a replayed episode that
+jammed on a stale contact point with PyBullet's contact breaking threshold (see ``SimConfig``).
 """
+
+import math
 
 import numpy as np
 import pytest
@@ -15,7 +20,8 @@ import pytest
 from pps_gym.core import inverse_position
 from pps_gym.envs.insert_env import DEFAULT_DESIGN
 from pps_gym.envs.robot import POSE_STEP, control_config
-from pps_gym.sim import HoleSpec, InsertionSim, PegSpec
+from pps_gym.sim import HoleSpec, InsertionSim, PegSpec, SimConfig
+from pps_gym.sim.config import PYBULLET_CONTACT_BREAKING_THRESHOLD
 
 PENETRATION_TOL = 2e-4  # m
 DAMAGE_FORCE = 50.0  # N, the env's default damage_force
@@ -31,13 +37,13 @@ def _drive_down(offset_x: float, seconds: float = 3.0) -> dict[str, float]:
         sim.place_hole(tip + np.array([offset_x, 0.0, -START_GAP]))
         sim.refresh_contacts()
         top, _ = sim.hole_frame()
-        client, z0, dt = sim._pb.client, sim.home_pose[2], sim.config.dt
+        z0, dt = sim.home_pose[2], sim.config.dt
         out = {"penetration": 0.0, "force": 0.0, "lowest": np.inf, "damaged": False}
         for k in range(int(seconds / dt)):
             sim.set_actuator_targets(inverse_position(sim.design, z0 - POSE_STEP[0] * k * dt, 0.0, 0.0))
             sim.step(1)
-            for point in client.getContactPoints(bodyA=sim.mech.body, bodyB=sim.hole_body):
-                out["penetration"] = max(out["penetration"], -point[8])  # contactDistance < 0: overlap
+            for contact in sim.contacts():
+                out["penetration"] = max(out["penetration"], -contact.distance)  # distance < 0: overlap
             out["force"] = max(out["force"], float(np.linalg.norm(sim.contact_wrench())))
             out["lowest"] = min(out["lowest"], float(sim.peg_tip()[0][2] - top[2]))
             if out["force"] > DAMAGE_FORCE:
@@ -63,3 +69,62 @@ def test_peg_pressed_onto_the_floor_does_not_tunnel():
     assert 0.0 < result["penetration"] < PENETRATION_TOL
     assert result["lowest"] > -hole.depth - PENETRATION_TOL
     assert result["lowest"] < -hole.depth + 1e-3  # it did reach the floor
+
+
+def test_contacts_on_the_chamfer_push_the_peg_up_and_towards_the_axis():
+    hole = HoleSpec()
+    sim = InsertionSim(DEFAULT_DESIGN, control_config(), peg=PegSpec(), hole=hole)
+    try:
+        tip, _ = sim.peg_tip()
+        sim.place_hole(tip + np.array([0.002, 0.0, -START_GAP]))  # the tip lands on the -x funnel plate
+        sim.refresh_contacts()
+        z0, dt = sim.home_pose[2], sim.config.dt
+        k = 0
+        while np.linalg.norm(sim.contact_wrench()) < 10.0 and k < 3000:
+            sim.set_actuator_targets(inverse_position(sim.design, z0 - POSE_STEP[0] * k * dt, 0.0, 0.0))
+            sim.step(1)
+            k += 1
+        loaded = [c for c in sim.contacts() if c.normal_force > 0.0]
+        assert loaded, "the descent must press on the chamfer"
+        for contact in loaded:
+            np.testing.assert_allclose(contact.normal, [math.sqrt(0.5), 0.0, math.sqrt(0.5)], atol=0.05)
+            assert contact.distance < PENETRATION_TOL
+        normal = np.linalg.norm(sum(c.normal_force * c.normal for c in loaded))
+        total = np.linalg.norm(sim.contact_wrench())  # normal plus friction, at most hole.friction of it
+        assert normal <= total + 1e-9 <= normal * math.sqrt(1 + hole.friction**2) + 1e-6
+    finally:
+        sim.close()
+
+
+def _wedge_case(threshold: float) -> tuple[bool, float]:
+    """The shipped policy's episode 3300 at 0.2 mm clearance, with contact breaking threshold ``threshold``
+    (m): (inserted, the farthest any loaded contact's two points drifted apart across its normal, m)."""
+    import gymnasium as gym
+    from pps_agents.policies import make_policy, start_episode
+
+    env = gym.make("PPS-Insert-v0", clearance=2e-4, sim_config={"contact_breaking_threshold": threshold})
+    try:
+        policy, unwrapped, drift = make_policy("pretrained", env), env.unwrapped, 0.0
+        obs, _ = env.reset(seed=3300)
+        start_episode(policy, obs, 3300)
+        while True:
+            obs, _, terminated, truncated, info = env.step(policy(obs))
+            for c in unwrapped.robot.sim.contacts(unwrapped.task.hole_fixture):
+                if c.normal_force > 0.0:
+                    apart = c.peg_position - c.position
+                    drift = max(drift, float(np.linalg.norm(apart - (apart @ c.normal) * c.normal)))
+            if terminated or truncated:
+                return bool(info["is_success"]), drift
+    finally:
+        env.close()
+
+
+def test_no_stale_contact_wedges_the_peg_at_the_rim():
+    """With PyBullet's default threshold (0.02 m) this episode jams at the rim: a contact point kept from the
+    funnel plate, up to 0.8 mm from where the peg now is, pushes it against the opposite wall. The env's
+    threshold drops such points, and the policy inserts."""
+    threshold = SimConfig().contact_breaking_threshold
+    inserted, drift = _wedge_case(threshold)
+    assert inserted and drift <= threshold
+    inserted, drift = _wedge_case(PYBULLET_CONTACT_BREAKING_THRESHOLD)
+    assert not inserted and drift > 2 * threshold

@@ -272,3 +272,14 @@ def test_axis_offset_is_the_tips_perpendicular_offset_behind_the_info(env):
     _, hole_rot = unwrapped.robot.sim.fixture_frame(unwrapped.task._hole)
     assert abs(offset @ hole_rot[:, 2]) < 1e-12  # perpendicular to the hole axis
     assert np.linalg.norm(offset) == info["tip_lateral_error"] and depth == info["depth"]
+
+
+def test_hole_axis_is_the_fixtures_axis_out_of_the_hole_and_a_copy(env):
+    env.reset(seed=31, options={"scenario": {"hole_tilt": [0.01, -0.02]}})
+    task = env.unwrapped.task
+    _, hole_rot = env.unwrapped.robot.sim.fixture_frame(task.hole_fixture)
+    axis = task.hole_axis
+    np.testing.assert_allclose(axis, hole_rot[:, 2], atol=1e-12)
+    assert axis[2] > 0.99 and abs(axis[0]) > 1e-3  # up, and tilted as the scenario says
+    axis[:] = 0.0
+    np.testing.assert_allclose(task.hole_axis, hole_rot[:, 2], atol=1e-12)

@@ -88,6 +88,7 @@ def test_close_is_idempotent():
         ({"actuator_range": (0.5, 0.1)}, "actuator_range"),
         ({"k_constraint": 1e6}, "k_constraint"),
         ({"solver_iterations": 0}, "solver_iterations"),
+        ({"contact_breaking_threshold": 0.0}, "contact_breaking_threshold"),
     ],
 )
 def test_config_validation_names_the_parameter(kwargs, name):

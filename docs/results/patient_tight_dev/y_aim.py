@@ -13,12 +13,12 @@ import sys
 
 import gymnasium as gym
 import numpy as np
-from pps_agents.policies import make_policy, start_episode
+from pps_agents.policies import make_policy
+from touch_episode import touch_and_end
 
 import pps_gym  # noqa: F401
 
 SEEDS = range(2900, 2960)
-TOUCH = 0.5  # N: the first step above it is the first touch
 
 
 def _offset(unwrapped):
@@ -29,18 +29,9 @@ def _offset(unwrapped):
 
 def _episode(env, policy, seed):
     """(hole offset (2,), estimate error (2,), offset at the first touch (2,), offset at the end (2,), success)."""
-    obs, info = env.reset(seed=seed)
-    start_episode(policy, obs, seed)
-    scenario = info["scenario"]
-    touch = None
-    while True:
-        obs, _, terminated, truncated, info = env.step(policy(obs))
-        if touch is None and info["contact_force"] > TOUCH:
-            touch = _offset(env.unwrapped)
-        if terminated or truncated:
-            end = _offset(env.unwrapped)
-            touch = end if touch is None else touch
-            return scenario.hole_offset[:2], scenario.position_error[:2], touch, end, info["is_success"]
+    touch, end, reset_info, info = touch_and_end(env, policy, seed, _offset)
+    scenario = reset_info["scenario"]
+    return scenario.hole_offset[:2], scenario.position_error[:2], touch, end, info["is_success"]
 
 
 def _fit(hole, error, offset):
