@@ -13,6 +13,8 @@ from typing import Any
 import pybullet
 from pybullet_utils import bullet_client
 
+from .config import PYBULLET_CONTACT_BREAKING_THRESHOLD
+
 __all__ = ["PyBullet"]
 
 
@@ -77,7 +79,7 @@ class PyBullet:
         solver_iterations: int = 100,
         erp: float = 0.8,
         solver_residual_threshold: float = 1e-7,
-        contact_breaking_threshold: float = 0.02,
+        contact_breaking_threshold: float = PYBULLET_CONTACT_BREAKING_THRESHOLD,
     ) -> None:
         if gui and (problem := display_problem()):
             raise RuntimeError(

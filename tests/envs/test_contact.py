@@ -13,6 +13,7 @@ jammed on a stale contact point with PyBullet's contact breaking threshold (see 
 """
 
 import math
+from collections.abc import Iterator
 
 import numpy as np
 import pytest
@@ -28,20 +29,27 @@ DAMAGE_FORCE = 50.0  # N, the env's default damage_force
 START_GAP = 0.005  # m of free descent before the first contact
 
 
+def _descend(sim: InsertionSim, offset_x: float, seconds: float) -> Iterator[np.ndarray]:
+    """Put the hole ``offset_x`` (m) beside and ``START_GAP`` below the tip, then command the peg straight down
+    at the fastest z speed, yielding the hole's top (world, m) after each physics step for at most ``seconds``."""
+    tip, _ = sim.peg_tip()
+    sim.place_hole(tip + np.array([offset_x, 0.0, -START_GAP]))
+    sim.refresh_contacts()
+    top, _ = sim.hole_frame()
+    z0, dt = sim.home_pose[2], sim.config.dt
+    for k in range(int(seconds / dt)):
+        sim.set_actuator_targets(inverse_position(sim.design, z0 - POSE_STEP[0] * k * dt, 0.0, 0.0))
+        sim.step(1)
+        yield top
+
+
 def _drive_down(offset_x: float, seconds: float = 3.0) -> dict[str, float]:
     """Descend onto a hole offset by ``offset_x`` (m); deepest penetration (m, >= 0), peak force (N),
     lowest tip height relative to the hole top (m) and whether the damage force was reached."""
     sim = InsertionSim(DEFAULT_DESIGN, control_config(), peg=PegSpec(), hole=HoleSpec())
     try:
-        tip, _ = sim.peg_tip()
-        sim.place_hole(tip + np.array([offset_x, 0.0, -START_GAP]))
-        sim.refresh_contacts()
-        top, _ = sim.hole_frame()
-        z0, dt = sim.home_pose[2], sim.config.dt
         out = {"penetration": 0.0, "force": 0.0, "lowest": np.inf, "damaged": False}
-        for k in range(int(seconds / dt)):
-            sim.set_actuator_targets(inverse_position(sim.design, z0 - POSE_STEP[0] * k * dt, 0.0, 0.0))
-            sim.step(1)
+        for top in _descend(sim, offset_x, seconds):
             for contact in sim.contacts():
                 out["penetration"] = max(out["penetration"], -contact.distance)  # distance < 0: overlap
             out["force"] = max(out["force"], float(np.linalg.norm(sim.contact_wrench())))
@@ -75,15 +83,9 @@ def test_contacts_on_the_chamfer_push_the_peg_up_and_towards_the_axis():
     hole = HoleSpec()
     sim = InsertionSim(DEFAULT_DESIGN, control_config(), peg=PegSpec(), hole=hole)
     try:
-        tip, _ = sim.peg_tip()
-        sim.place_hole(tip + np.array([0.002, 0.0, -START_GAP]))  # the tip lands on the -x funnel plate
-        sim.refresh_contacts()
-        z0, dt = sim.home_pose[2], sim.config.dt
-        k = 0
-        while np.linalg.norm(sim.contact_wrench()) < 10.0 and k < 3000:
-            sim.set_actuator_targets(inverse_position(sim.design, z0 - POSE_STEP[0] * k * dt, 0.0, 0.0))
-            sim.step(1)
-            k += 1
+        for _ in _descend(sim, 0.002, seconds=6.0):  # the tip lands on the -x funnel plate
+            if np.linalg.norm(sim.contact_wrench()) >= 10.0:
+                break
         loaded = [c for c in sim.contacts() if c.normal_force > 0.0]
         assert loaded, "the descent must press on the chamfer"
         for contact in loaded:

@@ -269,7 +269,7 @@ def test_axis_offset_is_the_tips_perpendicular_offset_behind_the_info(env):
     unwrapped = env.unwrapped
     tip, _ = unwrapped.robot.sim.peg_tip()
     offset, depth = unwrapped.task.axis_offset(tip)
-    _, hole_rot = unwrapped.robot.sim.fixture_frame(unwrapped.task._hole)
+    _, hole_rot = unwrapped.robot.sim.fixture_frame(unwrapped.task.hole_fixture)
     assert abs(offset @ hole_rot[:, 2]) < 1e-12  # perpendicular to the hole axis
     assert np.linalg.norm(offset) == info["tip_lateral_error"] and depth == info["depth"]
 
