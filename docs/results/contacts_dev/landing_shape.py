@@ -10,7 +10,7 @@ most compliant shape, 2 deg, at the full rate) from the first step on which the 
 First it prints the core's compliance at the peg tip at the home pose for a few shapes: along x and y it hardly
 changes with the shape, so a lateral error at the touch costs about the same force at any shape. Then, per
 band (0: the policy unchanged), the success rate, the mean peak contact force, the median shape
-at the first touch (the first step above ``CONTACT_FORCE`` N), the median time to insertion and the mean shape in
+at the first touch (the first step at or above ``CONTACT_FORCE`` N), the median time to insertion and the mean shape in
 free space.
 """
 

@@ -5,14 +5,16 @@ pretrained), development seeds 3900-3999 at the default conditions; output in to
 
 peak_phase.py found that 77 % of the summed peak force is the first touch on the chamfer, that it grows with
 the tip's lateral error there, and that a slower landing alone does not soften it. The core's compliance at the
-tip explains why: along x and y it is about 7.5e-5 m/N at every shape (the shape changes it along z and about
+tip explains why: along x and y it is 7.5e-5 to 8.2e-5 m/N at every shape (the shape changes it along z and about
 y), so sliding the tip 0.5 mm sideways into the hole takes about 7 N however slowly it comes. What could lower
 it is moving the commanded tip along the lateral force. Here, in contact (a measured force above
 ``IN_CONTACT``), each control step moves the commanded tip by ``gain`` x the measured lateral force (MP frame),
-by tilting the commanded pose (psi moves the tip along y, theta against x, over the peg's length); the actuator
-inputs of that pose are added to the policy's actions. With ``scale`` < 1 the policy's actuator actions are
-also scaled while the estimated tip is between ``band`` above and ``SLOW_BELOW`` below the estimated hole top.
-Prints, per (gain, scale), the success rate and the mean peak contact force. The policy is not retrained.
+the sensor's raw reading, which is the reaction (``pps_agents.baselines`` negates it): a negative gain yields
+to the chamfer's push, a positive one presses against it. The tip moves by tilting the commanded pose (psi
+moves it along y, theta against x, over the peg's length); the actuator inputs of that pose are added to the
+policy's actions. With ``scale`` < 1 the policy's actuator actions are also scaled while the estimated tip is
+between ``BAND`` above and ``SLOW_BELOW`` below the estimated hole top. Prints, per (gain, scale), the
+success rate and the mean peak contact force. The policy is not retrained.
 """
 
 import itertools
