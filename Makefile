@@ -4,7 +4,7 @@ VENV   := .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
 
-.PHONY: demo test lint bench profile-train fuzz media sweep-seeds sweep-warm-start sweep-scratch sweep-scratch-seeds sweep-scratch-target sweep-scratch-force sweep-scratch-start-shape sweep-scratch-ablation sweep-scratch-ablation-fix sweep-scratch-pose-ablation sweep-scratch-pose-ablation-1m reproduce validate baselines suite-baselines robustness train train-early train-residual train-robust train-robust-clearance train-robust-force train-robust-peak train-robust-patient train-robust-patient-tight train-robust-tight ship install clean
+.PHONY: demo test lint bench profile-train fuzz media sweep-seeds sweep-warm-start sweep-scratch sweep-scratch-seeds sweep-scratch-target sweep-scratch-force sweep-scratch-start-shape sweep-scratch-ablation sweep-scratch-ablation-fix sweep-scratch-pieces-fix sweep-scratch-pose-ablation sweep-scratch-pose-ablation-1m reproduce validate baselines suite-baselines robustness train train-early train-residual train-robust train-robust-clearance train-robust-force train-robust-peak train-robust-patient train-robust-patient-tight train-robust-tight ship install clean
 
 # torch first, pinned to the CPU build on disk: a bare `torch` requirement would fetch a CUDA build.
 # Xvfb (Debian's xvfb) is the virtual display of the GUI tests; it is installed when missing (as root).
@@ -82,6 +82,10 @@ sweep-scratch-ablation: $(STAMP)
 ## sweep-scratch-ablation-fix: the curriculum ablation with the contact fix, seed 0, into out/sweep_scratch_ablation_fix
 sweep-scratch-ablation-fix: $(STAMP)
 	$(VENV)/bin/pps-sweep configs/sweeps/scratch_ablation_fix.yaml --out out/sweep_scratch_ablation_fix
+
+## sweep-scratch-pieces-fix: the start-shape and pose-control ablations with the contact fix, seed 0 each, into out/sweep_scratch_pieces_fix
+sweep-scratch-pieces-fix: $(STAMP)
+	$(VENV)/bin/pps-sweep configs/sweeps/scratch_pieces_fix.yaml --out out/sweep_scratch_pieces_fix
 
 ## sweep-scratch-pose-ablation: the from-scratch config in actuator control, seeds 0-1, 300 000 steps, into out/sweep_scratch_pose_ablation
 sweep-scratch-pose-ablation: $(STAMP)
