@@ -31,7 +31,7 @@ from pps_gym.envs.thresholds import COMPLIANT_TARGET, STAR_SHAPE
 
 from .scripted import ScriptedBase
 
-__all__ = ["POLICIES", "ScriptedPolicy"]
+__all__ = ["POLICIES", "ScriptedPolicy", "sensed_contact"]
 
 Array = NDArray[np.float64]
 STIFF, COMPLIANT = STAR_SHAPE, COMPLIANT_TARGET  # rad: the shapes the scripted policies hold
@@ -51,6 +51,14 @@ SHAPE_SETTLED = 0.02  # rad: early_switch descends from the approach height once
 
 def _get(obs: Array, name: str) -> Array:
     return np.asarray(obs[OBS_LAYOUT[name][0]], dtype=float)
+
+
+def sensed_contact(obs: Array) -> tuple[Array, Array]:
+    """From an observation: the contact force on the peg (N, world frame; the F/T sensor reads the reaction,
+    in the MP frame) and the estimated hole axis (unit, world frame, out of the hole) (3,) each."""
+    f_ext = -(euler_zyx(*_get(obs, "mp_orientation_estimate")) @ _get(obs, "force"))
+    tilt = _get(obs, "hole_tilt_estimate")
+    return f_ext, euler_zyx(tilt[0], tilt[1], 0.0)[:, 2]
 
 
 class ScriptedPolicy(ScriptedBase):
@@ -85,12 +93,9 @@ class ScriptedPolicy(ScriptedBase):
         return COMPLIANT if self.contact else STIFF
 
     def __call__(self, obs: Array) -> NDArray[np.float32]:
-        pose = _get(obs, "mp_position_estimate"), _get(obs, "mp_orientation_estimate")
-        f_ext = -(euler_zyx(*pose[1]) @ _get(obs, "force"))  # the F/T reads the reaction
+        f_ext, axis = sensed_contact(obs)
         force = float(np.linalg.norm(f_ext))
         hole = _get(obs, "hole_position_estimate")
-        tilt = _get(obs, "hole_tilt_estimate")
-        axis = euler_zyx(tilt[0], tilt[1], 0.0)[:, 2]
         # the hole pushes back along its axis; disturbances are lateral
         touching = float(f_ext @ axis) > SENSED_CONTACT_FORCE
         self.contact |= touching

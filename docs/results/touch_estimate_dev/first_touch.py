@@ -5,10 +5,10 @@ Run from the repository root: `.venv/bin/python docs/results/touch_estimate_dev/
 
 touch_estimate.py and slow_landing.py found that neither a touch-refined hole estimate nor a slower landing
 lowers the peak by more than 0.9 N. Here, for each episode, the control step before the first touch (the first
-step whose true contact force is at least ``TOUCH``) gives the true tip's speed towards the hole axis and along
+step whose true contact force is at least ``CONTACT_FORCE``) gives the true tip's speed towards the hole axis and along
 it (mm per control step) and the shape's rate (deg per control step); with the depth and lateral error at the
-touch and the episode's peak contact force. Prints the means, the mean peak by tercile of each speed, and, for
-the first ``SHOWN`` episodes, the steps around the touch.
+touch and the episode's peak contact force. Prints the means, the mean peak by tercile of each speed and for a
+shape still turning or arrived at the touch, and, for the first ``SHOWN`` episodes, the steps around the touch.
 """
 
 import itertools
@@ -20,8 +20,8 @@ from pps_agents.policies import make_policy, start_episode
 from touch_estimate import SEEDS
 
 import pps_gym  # noqa: F401
+from pps_gym.envs.thresholds import CONTACT_FORCE
 
-TOUCH = 0.5  # N
 SHAPE_TURNING = 1.0  # deg per control step: the shape is still turning (its limit is 4.58)
 SHOWN = 3  # episodes whose steps around the touch are printed
 
@@ -44,9 +44,10 @@ def _arrival(rows):
     error (mm) at the touch, peak (N), shape at the touch (deg)); None if the peg never touches or touches
     within the first two steps."""
     force = rows[:, 0]
-    if not (force >= TOUCH).any() or int(np.argmax(force >= TOUCH)) < 2:
+    touched = force >= CONTACT_FORCE
+    k = int(np.argmax(touched))
+    if not touched[k] or k < 2:
         return None
-    k = int(np.argmax(force >= TOUCH))
     lateral = np.linalg.norm(rows[:, 3:], axis=1)
     return (
         (lateral[k - 2] - lateral[k - 1]) * 1e3,
@@ -85,7 +86,7 @@ def main(args):
             f"mean peak {peak[inside].mean():.2f} N, median shape {np.median(rows[inside, 6]):.1f} deg"
         )
     for seed, rows_ in list(zip(SEEDS, traces, strict=True))[:SHOWN]:
-        k = int(np.argmax(rows_[:, 0] >= TOUCH))
+        k = int(np.argmax(rows_[:, 0] >= CONTACT_FORCE))
         print(f"  seed {seed}, steps {k - 3} to {k + 2} (force N, depth mm, delta deg, lateral mm):")
         for i in range(max(k - 3, 0), min(k + 3, len(rows_))):
             f, d, delta = rows_[i, :3]

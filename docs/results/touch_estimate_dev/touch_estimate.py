@@ -19,31 +19,23 @@ import time
 
 import gymnasium as gym
 import numpy as np
-from pps_agents.baselines import SENSED_CONTACT_FORCE
+from pps_agents.baselines import SENSED_CONTACT_FORCE, sensed_contact
 from pps_agents.policies import make_policy, start_episode
 
 import pps_gym  # noqa: F401
-from pps_gym.core.rotations import euler_zyx
 from pps_gym.envs.insert_env import OBS_LAYOUT
+from pps_gym.envs.thresholds import CONTACT_FORCE
 
 SEEDS = range(6000, 6100)
 GAINS = (0.0, 3e-5, 6e-5, 1e-4, 2e-4, 4e-4)  # m of estimate shift per N of lateral contact force, per step
 SHIFTED = ("hole_position_estimate", "tip_to_hole_estimate")  # the entries that carry the hole position
-IN_CONTACT = 0.5  # N of true contact force: the steps counted as in contact for the mean delta
 SLOW_BELOW = 0.003  # m below the estimated hole top where a slow landing ends
 TIP_TO_HOLE_Z = OBS_LAYOUT["tip_to_hole_estimate"][0].start + 2  # hole top minus estimated tip, along z (m)
 
 
-def _get(obs, name):
-    return np.asarray(obs[OBS_LAYOUT[name][0]], dtype=float)
-
-
 def _refine(obs, shift, gain):
     """The new shift (m, world) after this observation's touch, and the observation with it applied."""
-    pose = _get(obs, "mp_orientation_estimate")
-    f_ext = -(euler_zyx(*pose) @ _get(obs, "force"))  # on the peg: the sensor reads the reaction
-    tilt = _get(obs, "hole_tilt_estimate")
-    axis = euler_zyx(tilt[0], tilt[1], 0.0)[:, 2]
+    f_ext, axis = sensed_contact(obs)
     if float(f_ext @ axis) > SENSED_CONTACT_FORCE:
         shift = shift + gain * (f_ext - (f_ext @ axis) * axis)
     seen = np.array(obs, dtype=np.float32)
@@ -66,7 +58,7 @@ def _episode(env, policy, seed, gain, scale=1.0, band=0.0):
             action[:3] *= scale
         obs, _, terminated, truncated, info = env.step(action)
         steps += 1
-        (contact if info["contact_force"] >= IN_CONTACT else free).append(np.degrees(info["delta"]))
+        (contact if info["contact_force"] >= CONTACT_FORCE else free).append(np.degrees(info["delta"]))
         if terminated or truncated:
             peak = info["peak_contact_force"]
             return info["is_success"], peak, steps, np.mean(free or np.nan), np.mean(contact or np.nan)
