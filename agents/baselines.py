@@ -27,11 +27,12 @@ from pps_gym.core import InfeasiblePoseError, inverse_position, tool_inverse
 from pps_gym.core.checks import check_range
 from pps_gym.core.rotations import euler_zyx
 from pps_gym.envs import OBS_LAYOUT
+from pps_gym.envs.pps_env import observed
 from pps_gym.envs.thresholds import COMPLIANT_TARGET, STAR_SHAPE
 
 from .scripted import ScriptedBase
 
-__all__ = ["POLICIES", "ScriptedPolicy", "sensed_contact"]
+__all__ = ["POLICIES", "ScriptedPolicy", "height_above_hole_estimate", "sensed_contact"]
 
 Array = NDArray[np.float64]
 STIFF, COMPLIANT = STAR_SHAPE, COMPLIANT_TARGET  # rad: the shapes the scripted policies hold
@@ -50,7 +51,7 @@ SHAPE_SETTLED = 0.02  # rad: early_switch descends from the approach height once
 
 
 def _get(obs: Array, name: str) -> Array:
-    return np.asarray(obs[OBS_LAYOUT[name][0]], dtype=float)
+    return observed(obs, name, OBS_LAYOUT)
 
 
 def sensed_contact(obs: Array) -> tuple[Array, Array]:
@@ -59,6 +60,11 @@ def sensed_contact(obs: Array) -> tuple[Array, Array]:
     f_ext = -(euler_zyx(*_get(obs, "mp_orientation_estimate")) @ _get(obs, "force"))
     tilt = _get(obs, "hole_tilt_estimate")
     return f_ext, euler_zyx(tilt[0], tilt[1], 0.0)[:, 2]
+
+
+def height_above_hole_estimate(obs: Array) -> float:
+    """From an observation: the estimated tip's height above the estimated hole top, along z (m)."""
+    return -float(_get(obs, "tip_to_hole_estimate")[2])
 
 
 class ScriptedPolicy(ScriptedBase):

@@ -21,6 +21,7 @@ from numpy.typing import NDArray
 
 from pps_gym.core.rotations import euler_zyx
 from pps_gym.envs.flush_env import FLUSH_OBS_LAYOUT
+from pps_gym.envs.pps_env import observed
 from pps_gym.envs.thresholds import COMPLIANT_TARGET, STAR_SHAPE
 
 from .scripted import ScriptedBase
@@ -42,7 +43,7 @@ SET_POINT_REACHED = 5.0  # N: the set-point only rises once the sensed force is 
 
 
 def _get(obs: Array, name: str) -> Array:
-    return np.asarray(obs[FLUSH_OBS_LAYOUT[name][0]], dtype=float)
+    return observed(obs, name, FLUSH_OBS_LAYOUT)
 
 
 class FlushScriptedPolicy(ScriptedBase):

@@ -13,6 +13,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
+from pps_gym.envs.pps_env import observed
 from pps_gym.envs.thresholds import COMPLIANT_TARGET, STAR_SHAPE
 from pps_gym.envs.track_env import TRACK_OBS_LAYOUT
 
@@ -26,7 +27,7 @@ INTEGRAL_GAIN = 0.3  # per control step, of the observed pose error
 
 
 def _get(obs: Array, name: str) -> Array:
-    return np.asarray(obs[TRACK_OBS_LAYOUT[name][0]], dtype=float)
+    return observed(obs, name, TRACK_OBS_LAYOUT)
 
 
 class TrackScriptedPolicy(ScriptedBase):

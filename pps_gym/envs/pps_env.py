@@ -10,6 +10,9 @@ from __future__ import annotations
 import math
 from typing import Any
 
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
 from ..core import Design
 from ..core.checks import check_range
 from ..sim import Camera, InsertionSim, PegSpec, SimConfig
@@ -17,7 +20,7 @@ from .config import from_mapping, values_in_range
 from .core import Layout, RobotTaskEnv
 from .robot import SHAPE_ACTIONS, SHAPE_RANGE, PPSRobot
 
-__all__ = ["DEFAULT_DESIGN", "PPSTaskEnv", "ROBOT_ENTRIES", "TAIL_ENTRIES", "task_layout"]
+__all__ = ["DEFAULT_DESIGN", "PPSTaskEnv", "ROBOT_ENTRIES", "TAIL_ENTRIES", "observed", "task_layout"]
 
 
 #: a = b = 125 mm, star shape, gamma = 60 deg: G = sqrt(3)/4 a tan(gamma) = 93.75 mm below the MP
@@ -50,6 +53,14 @@ def task_layout(task_entries: dict[str, tuple[int, float, float, str]]) -> Layou
         layout[name] = (slice(start, start + size), low, high, unit)
         start += size
     return layout
+
+
+def observed(obs: ArrayLike, name: str, layout: Layout) -> NDArray[np.float64]:
+    """The entries ``name`` of the observation ``obs`` laid out by ``layout`` (a task's ``OBS_LAYOUT``), in
+    the layout's units, as float64; a name the layout lacks is a KeyError that lists the names it has."""
+    if name not in layout:
+        raise KeyError(f"name must be one of the observation's entries {list(layout)}, got {name!r}")
+    return np.asarray(np.asarray(obs)[layout[name][0]], dtype=float)
 
 
 def _camera(

@@ -3,7 +3,7 @@ import math
 import gymnasium as gym
 import numpy as np
 import pytest
-from pps_agents.baselines import POLICIES, ScriptedPolicy, run_episodes, summary_table
+from pps_agents.baselines import POLICIES, ScriptedPolicy, height_above_hole_estimate, run_episodes, summary_table
 
 import pps_gym  # noqa: F401
 from pps_gym.envs import OBS_LAYOUT
@@ -31,6 +31,15 @@ def _episode(kind):
             break
     env.close()
     return np.array(deltas), np.array(touched), info
+
+
+@pytest.mark.parametrize("error_z", [0.0, 5e-4, -5e-4])
+def test_height_above_hole_estimate_is_the_start_height_less_the_estimates_error(error_z):
+    env = gym.make("PPS-Insert-v0")
+    scenario = {**SCENARIO, "position_error": [0.0008, -0.0003, error_z]}
+    obs, _ = env.reset(seed=0, options={"scenario": scenario})
+    assert height_above_hole_estimate(obs) == pytest.approx(SCENARIO["start_height"] - error_z, abs=1e-6)
+    env.close()
 
 
 @pytest.mark.parametrize("kind", POLICIES)

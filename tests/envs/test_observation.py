@@ -15,6 +15,7 @@ import pps_gym  # noqa: F401
 from pps_gym.core import cartesian_compliance, forward_position
 from pps_gym.core.rotations import euler_zyx
 from pps_gym.envs import OBS_LAYOUT
+from pps_gym.envs.pps_env import observed
 
 SCENARIO = {
     "hole_offset": [0.002, -0.0003],
@@ -27,7 +28,17 @@ SCENARIO = {
 
 
 def entry(obs: np.ndarray, name: str) -> np.ndarray:
-    return np.asarray(obs[OBS_LAYOUT[name][0]], dtype=float)
+    return observed(obs, name, OBS_LAYOUT)
+
+
+def test_observed_entries_make_up_the_observation_and_a_wrong_name_lists_the_names():
+    env = gym.make("PPS-Insert-v0")
+    obs, _ = env.reset(seed=7, options={"scenario": SCENARIO})
+    np.testing.assert_array_equal(np.concatenate([entry(obs, name) for name in OBS_LAYOUT]), obs.astype(float))
+    assert entry(obs, "delta").dtype == np.float64
+    with pytest.raises(KeyError, match="hole_position_estimate"):
+        entry(obs, "hole_position")
+    env.close()
 
 
 @pytest.mark.parametrize(("control_mode", "shape_action"), [("actuator", 0.0), ("actuator", -1.0), ("pose", -0.5)])

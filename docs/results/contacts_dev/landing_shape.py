@@ -18,16 +18,15 @@ import sys
 
 import gymnasium as gym
 import numpy as np
+from pps_agents.baselines import height_above_hole_estimate
 from pps_agents.policies import make_policy, start_episode
 
 import pps_gym  # noqa: F401
 from pps_gym.core.stiffness import cartesian_compliance
-from pps_gym.envs.insert_env import OBS_LAYOUT
 from pps_gym.envs.thresholds import CONTACT_FORCE
 
 SEEDS = range(3900, 4000)
 BANDS = (0.0, 0.003, 0.006, 0.010, 0.020)  # m above the estimated hole top where the shape goes compliant
-TIP_TO_HOLE_Z = OBS_LAYOUT["tip_to_hole_estimate"][0].start + 2  # hole top minus estimated tip, along z (m)
 SHAPE_ACTION = 3
 COMPLIANCE_SHAPES = (2.0, 4.0, 10.0, 20.0, 40.0, 60.0)  # deg
 
@@ -51,7 +50,7 @@ def _episode(env, policy, seed, band):
     while True:
         steps += 1
         action = np.array(policy(obs), dtype=float)
-        compliant = compliant or (band > 0.0 and -obs[TIP_TO_HOLE_Z] < band)
+        compliant = compliant or (band > 0.0 and height_above_hole_estimate(obs) < band)
         if compliant:
             action[SHAPE_ACTION] = -1.0
         obs, _, terminated, truncated, info = env.step(action.astype(np.float32))

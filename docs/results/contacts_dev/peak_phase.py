@@ -18,17 +18,16 @@ import sys
 
 import gymnasium as gym
 import numpy as np
+from pps_agents.baselines import height_above_hole_estimate
 from pps_agents.policies import make_policy, start_episode
 
 import pps_gym  # noqa: F401
-from pps_gym.envs.insert_env import OBS_LAYOUT
 
 SEEDS = range(3700, 3900)
 PROBE_SEEDS = range(3700, 3800)
 TOUCH = 0.5  # N: the first step above it is the first touch
 TOUCH_STEPS = 2  # control steps after the first touch that still count as the touch
 SLOW_LANDINGS = ((1.0, 0.0), (0.5, 0.002), (0.3, 0.002), (0.5, 0.003))  # (action scale, band above the top, m)
-TIP_TO_HOLE_Z = OBS_LAYOUT["tip_to_hole_estimate"][0].start + 2  # hole top minus estimated tip, along z (m)
 
 
 def _episode(env, policy, seed, scale=1.0, band=0.0):
@@ -38,7 +37,7 @@ def _episode(env, policy, seed, scale=1.0, band=0.0):
     trace, touched = [], False
     while True:
         action = np.array(policy(obs), dtype=float)
-        if not touched and -obs[TIP_TO_HOLE_Z] < band:
+        if not touched and height_above_hole_estimate(obs) < band:
             action[:3] *= scale
         obs, _, terminated, truncated, info = env.step(action)
         touched = touched or info["contact_force"] > TOUCH

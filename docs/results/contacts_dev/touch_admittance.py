@@ -22,11 +22,11 @@ import sys
 
 import gymnasium as gym
 import numpy as np
+from pps_agents.baselines import height_above_hole_estimate
 from pps_agents.policies import make_policy, start_episode
 
 import pps_gym  # noqa: F401
 from pps_gym.core import InfeasiblePoseError, forward_position, inverse_position
-from pps_gym.envs.insert_env import OBS_LAYOUT
 from pps_gym.envs.robot import ACTUATOR_SPEED
 
 SEEDS = range(3900, 4000)
@@ -35,7 +35,6 @@ GAINS = (0.0, 3e-5, -3e-5, 1e-4, -1e-4)  # m of tip motion per N of measured lat
 SCALES = (1.0, 0.3)  # the policy's actuator actions near the hole top
 BAND = 0.002  # m above the estimated hole top where the slow landing starts
 SLOW_BELOW = 0.003  # m below the estimated hole top where it ends
-TIP_TO_HOLE_Z = OBS_LAYOUT["tip_to_hole_estimate"][0].start + 2  # hole top minus estimated tip, along z (m)
 
 
 def _correction(robot, gain):
@@ -59,7 +58,7 @@ def _episode(env, policy, seed, gain, scale):
     robot = env.unwrapped.robot
     while True:
         action = np.array(policy(obs), dtype=float)
-        height = -obs[TIP_TO_HOLE_Z]  # estimated tip above the estimated hole top (m)
+        height = height_above_hole_estimate(obs)  # m
         if -SLOW_BELOW < height < BAND:
             action[:3] *= scale
         action[:3] = np.clip(action[:3] + _correction(robot, gain), -1.0, 1.0)

@@ -19,7 +19,7 @@ import time
 
 import gymnasium as gym
 import numpy as np
-from pps_agents.baselines import SENSED_CONTACT_FORCE, sensed_contact
+from pps_agents.baselines import SENSED_CONTACT_FORCE, height_above_hole_estimate, sensed_contact
 from pps_agents.policies import make_policy, start_episode
 
 import pps_gym  # noqa: F401
@@ -30,7 +30,6 @@ SEEDS = range(6000, 6100)
 GAINS = (0.0, 3e-5, 6e-5, 1e-4, 2e-4, 4e-4)  # m of estimate shift per N of lateral contact force, per step
 SHIFTED = ("hole_position_estimate", "tip_to_hole_estimate")  # the entries that carry the hole position
 SLOW_BELOW = 0.003  # m below the estimated hole top where a slow landing ends
-TIP_TO_HOLE_Z = OBS_LAYOUT["tip_to_hole_estimate"][0].start + 2  # hole top minus estimated tip, along z (m)
 
 
 def _refine(obs, shift, gain):
@@ -54,7 +53,7 @@ def _episode(env, policy, seed, gain, scale=1.0, band=0.0):
     while True:
         shift, seen = _refine(obs, shift, gain)
         action = np.array(policy(seen), dtype=np.float32)
-        if -SLOW_BELOW < -obs[TIP_TO_HOLE_Z] < band:
+        if -SLOW_BELOW < height_above_hole_estimate(obs) < band:
             action[:3] *= scale
         obs, _, terminated, truncated, info = env.step(action)
         steps += 1
