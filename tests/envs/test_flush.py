@@ -10,13 +10,14 @@ import pytest
 import pps_gym  # noqa: F401
 from pps_gym.core.rotations import euler_zyx
 from pps_gym.envs.flush_env import FLUSH_OBS_LAYOUT
+from pps_gym.envs.pps_env import observed
 from pps_gym.envs.thresholds import STAR_SHAPE
 
 SCENARIO = {"plate_tilt": [0.0, math.radians(2.0)], "start_gap": 0.005, "tilt_error": [0.0, 0.004], "gap_error": 3e-4}
 
 
 def _get(obs, name):
-    return obs[FLUSH_OBS_LAYOUT[name][0]].astype(float)
+    return observed(obs, name, FLUSH_OBS_LAYOUT)
 
 
 def test_plate_is_placed_under_the_tip_with_the_scenario_tilt():

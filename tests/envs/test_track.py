@@ -10,6 +10,7 @@ import pytest
 import pps_gym  # noqa: F401
 from pps_gym.core import complete_pose, forward_position
 from pps_gym.core.rotations import euler_zyx
+from pps_gym.envs.pps_env import observed
 from pps_gym.envs.thresholds import STAR_SHAPE
 from pps_gym.envs.track_env import TRACK_OBS_LAYOUT
 from pps_gym.envs.track_task import PATH_STEPS, SEGMENT_STEPS, TrackPath
@@ -18,7 +19,7 @@ WAYPOINTS = [[-0.01, 0.0, 0.02], [-0.012, 0.01, -0.01], [-0.008, 0.0, 0.0]]
 
 
 def _get(obs, name):
-    return obs[TRACK_OBS_LAYOUT[name][0]].astype(float)
+    return observed(obs, name, TRACK_OBS_LAYOUT)
 
 
 def test_path_passes_the_waypoints_with_zero_rate_there():
