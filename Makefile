@@ -4,7 +4,7 @@ VENV   := .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
 
-.PHONY: demo test lint bench profile-train fuzz media sweep-seeds sweep-warm-start sweep-scratch sweep-scratch-seeds sweep-scratch-target sweep-scratch-force sweep-scratch-start-shape sweep-scratch-ablation sweep-scratch-ablation-fix sweep-scratch-pieces-fix sweep-scratch-pose-ablation sweep-scratch-pose-ablation-1m reproduce validate baselines suite-baselines robustness train train-early train-residual train-robust train-robust-clearance train-robust-force train-robust-peak train-robust-patient train-robust-patient-tight train-robust-tight ship install clean
+.PHONY: demo test lint bench profile-train fuzz media sweep-seeds sweep-warm-start sweep-scratch sweep-scratch-seeds sweep-scratch-target sweep-scratch-force sweep-scratch-start-shape sweep-scratch-ablation sweep-scratch-ablation-fix sweep-scratch-pieces-fix sweep-scratch-pose-ablation sweep-scratch-pose-ablation-1m reproduce validate baselines suite-baselines robustness train train-early train-residual train-robust train-robust-clearance train-robust-force train-robust-peak train-robust-patient train-robust-patient-critic train-robust-patient-tight train-robust-tight ship install clean
 
 # torch first, pinned to the CPU build on disk: a bare `torch` requirement would fetch a CUDA build.
 # Xvfb (Debian's xvfb) is the virtual display of the GUI tests; it is installed when missing (as root).
@@ -165,13 +165,17 @@ train-robust-force: $(STAMP) runs/ppo_insert_robust/model.zip
 train-robust-peak: $(STAMP) runs/ppo_insert_robust/model.zip
 	$(PY) -m pps_agents.train --config configs/ppo_insert_robust_peak.yaml --run-dir runs/ppo_insert_robust_peak
 
-## train-robust-patient: fine-tune runs/ppo_insert_robust with the discount 0.999 and the peak contact force priced (reward_weights.peak 8.0; configs/ppo_insert_robust_patient.yaml) into runs/ppo_insert_robust_patient, with training seed 2: the shipped policy
+## train-robust-patient: fine-tune runs/ppo_insert_robust with the discount 0.999 and the peak contact force priced (reward_weights.peak 8.0; configs/ppo_insert_robust_patient.yaml) into runs/ppo_insert_robust_patient, with training seed 2: shipped until the asymmetric critic's run below
 train-robust-patient: $(STAMP) runs/ppo_insert_robust/model.zip
 	$(PY) -m pps_agents.train --config configs/ppo_insert_robust_patient.yaml --seed 2 --run-dir runs/ppo_insert_robust_patient
 
 ## train-robust-patient-tight: the patient fine-tune of runs/ppo_insert_robust with the clearance drawn from 0.15-0.5 mm, four of six at 0.3 mm or tighter (configs/ppo_insert_robust_patient_tight.yaml) into runs/ppo_insert_robust_patient_tight, with training seed 2
 train-robust-patient-tight: $(STAMP) runs/ppo_insert_robust/model.zip
 	$(PY) -m pps_agents.train --config configs/ppo_insert_robust_patient_tight.yaml --seed 2 --run-dir runs/ppo_insert_robust_patient_tight
+
+## train-robust-patient-critic: the patient fine-tune of runs/ppo_insert_robust with an asymmetric critic that also reads the simulator's state (configs/ppo_insert_robust_patient_critic.yaml) into runs/ppo_insert_robust_patient_critic, with training seed 2: the shipped policy
+train-robust-patient-critic: $(STAMP) runs/ppo_insert_robust/model.zip
+	$(PY) -m pps_agents.train --config configs/ppo_insert_robust_patient_critic.yaml --seed 2 --run-dir runs/ppo_insert_robust_patient_critic
 
 ## ship: copy a trained run (RUN, default runs/ppo_insert) into agents/pretrained: its model, normalisation,
 ## config and logs, and the record of its warm start (pretrain.yaml) or of the policy it was fine-tuned from (init_from.yaml)

@@ -14,6 +14,7 @@ from .baselines import POLICIES
 from .resources import package_path
 
 __all__ = [
+    "POLICY_NAMES",
     "DEFAULT_CONFIG",
     "VEC_ENVS",
     "config_env_id",
@@ -30,10 +31,14 @@ DEFAULT_CONFIG = package_path("configs", "ppo_insert.yaml")
 #: each step a group of envs), ``subproc`` (SB3's SubprocVecEnv) and ``dummy`` (all envs in the main process).
 VEC_ENVS = ("pinned", "subproc", "dummy")
 
+#: ``policy``: SB3's ``MlpPolicy``, or ``AsymmetricMlpPolicy`` (``pps_agents.asymmetric``: a critic that also
+#: reads the simulator state ``env_kwargs.critic_observation`` appends, an actor that does not)
+POLICY_NAMES = ("MlpPolicy", "AsymmetricMlpPolicy")
+
 _SCHEMA: dict[str, Any] = {
     "n_envs": (int, 1, 64),
     "n_timesteps": (int, 1, 10**9),
-    "policy": (str,),
+    "policy": (str, POLICY_NAMES),
     "policy_kwargs": (dict,),
     "normalize": (dict,),
     "hyperparameters": (dict,),
@@ -94,6 +99,7 @@ def validate_train_config(cfg: dict[str, Any]) -> dict[str, Any]:
         bad = sorted(set(cfg[key]) - allowed)
         if bad:
             raise ValueError(f"unknown {key} keys {bad}; allowed: {sorted(allowed)}")
+    _validate_critic(cfg["policy"], cfg["env_kwargs"], cfg.get("pretrain"))
     _validate_pretrain(cfg.get("pretrain"))
     _validate_init_from(cfg.get("init_from"), cfg.get("pretrain"))
     _validate_curriculum(cfg.get("curriculum"))
@@ -144,6 +150,20 @@ def linear_schedule_start(value: Any) -> Any:
         except ValueError:
             return value
     return value
+
+
+def _validate_critic(policy: str, env_kwargs: dict[str, Any], pre: Any) -> None:
+    """``AsymmetricMlpPolicy`` and ``env_kwargs.critic_observation: true`` go together: without the entries
+    there is nothing privileged to read, and an ``MlpPolicy``'s actor would read the simulator's state."""
+    critic = env_kwargs.get("critic_observation", False)
+    if (policy == "AsymmetricMlpPolicy") != (critic is True):
+        raise ValueError(
+            f"policy AsymmetricMlpPolicy needs env_kwargs.critic_observation true, and critic_observation true "
+            f"needs policy AsymmetricMlpPolicy (an MlpPolicy's actor would read the simulator's state); got "
+            f"policy {policy!r} with critic_observation {critic!r}"
+        )
+    if critic is True and pre:
+        raise ValueError("pretrain must be null with critic_observation: the warm start fits an MlpPolicy")
 
 
 def _validate_curriculum(cur: Any) -> None:

@@ -11,6 +11,7 @@ Gaussian, seeded per episode, instead of acting with its mean.
 
 from __future__ import annotations
 
+import pickle
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -107,10 +108,11 @@ def _find_checkpoint(spec: str) -> SavedRun:
     return SavedRun(Path(folder), model, stats)
 
 
-#: the env kwargs that say what a trained policy's actions mean (its interface to the robot); a trained
+#: the env kwargs that say what a trained policy's actions mean (its interface to the robot) and, with
+#: ``critic_observation``, which observation its saved networks take (``pps_agents.asymmetric``); a trained
 #: policy is evaluated with its own, and under the evaluation's conditions in everything else: the
 #: randomisation and the rewards it was trained with are not the task it is measured on
-POLICY_INTERFACE = ("control_mode", "shape_action", "fixed_shape")
+POLICY_INTERFACE = ("control_mode", "shape_action", "fixed_shape", "critic_observation")
 #: env kwargs that only widen what training explores (random start shapes): the training evaluations
 #: leave them out, as every evaluation does, so that they measure the task's own start state
 EXPLORATION_ENV_KWARGS = ("start_shapes",)
@@ -183,7 +185,10 @@ class TrainedPolicy:
     """A saved PPO run used as ``policy(obs) -> action`` on observations normalised by the run's own
     ``VecNormalize`` (loaded through SB3's API, frozen: no statistics updates). Its actions are the mean of
     its Gaussian (SB3's ``deterministic=True``) or, with ``stochastic``, a sample of it clipped to the
-    action space as SB3 clips, drawn from a generator that :meth:`reset` seeds per episode."""
+    action space as SB3 clips, drawn from a generator that :meth:`reset` seeds per episode. An asymmetric
+    policy (``pps_agents.asymmetric``) acts in an env with the critic's entries as in training and, in one
+    without them (``critic_observation=False``: what a robot senses), on its actor's entries alone, with the
+    same actions."""
 
     def __init__(self, run: SavedRun, env: Any, stochastic: bool = False) -> None:
         from stable_baselines3 import PPO
@@ -193,30 +198,65 @@ class TrainedPolicy:
         self.stochastic = stochastic
         self._rng = _sampling_rng(None)
         self.normalisation: VecNormalize | None = None
-        if run.vecnormalize is not None:
+        #: an asymmetric policy in an env without the critic's entries acts on the actor's entries alone
+        self.actor_only = _acts_on_actor_entries(self.model.policy, env)
+        if run.vecnormalize is not None and self.actor_only:
+            with run.vecnormalize.open("rb") as f:  # its spaces are the critic's, wider than this env's
+                self.normalisation = pickle.load(f)
+        elif run.vecnormalize is not None:
             # VecNormalize.load checks the statistics against the env's spaces; the env is not stepped here
             self.normalisation = VecNormalize.load(str(run.vecnormalize), DummyVecEnv([lambda: env]))
+        if self.normalisation is not None:
             self.normalisation.training = False
             self.normalisation.norm_reward = False
+
+    def _normalised(self, obs: np.ndarray) -> np.ndarray:
+        """``obs`` normalised as in training (the leading statistics when it holds the actor's entries only)."""
+        norm = self.normalisation
+        if norm is None:
+            return obs
+        if not self.actor_only:
+            return norm.normalize_obs(obs).astype(np.float32)
+        n = obs.shape[-1]
+        scaled = (obs - norm.obs_rms.mean[:n]) / np.sqrt(norm.obs_rms.var[:n] + norm.epsilon)
+        return np.clip(scaled, -norm.clip_obs, norm.clip_obs).astype(np.float32)
+
+    def _gaussian(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The mean and standard deviation of the policy's action Gaussian at the normalised ``x``."""
+        import torch
+
+        policy = self.model.policy
+        with torch.no_grad():
+            observation = torch.as_tensor(x, dtype=torch.float32).reshape(1, -1)
+            if self.actor_only:
+                gaussian = policy.actor_distribution(observation).distribution
+            else:
+                gaussian = policy.get_distribution(policy.obs_to_tensor(x)[0]).distribution
+        return gaussian.mean.numpy()[0], gaussian.stddev.numpy()[0]
 
     def reset(self, obs: np.ndarray, seed: int | None = None) -> None:
         """A new episode; ``seed`` (the episode's) seeds the sampling noise (no effect when deterministic)."""
         self._rng = _sampling_rng(seed)
 
     def __call__(self, obs: np.ndarray) -> np.ndarray:
-        x = obs if self.normalisation is None else self.normalisation.normalize_obs(obs).astype(np.float32)
-        if not self.stochastic:
+        x = self._normalised(obs)
+        space = self.model.action_space
+        if not self.stochastic and not self.actor_only:
             action, _ = self.model.predict(x, deterministic=True)
             return action
-        import torch
-
-        with torch.no_grad():
-            observation, _ = self.model.policy.obs_to_tensor(x)
-            gaussian = self.model.policy.get_distribution(observation).distribution
-            mean, std = gaussian.mean.numpy()[0], gaussian.stddev.numpy()[0]
-        space = self.model.action_space
+        mean, std = self._gaussian(x)
+        if not self.stochastic:  # as SB3's predict: the Gaussian's mean, clipped to the action space
+            return np.clip(mean, space.low, space.high).astype(np.float32)
         sample = mean + std * self._rng.standard_normal(mean.shape)
         return np.clip(sample, space.low, space.high).astype(np.float32)
+
+
+def _acts_on_actor_entries(policy: Any, env: Any) -> bool:
+    """Whether ``policy`` is asymmetric and ``env`` observes its actor's entries only (no critic entries)."""
+    from .asymmetric import AsymmetricActorCriticPolicy
+
+    size = env.observation_space.shape[0]
+    return isinstance(policy, AsymmetricActorCriticPolicy) and size == policy.actor_inputs
 
 
 def start_episode(policy: Any, obs: np.ndarray, seed: int) -> None:

@@ -229,12 +229,21 @@ def _interface(env_kwargs: dict[str, Any]) -> dict[str, Any]:
     """The :data:`~pps_agents.policies.POLICY_INTERFACE` env kwargs, the env's defaults filled in."""
     import inspect
 
+    from pps_gym.envs.insert_env import PPSInsertEnv
     from pps_gym.envs.pps_env import PPSTaskEnv
 
     from .policies import POLICY_INTERFACE
 
-    defaults = inspect.signature(PPSTaskEnv.__init__).parameters
+    defaults = {
+        **inspect.signature(PPSTaskEnv.__init__).parameters,
+        **inspect.signature(PPSInsertEnv.__init__).parameters,
+    }
     return {key: env_kwargs.get(key, defaults[key].default) for key in POLICY_INTERFACE}
+
+
+#: interface env kwargs a fine-tune may change from its source's: a symmetric policy's critic may grow the
+#: critic's inputs (``pps_agents.asymmetric``); its actor reads the same observation entries
+GROWABLE_INTERFACE = {"critic_observation": (False, True)}
 
 
 def check_init_from(cfg: dict[str, Any]) -> Any:
@@ -252,7 +261,7 @@ def check_init_from(cfg: dict[str, Any]) -> Any:
         )
     theirs, mine = _interface(trained_env_kwargs(source)), _interface(cfg["env_kwargs"])
     for key in theirs:
-        if theirs[key] != mine[key]:
+        if theirs[key] != mine[key] and GROWABLE_INTERFACE.get(key) != (theirs[key], mine[key]):
             raise ValueError(
                 f"init_from {source!r} was trained with env_kwargs.{key}={theirs[key]!r}, this config has "
                 f"{mine[key]!r}: a policy's actions mean what they meant in training"
@@ -281,8 +290,12 @@ def _init_from(model: Any, venv: Any, source: str, saved: Any, run: Path) -> Non
 
     from .policies import trained_env_kwargs
 
+    growing = _grows_critic(model, saved)
     try:
-        model.set_parameters(str(saved.model), exact_match=True, device="cpu")
+        if growing:
+            _load_growing_critic(model, saved)
+        else:
+            model.set_parameters(str(saved.model), exact_match=True, device="cpu")
     except (RuntimeError, ValueError) as exc:  # another network shape or observation size
         raise ValueError(f"init_from {source!r} does not fit this config's policy: {exc}") from exc
     if isinstance(venv, VecNormalize):
@@ -291,6 +304,8 @@ def _init_from(model: Any, venv: Any, source: str, saved: Any, run: Path) -> Non
         with saved.vecnormalize.open("rb") as f:
             stats = pickle.load(f)
         venv.obs_rms, venv.ret_rms = stats.obs_rms, stats.ret_rms
+        if growing:
+            _grow_statistics(venv)
     record = {
         "init_from": source,
         "model": str(saved.model.resolve()),
@@ -299,6 +314,60 @@ def _init_from(model: Any, venv: Any, source: str, saved: Any, run: Path) -> Non
         "env_kwargs": trained_env_kwargs(source),
     }
     (run / INIT_RECORD).write_text(yaml.safe_dump(record, sort_keys=False))
+
+
+def _grows_critic(model: Any, saved: Any) -> bool:
+    """Whether ``model`` is an asymmetric policy started from a symmetric one on its actor's entries."""
+    from stable_baselines3.common.save_util import load_from_zip_file
+
+    from .asymmetric import AsymmetricActorCriticPolicy
+
+    if not isinstance(model.policy, AsymmetricActorCriticPolicy):
+        return False
+    data, _, _ = load_from_zip_file(str(saved.model), device="cpu", load_data=True)
+    return tuple(data["observation_space"].shape) == (model.policy.actor_inputs,)
+
+
+def _load_growing_critic(model: Any, saved: Any) -> None:
+    """Load a symmetric source into ``model``'s asymmetric policy
+    (:func:`~pps_agents.asymmetric.grow_critic_inputs`)."""
+    from stable_baselines3.common.save_util import load_from_zip_file
+
+    from .asymmetric import grow_critic_inputs
+
+    _, params, _ = load_from_zip_file(str(saved.model), device="cpu", load_data=False)
+    grow_critic_inputs(model.policy, params["policy"], params.get("policy.optimizer"))
+
+
+def _grow_statistics(venv: Any) -> None:
+    """Widen the source's observation normalisation (loaded into ``venv``) to the critic's entries, from their
+    layout bounds (:func:`~pps_agents.asymmetric.grow_observation_statistics`)."""
+    from stable_baselines3.common.running_mean_std import RunningMeanStd
+
+    from .asymmetric import grow_observation_statistics
+
+    space, rms = venv.observation_space, venv.obs_rms
+    actor = rms.mean.shape[0]
+    mean, var = grow_observation_statistics(rms.mean, rms.var, space.low[actor:], space.high[actor:])
+    grown = RunningMeanStd(shape=mean.shape)
+    grown.mean, grown.var, grown.count = mean, var, rms.count
+    venv.obs_rms = grown
+
+
+def _policy(cfg: dict[str, Any], env_id: str) -> tuple[Any, dict[str, Any] | None]:
+    """SB3's policy argument and ``policy_kwargs`` for ``cfg``'s ``policy``: ``MlpPolicy`` as it is, or the
+    asymmetric policy with ``actor_inputs`` the size of the task's policy observation (``OBS_LAYOUT``)."""
+    kwargs = dict(cfg["policy_kwargs"]) or None
+    if cfg["policy"] != "AsymmetricMlpPolicy":
+        return cfg["policy"], kwargs
+    if env_id != ENV_ID:
+        raise ValueError(f"policy AsymmetricMlpPolicy needs {ENV_ID}: only its env has critic_observation")
+    from pps_gym.envs.core import observation_size
+    from pps_gym.envs.insert_env import OBS_LAYOUT
+
+    from .asymmetric import AsymmetricActorCriticPolicy
+
+    return AsymmetricActorCriticPolicy, {**(kwargs or {}), "actor_inputs": observation_size(OBS_LAYOUT)}
 
 
 @dataclass
@@ -362,11 +431,12 @@ def prepare(
         model = PPO.load(str(ckpt), env=venv, tensorboard_log=str(run / "tb"), seed=seed)
     else:
         (run / "config.yaml").write_text(yaml.safe_dump({env_id: cfg, "seed": seed}, sort_keys=False))
+        policy, policy_kwargs = _policy(cfg, env_id)
         model = PPO(
-            cfg["policy"],
+            policy,
             venv,
             seed=seed,
-            policy_kwargs=cfg["policy_kwargs"] or None,
+            policy_kwargs=policy_kwargs,
             tensorboard_log=str(run / "tb"),
             verbose=0,
             device="cpu",

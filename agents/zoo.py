@@ -36,7 +36,10 @@ ALGO = "ppo"
 
 
 def zoo_hyperparameters(cfg: dict[str, Any]) -> dict[str, Any]:
-    """The flat rl-zoo3 hyperparameters (one env id's entry) of a validated pps-train config."""
+    """The flat rl-zoo3 hyperparameters (one env id's entry) of a validated pps-train config; ``ValueError`` for
+    the asymmetric policy, which rl-zoo3 cannot name (its ``policy`` is one of SB3's policy aliases)."""
+    if cfg["policy"] != "MlpPolicy":
+        raise ValueError(f"policy {cfg['policy']!r} has no rl-zoo3 form: rl-zoo3 takes SB3's policy names (MlpPolicy)")
     flat: dict[str, Any] = {
         "n_envs": cfg["n_envs"],
         "n_timesteps": cfg["n_timesteps"],
@@ -75,14 +78,14 @@ def export_run(spec: str, folder: Path) -> Path:
     saved = run.folder / "config.yaml"
     if not saved.exists():
         raise ValueError(f"{spec!r} has no config.yaml: only pps-train runs can be exported")
-    cfg = yaml.safe_load(saved.read_text())[ENV_ID]
+    hyperparameters = zoo_hyperparameters(yaml.safe_load(saved.read_text())[ENV_ID])  # before anything is written
     exp = _next_experiment(folder)
     stats = exp / ENV_ID
     stats.mkdir(parents=True)
     shutil.copyfile(run.model, exp / f"{ENV_ID}.zip")
     if run.vecnormalize is not None:
         shutil.copyfile(run.vecnormalize, stats / "vecnormalize.pkl")
-    (stats / "config.yml").write_text(yaml.safe_dump(zoo_hyperparameters(cfg), sort_keys=True))
+    (stats / "config.yml").write_text(yaml.safe_dump(hyperparameters, sort_keys=True))
     return exp
 
 

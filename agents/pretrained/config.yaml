@@ -1,7 +1,7 @@
 PPS-Insert-v0:
   n_envs: 16
   n_timesteps: 450000
-  policy: MlpPolicy
+  policy: AsymmetricMlpPolicy
   policy_kwargs:
     net_arch:
     - 128
@@ -23,7 +23,7 @@ PPS-Insert-v0:
     max_grad_norm: 0.5
     target_kl: 0.02
   pretrain: null
-  init_from: pretrained
+  init_from: runs/ppo_insert_robust
   env_kwargs:
     randomisation:
       friction:
@@ -31,6 +31,7 @@ PPS-Insert-v0:
       - 1.0
     reward_weights:
       peak: 8.0
+    critic_observation: true
   vec_env: pinned
   eval_freq: 50000
   eval_episodes: 20

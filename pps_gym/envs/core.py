@@ -20,10 +20,15 @@ from numpy.typing import NDArray
 
 from .robot import CONTROL_PERIOD, Health
 
-__all__ = ["RobotTaskEnv", "Layout", "FramePacer"]
+__all__ = ["RobotTaskEnv", "Layout", "FramePacer", "observation_size"]
 
 #: name -> (slice, low, high, unit) of each observation entry
 Layout = dict[str, tuple[slice, float, float, str]]
+
+
+def observation_size(layout: Layout) -> int:
+    """The number of values in an observation laid out by ``layout``."""
+    return max(sl.stop for sl, *_ in layout.values())
 
 
 @dataclass
@@ -71,7 +76,7 @@ class RobotTaskEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
             raise ValueError("the robot and the task must share one simulation")
         self.robot, self.task, self.layout = robot, task, layout
         self.render_mode, self.render_size, self.camera = render_mode, render_size, camera
-        size = max(sl.stop for sl, *_ in layout.values())
+        size = observation_size(layout)
         low, high = np.empty(size, np.float32), np.empty(size, np.float32)
         for sl, lo, hi, _ in layout.values():
             low[sl], high[sl] = lo, hi

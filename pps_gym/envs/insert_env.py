@@ -7,10 +7,18 @@ from typing import Any
 from ..core.checks import check_range
 from ..sim import InsertionSim
 from .config import CLEARANCE_RANGE, Randomisation, RewardWeights, from_mapping
-from .pps_env import DEFAULT_DESIGN, PPSTaskEnv, task_layout
+from .pps_env import DEFAULT_DESIGN, PPSTaskEnv, task_layout, with_critic_entries
 from .task import INFO_KEYS, REWARD_TERMS, InsertTask
 
-__all__ = ["PPSInsertEnv", "DEFAULT_DESIGN", "INFO_KEYS", "OBS_LAYOUT", "REWARD_TERMS"]
+__all__ = [
+    "PPSInsertEnv",
+    "CRITIC_ENTRIES",
+    "CRITIC_OBS_LAYOUT",
+    "DEFAULT_DESIGN",
+    "INFO_KEYS",
+    "OBS_LAYOUT",
+    "REWARD_TERMS",
+]
 
 
 #: name -> (slice, low, high, unit); the observation is their concatenation, in this order.
@@ -21,6 +29,22 @@ OBS_LAYOUT = task_layout(
         "tip_to_hole_estimate": (3, -0.1, 0.1, "m, hole top minus estimated tip"),
     }
 )
+#: with ``critic_observation=True``: simulator state after ``OBS_LAYOUT``'s entries, for an asymmetric critic
+#: (the policy reads ``OBS_LAYOUT`` only); name -> (size, low, high, unit), see ``InsertTask.critic_entries``
+CRITIC_ENTRIES: dict[str, tuple[int, float, float, str]] = {
+    "critic_tip_offset": (3, -0.02, 0.02, "m, true tip offset from the hole axis, world frame"),
+    "critic_tip_depth": (1, -0.05, 0.05, "m, true tip depth below the hole top, negative above"),
+    "critic_hole_position_error": (3, -0.005, 0.005, "m, hole position estimate minus truth"),
+    "critic_hole_tilt_error": (2, -0.02, 0.02, "rad, hole tilt estimate minus truth"),
+    "critic_friction": (1, 0.0, 2.0, "-, peg-hole friction coefficient"),
+    "critic_clearance": (1, *CLEARANCE_RANGE, "m, this episode's diametral clearance"),
+    "critic_contact_force": (1, 0.0, 60.0, "N, true contact force at the hole"),
+    "critic_peak_contact_force": (1, 0.0, 60.0, "N, the episode's peak contact force so far"),
+    "critic_disturbance": (3, -50.0, 50.0, "N, the free-space push on the peg, world frame"),
+    "critic_elapsed_time": (1, 0.0, 10.0, "s since the reset"),
+}
+#: ``OBS_LAYOUT`` followed by ``CRITIC_ENTRIES``: the observation with ``critic_observation=True``
+CRITIC_OBS_LAYOUT = with_critic_entries(OBS_LAYOUT, CRITIC_ENTRIES)
 
 
 class PPSInsertEnv(PPSTaskEnv):
@@ -55,7 +79,11 @@ class PPSInsertEnv(PPSTaskEnv):
     actuator positions and velocities, delta, tared and filtered F/T at the peg (MP frame), the MP pose
     estimated by the core's forward kinematics from the measured inputs and delta, the hole pose as
     estimated with noise (default 1 mm, 0.5 deg), the estimated tip-to-hole vector, log10 of the core's
-    compliance at the estimated tip (lateral x and rotation about y), and the previous action.
+    compliance at the estimated tip (lateral x and rotation about y), and the previous action. With
+    ``critic_observation=True`` the observation is ``Box(float32, (50,))``: ``CRITIC_OBS_LAYOUT``, the 33
+    entries followed by ``CRITIC_ENTRIES``, simulator state for an asymmetric critic (true tip offset and
+    depth, the estimate's errors, friction, clearance, true and peak contact force, disturbance, time);
+    a policy must read the first 33 only (``pps_agents.asymmetric``).
 
     Rewards
     -------
@@ -101,6 +129,7 @@ class PPSInsertEnv(PPSTaskEnv):
     reward_weights (RewardWeights or mapping), control_mode ("actuator" | "pose"), shape_action ("rate" |
     "target"), fixed_shape (rad in [2, 90] deg, or None), start_shapes (1 to 32 shapes, rad in [2, 90]
     deg, or None: the shapes an episode may start at; needs ``fixed_shape`` None), damage_force (N, > 0),
+    critic_observation (bool, default False: append ``CRITIC_ENTRIES``),
     render_mode (None | "rgb_array" | "human"),
     render_width, render_height (pixels, 16-2048), sim_config (:class:`~pps_gym.sim.SimConfig` or a
     mapping of its fields: the physics, default 2 ms steps; its ``substeps`` and shape speed limit are
@@ -127,13 +156,17 @@ class PPSInsertEnv(PPSTaskEnv):
         randomisation: Randomisation | dict[str, Any] | None = None,
         reward_weights: RewardWeights | dict[str, Any] | None = None,
         damage_force: float = 50.0,
+        critic_observation: bool = False,
         **shared: Any,
     ) -> None:
         self.clearance = check_range("clearance", clearance, *CLEARANCE_RANGE)
         self.randomisation = from_mapping(Randomisation, randomisation, "randomisation")
         self.reward_weights = from_mapping(RewardWeights, reward_weights, "reward_weights")
         self.damage_force = check_range("damage_force", damage_force, 0.0, 1e4, low_open=True)
-        self.layout = OBS_LAYOUT
+        if not isinstance(critic_observation, bool):
+            raise ValueError(f"critic_observation must be True or False, got {critic_observation!r}")
+        self.critic_observation = critic_observation
+        self.layout = CRITIC_OBS_LAYOUT if critic_observation else OBS_LAYOUT
         self._build(locals(), shared)
 
     def set_difficulty(self, difficulty: float) -> None:
@@ -148,4 +181,6 @@ class PPSInsertEnv(PPSTaskEnv):
         return self.task.difficulty
 
     def make_task(self, sim: InsertionSim) -> InsertTask:
-        return InsertTask(sim, self.randomisation, self.reward_weights, self.clearance, self.damage_force)
+        return InsertTask(
+            sim, self.randomisation, self.reward_weights, self.clearance, self.damage_force, self.critic_observation
+        )

@@ -17,10 +17,18 @@ from ..core import Design
 from ..core.checks import check_range
 from ..sim import Camera, InsertionSim, PegSpec, SimConfig
 from .config import from_mapping, values_in_range
-from .core import Layout, RobotTaskEnv
+from .core import Layout, RobotTaskEnv, observation_size
 from .robot import SHAPE_ACTIONS, SHAPE_RANGE, PPSRobot
 
-__all__ = ["DEFAULT_DESIGN", "PPSTaskEnv", "ROBOT_ENTRIES", "TAIL_ENTRIES", "observed", "task_layout"]
+__all__ = [
+    "DEFAULT_DESIGN",
+    "PPSTaskEnv",
+    "ROBOT_ENTRIES",
+    "TAIL_ENTRIES",
+    "observed",
+    "task_layout",
+    "with_critic_entries",
+]
 
 
 #: a = b = 125 mm, star shape, gamma = 60 deg: G = sqrt(3)/4 a tan(gamma) = 93.75 mm below the MP
@@ -53,6 +61,19 @@ def task_layout(task_entries: dict[str, tuple[int, float, float, str]]) -> Layou
         layout[name] = (slice(start, start + size), low, high, unit)
         start += size
     return layout
+
+
+def with_critic_entries(layout: Layout, critic_entries: dict[str, tuple[int, float, float, str]]) -> Layout:
+    """``layout`` followed by ``critic_entries`` (name -> (size, low, high, unit)): simulator state that only
+    an asymmetric critic reads. The actor's layout stays a prefix, so its entries keep their slices."""
+    extended = dict(layout)
+    start = observation_size(layout)
+    for name, (size, low, high, unit) in critic_entries.items():
+        if name in extended:
+            raise ValueError(f"critic entry {name!r} is already an entry of the layout")
+        extended[name] = (slice(start, start + size), low, high, unit)
+        start += size
+    return extended
 
 
 def observed(obs: ArrayLike, name: str, layout: Layout) -> NDArray[np.float64]:

@@ -227,9 +227,16 @@ class InsertTask:
     """
 
     def __init__(
-        self, sim: InsertionSim, rand: Randomisation, weights: RewardWeights, clearance: float, damage_force: float
+        self,
+        sim: InsertionSim,
+        rand: Randomisation,
+        weights: RewardWeights,
+        clearance: float,
+        damage_force: float,
+        critic_observation: bool = False,
     ) -> None:
         self.sim = sim
+        self.critic_observation = critic_observation  # observe the critic's entries too
         self.clearance = clearance  # the env's
         self.hole = sim.add_hole(HoleSpec(clearance=clearance))  # the task's scene object
         self.holes = {clearance: "hole"}  # fixture name by clearance; the others wait 1 m below the origin
@@ -362,11 +369,34 @@ class InsertTask:
 
     # ------------------------------------------------------------ observation
     def observation(self, m: Any) -> dict[str, Array]:
-        """The task's entries of the observation layout: the hole pose estimate and the tip-to-hole vector."""
-        return {
+        """The task's entries of the observation layout: the hole pose estimate and the tip-to-hole vector;
+        with ``critic_observation`` also :meth:`critic_entries`."""
+        entries = {
             "hole_position_estimate": self._hole_est_pos,
             "hole_tilt_estimate": self._hole_est_tilt,
             "tip_to_hole_estimate": self._hole_est_pos - m.tip_estimate,
+        }
+        return {**entries, **self.critic_entries()} if self.critic_observation else entries
+
+    def critic_entries(self) -> dict[str, Array]:
+        """The simulator's state that the policy cannot observe, for an asymmetric critic (Factory, IndustReal):
+        the true tip offset from the hole axis and depth (m), the hole estimate's errors (m, rad), friction,
+        the episode's clearance (m), the true and peak contact force (N; the peak prices the reward's
+        ``peak`` term), the free-space disturbance (N) and the time since the reset (s)."""
+        scenario = self.scenario
+        assert scenario is not None, "critic_entries needs a scenario: call reset() first"
+        offset, depth = self.axis_offset(self._tip)
+        return {
+            "critic_tip_offset": offset,
+            "critic_tip_depth": np.array([depth]),
+            "critic_hole_position_error": scenario.position_error,
+            "critic_hole_tilt_error": scenario.angle_error,
+            "critic_friction": np.array([scenario.friction]),
+            "critic_clearance": np.array([self.rules.clearance]),
+            "critic_contact_force": np.array([self.force]),
+            "critic_peak_contact_force": np.array([self.peak_force]),
+            "critic_disturbance": self._disturbance if self.in_free_space else np.zeros(3),
+            "critic_elapsed_time": np.array([self.steps * self.sim.control_dt]),
         }
 
     def info(self, state: StepState, m: Any, health: Any, success: bool, terms: dict[str, float] | None) -> dict:

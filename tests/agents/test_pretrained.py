@@ -1,10 +1,14 @@
 """The shipped policy: present, small, reproducible from its config, and runnable."""
 
 import numpy as np
+import pytest
 import yaml
 from pps_agents.config import load_train_config
 from pps_agents.evaluate import PRETRAINED, evaluate, targets, training_steps
-from pps_agents.policies import TrainedPolicy, find_run
+from pps_agents.policies import TrainedPolicy, find_run, trained_env_kwargs
+
+from pps_gym.envs.core import observation_size
+from pps_gym.envs.insert_env import OBS_LAYOUT
 
 
 def test_shipped_run_is_complete_and_small():
@@ -17,18 +21,17 @@ def test_shipped_run_is_complete_and_small():
 
 
 #: sha256 of agents/pretrained/model.zip at commit 93ed6f6: the friction fine-tune (configs/ppo_insert_robust.yaml,
-#: `make train-robust`) shipped until 2026-12-18, which the patient fine-tune started from as ``pretrained``
+#: `make train-robust`) shipped until 2026-12-18, which the patient fine-tunes start from (``runs/ppo_insert_robust``)
 PREVIOUS_SHIPPED_SHA256 = "693a277a0f28da26699b8074bd11489125902d2d9a1a8324ef47513a61bee6e3"
 PREVIOUS_SHIPPED_STEPS = 21_313 + 978_944 + 501_760  # its base's demonstrations and PPO, and its own PPO
 
 
-def test_shipped_policy_is_the_patient_fine_tuning_of_the_policy_shipped_before():
+def test_shipped_policy_is_the_asymmetric_critic_patient_fine_tune_of_the_friction_fine_tune():
     from pps_agents.resources import package_path
 
     saved = yaml.safe_load((PRETRAINED / "config.yaml").read_text())
-    config = load_train_config(package_path("configs", "ppo_insert_robust_patient.yaml"))
-    # the config names that policy by the run that `make train-robust` writes; the shipped run found it shipped
-    assert saved["PPS-Insert-v0"] == {**config, "init_from": "pretrained"} and saved["seed"] == 2
+    config = load_train_config(package_path("configs", "ppo_insert_robust_patient_critic.yaml"))
+    assert saved["PPS-Insert-v0"] == config and saved["seed"] == 2
     record = yaml.safe_load((PRETRAINED / "init_from.yaml").read_text())
     assert record["model_sha256"] == PREVIOUS_SHIPPED_SHA256 and record["env_kwargs"] == {}
     demo, ppo = training_steps("pretrained")
@@ -51,7 +54,7 @@ def test_shipped_policy_normalises_through_sb3s_vecnormalize():
     import gymnasium as gym
     from stable_baselines3.common.vec_env import VecNormalize
 
-    env = gym.make("PPS-Insert-v0")
+    env = gym.make("PPS-Insert-v0", **trained_env_kwargs("pretrained"))  # with the critic's entries
     policy = TrainedPolicy(find_run("pretrained"), env)
     obs, _ = env.reset(seed=3)
     assert isinstance(policy.normalisation, VecNormalize) and not policy.normalisation.training
@@ -62,6 +65,9 @@ def test_shipped_policy_normalises_through_sb3s_vecnormalize():
     action = policy(obs)
     assert action.shape == (4,) and np.all(np.abs(action) <= 1.0)
     np.testing.assert_array_equal(policy.normalisation.obs_rms.mean, before)  # frozen statistics
+    hidden = obs.copy()
+    hidden[observation_size(OBS_LAYOUT) :] += 1.0  # the simulator state only the critic reads
+    np.testing.assert_array_equal(policy(hidden), action)
     env.close()
 
 
@@ -69,3 +75,27 @@ def test_shipped_policy_acts_and_the_target_report_reads_its_rows():
     rows = evaluate(["pretrained", "stiff", "switch"], episodes=1, seed=424242, workers=1)
     report = targets(rows, "pretrained")
     assert report.count("- [") == 7 and "on 1 episodes" in report
+
+
+@pytest.mark.parametrize("stochastic", [False, True])
+def test_the_shipped_policy_acts_alike_with_and_without_the_critics_entries(stochastic):
+    """Its actor reads the sensed entries only, so a plain env (no critic entries) gets the same actions."""
+    import gymnasium as gym
+    from pps_agents.policies import start_episode
+
+    actions = []
+    for kwargs in ({}, trained_env_kwargs("pretrained")):
+        env = gym.make("PPS-Insert-v0", **kwargs)
+        policy = TrainedPolicy(find_run("pretrained"), env, stochastic=stochastic)
+        obs, _ = env.reset(seed=424_010)
+        start_episode(policy, obs, 424_010)
+        episode = []
+        for _ in range(60):
+            episode.append(policy(obs))
+            obs, _, terminated, truncated, _ = env.step(episode[-1])
+            if terminated or truncated:
+                break
+        actions.append(np.array(episode))
+        env.close()
+    assert policy.actor_only is False and actions[0].shape[0] > 10
+    np.testing.assert_array_equal(actions[0], actions[1])

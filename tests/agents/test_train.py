@@ -216,6 +216,7 @@ def test_a_bad_base_is_named(tmp_path, text, match):
         "ppo_insert_robust_peak",
         "ppo_insert_robust_patient",
         "ppo_insert_robust_patient_tight",
+        "ppo_insert_robust_patient_critic",
     ],
 )
 def test_the_configs_that_change_a_base_say_which(name):
@@ -237,6 +238,14 @@ def test_the_tight_patient_fine_tune_differs_from_the_patient_one_in_the_clearan
     clearances = tight["env_kwargs"]["randomisation"].pop("clearances")
     assert tight == patient
     assert min(clearances) == 1.5e-4 and max(clearances) == 5e-4 and sum(c <= 3e-4 for c in clearances) == 4
+
+
+def test_the_critic_patient_fine_tune_differs_from_the_patient_one_in_the_critic_only():
+    patient = load_train_config(DEFAULT_CONFIG.parent / "ppo_insert_robust_patient.yaml")
+    critic = load_train_config(DEFAULT_CONFIG.parent / "ppo_insert_robust_patient_critic.yaml")
+    assert critic.pop("policy") == "AsymmetricMlpPolicy" and patient.pop("policy") == "MlpPolicy"
+    assert critic["env_kwargs"].pop("critic_observation") is True
+    assert critic == patient
 
 
 def test_wilson_interval():

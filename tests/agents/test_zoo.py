@@ -8,9 +8,11 @@ import sys
 from pathlib import Path
 
 import numpy as np
+import pytest
 import yaml
 from pps_agents.config import load_train_config
 from pps_agents.policies import TrainedPolicy, find_run
+from pps_agents.resources import package_path
 from pps_agents.zoo import ZOO_CONFIG, config_text, export_run, main, zoo_hyperparameters
 
 ENV = ["--algo", "ppo", "--env", "PPS-Insert-v0", "--gym-packages", "pps_gym"]
@@ -33,6 +35,12 @@ def test_zoo_file_is_the_default_config_in_the_zoos_format():
     assert entry["normalize"] == "dict(norm_obs=True, norm_reward=True, clip_obs=10.0, gamma=0.99)"
     assert eval(entry["normalize"]) == cfg["normalize"]  # the zoo evaluates the string
     assert "pretrain" not in entry and "vec_env" not in entry
+
+
+def test_the_asymmetric_policy_has_no_zoo_form():
+    cfg = load_train_config(package_path("configs", "ppo_insert_robust_patient_critic.yaml"))
+    with pytest.raises(ValueError, match="'AsymmetricMlpPolicy' has no rl-zoo3 form"):
+        zoo_hyperparameters(cfg)
 
 
 def test_rl_zoo3_trains_from_the_file_and_enjoy_plays_with_normalisation(tmp_path):

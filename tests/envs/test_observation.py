@@ -65,3 +65,42 @@ def test_model_derived_entries_equal_the_cores_functions(control_mode, shape_act
     np.testing.assert_allclose(entry(obs, "log10_compliance"), expected, atol=1e-4)
     assert abs(math.log10(comp[3, 3]) - expected[1]) > 1e-3 or shape_action == 0.0  # about x differs
     env.close()
+
+
+def _critic(obs: np.ndarray, name: str) -> np.ndarray:
+    from pps_gym.envs.insert_env import CRITIC_OBS_LAYOUT
+
+    return observed(obs, name, CRITIC_OBS_LAYOUT)
+
+
+def test_the_critic_entries_follow_the_policys_and_report_the_simulators_truth():
+    from pps_gym.envs.insert_env import CRITIC_ENTRIES
+
+    plain, critic = gym.make("PPS-Insert-v0"), gym.make("PPS-Insert-v0", critic_observation=True)
+    extra = sum(size for size, *_ in CRITIC_ENTRIES.values())
+    assert critic.observation_space.shape == (plain.observation_space.shape[0] + extra,)
+    scenario = {**SCENARIO, "friction": 0.35}
+    for env in (plain, critic):
+        env.reset(seed=3, options={"scenario": scenario})
+    down = np.array([-0.6, -0.6, -0.6, -1.0], np.float32)  # all three actuators down: the peg descends
+    for step in range(40):
+        mine = plain.step(down)[0]
+        theirs, _, terminated, _, info = critic.step(down)
+        np.testing.assert_array_equal(theirs[: mine.size], mine)  # the policy's entries are unchanged
+        np.testing.assert_allclose(_critic(theirs, "critic_tip_depth"), [info["depth"]], atol=1e-6)
+        lateral = np.linalg.norm(_critic(theirs, "critic_tip_offset"))
+        np.testing.assert_allclose(lateral, info["tip_lateral_error"], atol=1e-6)
+        for name, key in (
+            ("critic_contact_force", "contact_force"),
+            ("critic_peak_contact_force", "peak_contact_force"),
+        ):
+            np.testing.assert_allclose(_critic(theirs, name), [min(info[key], 60.0)], rtol=1e-5)  # clipped at 60 N
+        np.testing.assert_allclose(_critic(theirs, "critic_elapsed_time"), [(step + 1) * 0.04], rtol=1e-5)
+        if terminated:
+            break
+    np.testing.assert_allclose(_critic(theirs, "critic_hole_position_error"), SCENARIO["position_error"], rtol=1e-5)
+    np.testing.assert_allclose(_critic(theirs, "critic_friction"), [0.35], rtol=1e-6)
+    np.testing.assert_allclose(_critic(theirs, "critic_clearance"), [5e-4], rtol=1e-6)
+    assert info["peak_contact_force"] > 1.0  # the peg touched: the force entries were exercised
+    with pytest.raises(ValueError, match="critic_observation must be True or False"):
+        gym.make("PPS-Insert-v0", critic_observation="yes")
