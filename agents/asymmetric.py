@@ -22,16 +22,28 @@ from stable_baselines3.common.torch_layers import MlpExtractor
 
 __all__ = [
     "ASYMMETRIC_POLICY",
+    "ASYMMETRIC_POLICY_PATH",
     "AsymmetricActorCriticPolicy",
     "SplitInputMlpExtractor",
+    "actor_inputs",
     "grow_critic_inputs",
     "grow_observation_statistics",
 ]
 
 #: the name a pps-train config gives this policy (``policy: AsymmetricMlpPolicy``), beside SB3's ``MlpPolicy``
 ASYMMETRIC_POLICY = "AsymmetricMlpPolicy"
+#: its class path, by which rl-zoo3 names a custom policy (``get_class_by_name``)
+ASYMMETRIC_POLICY_PATH = f"{__name__}.AsymmetricActorCriticPolicy"
 #: the critic's first layer: the one parameter whose shape differs from a symmetric policy's
 CRITIC_INPUT_WEIGHT = "mlp_extractor.value_net.0.weight"
+
+
+def actor_inputs() -> int:
+    """The number of leading observation entries PPS-Insert-v0's actor reads: its sensed ``OBS_LAYOUT``."""
+    from pps_gym.envs.core import observation_size
+    from pps_gym.envs.insert_env import OBS_LAYOUT
+
+    return observation_size(OBS_LAYOUT)
 
 
 class SplitInputMlpExtractor(MlpExtractor):

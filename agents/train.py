@@ -362,12 +362,9 @@ def _policy(cfg: dict[str, Any], env_id: str) -> tuple[Any, dict[str, Any] | Non
         return cfg["policy"], kwargs
     if env_id != ENV_ID:
         raise ValueError(f"policy AsymmetricMlpPolicy needs {ENV_ID}: only its env has critic_observation")
-    from pps_gym.envs.core import observation_size
-    from pps_gym.envs.insert_env import OBS_LAYOUT
+    from .asymmetric import AsymmetricActorCriticPolicy, actor_inputs
 
-    from .asymmetric import AsymmetricActorCriticPolicy
-
-    return AsymmetricActorCriticPolicy, {**(kwargs or {}), "actor_inputs": observation_size(OBS_LAYOUT)}
+    return AsymmetricActorCriticPolicy, {**(kwargs or {}), "actor_inputs": actor_inputs()}
 
 
 @dataclass

@@ -36,17 +36,20 @@ ALGO = "ppo"
 
 
 def zoo_hyperparameters(cfg: dict[str, Any]) -> dict[str, Any]:
-    """The flat rl-zoo3 hyperparameters (one env id's entry) of a validated pps-train config; ``ValueError`` for
-    the asymmetric policy, which rl-zoo3 cannot name (its ``policy`` is one of SB3's policy aliases)."""
-    if cfg["policy"] != "MlpPolicy":
-        raise ValueError(f"policy {cfg['policy']!r} has no rl-zoo3 form: rl-zoo3 takes SB3's policy names (MlpPolicy)")
+    """The flat rl-zoo3 hyperparameters (one env id's entry) of a validated pps-train config. The asymmetric
+    policy goes by its class path, which rl-zoo3 imports, with its ``actor_inputs``."""
+    from .asymmetric import ASYMMETRIC_POLICY, ASYMMETRIC_POLICY_PATH, actor_inputs
+
+    policy, policy_kwargs = cfg["policy"], dict(cfg["policy_kwargs"])
+    if policy == ASYMMETRIC_POLICY:
+        policy, policy_kwargs = ASYMMETRIC_POLICY_PATH, {**policy_kwargs, "actor_inputs": actor_inputs()}
     flat: dict[str, Any] = {
         "n_envs": cfg["n_envs"],
         "n_timesteps": cfg["n_timesteps"],
-        "policy": cfg["policy"],
+        "policy": policy,
         # as a string: the zoo then plays with raw rewards (it sets norm_reward from --norm-reward)
         "normalize": _call("dict", cfg["normalize"]) if cfg["normalize"] else False,
-        "policy_kwargs": dict(cfg["policy_kwargs"]),
+        "policy_kwargs": policy_kwargs,
     }
     if cfg["env_kwargs"]:
         flat["env_kwargs"] = dict(cfg["env_kwargs"])

@@ -8,8 +8,8 @@ import sys
 from pathlib import Path
 
 import numpy as np
-import pytest
 import yaml
+from pps_agents.asymmetric import AsymmetricActorCriticPolicy
 from pps_agents.config import load_train_config
 from pps_agents.policies import TrainedPolicy, find_run
 from pps_agents.resources import package_path
@@ -37,10 +37,14 @@ def test_zoo_file_is_the_default_config_in_the_zoos_format():
     assert "pretrain" not in entry and "vec_env" not in entry
 
 
-def test_the_asymmetric_policy_has_no_zoo_form():
+def test_the_asymmetric_policy_goes_to_the_zoo_by_its_class_path():
+    from rl_zoo3.utils import get_class_by_name
+
     cfg = load_train_config(package_path("configs", "ppo_insert_robust_patient_critic.yaml"))
-    with pytest.raises(ValueError, match="'AsymmetricMlpPolicy' has no rl-zoo3 form"):
-        zoo_hyperparameters(cfg)
+    entry = zoo_hyperparameters(cfg)
+    assert get_class_by_name(entry["policy"]) is AsymmetricActorCriticPolicy  # as the zoo imports it
+    assert entry["policy_kwargs"] == {"net_arch": [128, 128], "actor_inputs": 33}
+    assert entry["env_kwargs"]["critic_observation"] is True
 
 
 def test_rl_zoo3_trains_from_the_file_and_enjoy_plays_with_normalisation(tmp_path):
