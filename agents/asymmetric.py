@@ -21,7 +21,6 @@ from stable_baselines3.common.policies import ActorCriticPolicy
 from stable_baselines3.common.torch_layers import MlpExtractor
 
 __all__ = [
-    "ASYMMETRIC_POLICY",
     "ASYMMETRIC_POLICY_PATH",
     "AsymmetricActorCriticPolicy",
     "SplitInputMlpExtractor",
@@ -30,9 +29,9 @@ __all__ = [
     "grow_observation_statistics",
 ]
 
-#: the name a pps-train config gives this policy (``policy: AsymmetricMlpPolicy``), beside SB3's ``MlpPolicy``
-ASYMMETRIC_POLICY = "AsymmetricMlpPolicy"
-#: its class path, by which rl-zoo3 names a custom policy (``get_class_by_name``)
+#: the class path of the policy a pps-train config names ``policy: AsymmetricMlpPolicy``
+#: (``pps_agents.config.ASYMMETRIC_POLICY``),
+#: by which rl-zoo3 names a custom policy (``get_class_by_name``)
 ASYMMETRIC_POLICY_PATH = f"{__name__}.AsymmetricActorCriticPolicy"
 #: the critic's first layer: the one parameter whose shape differs from a symmetric policy's
 CRITIC_INPUT_WEIGHT = "mlp_extractor.value_net.0.weight"

@@ -14,6 +14,7 @@ from .baselines import POLICIES
 from .resources import package_path
 
 __all__ = [
+    "ASYMMETRIC_POLICY",
     "POLICY_NAMES",
     "DEFAULT_CONFIG",
     "VEC_ENVS",
@@ -33,7 +34,9 @@ VEC_ENVS = ("pinned", "subproc", "dummy")
 
 #: ``policy``: SB3's ``MlpPolicy``, or ``AsymmetricMlpPolicy`` (``pps_agents.asymmetric``: a critic that also
 #: reads the simulator state ``env_kwargs.critic_observation`` appends, an actor that does not)
-POLICY_NAMES = ("MlpPolicy", "AsymmetricMlpPolicy")
+#: the asymmetric policy's name in a config (``pps_agents.asymmetric.AsymmetricActorCriticPolicy``)
+ASYMMETRIC_POLICY = "AsymmetricMlpPolicy"
+POLICY_NAMES = ("MlpPolicy", ASYMMETRIC_POLICY)
 
 _SCHEMA: dict[str, Any] = {
     "n_envs": (int, 1, 64),
@@ -156,7 +159,7 @@ def _validate_critic(policy: str, env_kwargs: dict[str, Any], pre: Any) -> None:
     """``AsymmetricMlpPolicy`` and ``env_kwargs.critic_observation: true`` go together: without the entries
     there is nothing privileged to read, and an ``MlpPolicy``'s actor would read the simulator's state."""
     critic = env_kwargs.get("critic_observation", False)
-    if (policy == "AsymmetricMlpPolicy") != (critic is True):
+    if (policy == ASYMMETRIC_POLICY) != (critic is True):
         raise ValueError(
             f"policy AsymmetricMlpPolicy needs env_kwargs.critic_observation true, and critic_observation true "
             f"needs policy AsymmetricMlpPolicy (an MlpPolicy's actor would read the simulator's state); got "

@@ -30,6 +30,7 @@ from typing import Any
 import yaml
 
 from .config import (
+    ASYMMETRIC_POLICY,
     DEFAULT_CONFIG,
     SCHEDULABLE,
     VEC_ENVS,
@@ -288,12 +289,13 @@ def _init_from(model: Any, venv: Any, source: str, saved: Any, run: Path) -> Non
 
     from stable_baselines3.common.vec_env import VecNormalize
 
+    from .asymmetric import grow_critic_inputs
     from .policies import trained_env_kwargs
 
-    growing = _grows_critic(model, saved)
+    symmetric = _symmetric_source(model, saved)
     try:
-        if growing:
-            _load_growing_critic(model, saved)
+        if symmetric is not None:
+            grow_critic_inputs(model.policy, symmetric["policy"], symmetric.get("policy.optimizer"))
         else:
             model.set_parameters(str(saved.model), exact_match=True, device="cpu")
     except (RuntimeError, ValueError) as exc:  # another network shape or observation size
@@ -304,7 +306,7 @@ def _init_from(model: Any, venv: Any, source: str, saved: Any, run: Path) -> Non
         with saved.vecnormalize.open("rb") as f:
             stats = pickle.load(f)
         venv.obs_rms, venv.ret_rms = stats.obs_rms, stats.ret_rms
-        if growing:
+        if symmetric is not None:
             _grow_statistics(venv)
     record = {
         "init_from": source,
@@ -316,27 +318,18 @@ def _init_from(model: Any, venv: Any, source: str, saved: Any, run: Path) -> Non
     (run / INIT_RECORD).write_text(yaml.safe_dump(record, sort_keys=False))
 
 
-def _grows_critic(model: Any, saved: Any) -> bool:
-    """Whether ``model`` is an asymmetric policy started from a symmetric one on its actor's entries."""
+def _symmetric_source(model: Any, saved: Any) -> dict[str, Any] | None:
+    """The saved parameters (``policy``, ``policy.optimizer``) when ``model`` is an asymmetric policy started
+    from a symmetric one on its actor's entries, whose critic then grows
+    (:func:`~pps_agents.asymmetric.grow_critic_inputs`); None otherwise."""
     from stable_baselines3.common.save_util import load_from_zip_file
 
     from .asymmetric import AsymmetricActorCriticPolicy
 
     if not isinstance(model.policy, AsymmetricActorCriticPolicy):
-        return False
-    data, _, _ = load_from_zip_file(str(saved.model), device="cpu", load_data=True)
-    return tuple(data["observation_space"].shape) == (model.policy.actor_inputs,)
-
-
-def _load_growing_critic(model: Any, saved: Any) -> None:
-    """Load a symmetric source into ``model``'s asymmetric policy
-    (:func:`~pps_agents.asymmetric.grow_critic_inputs`)."""
-    from stable_baselines3.common.save_util import load_from_zip_file
-
-    from .asymmetric import grow_critic_inputs
-
-    _, params, _ = load_from_zip_file(str(saved.model), device="cpu", load_data=False)
-    grow_critic_inputs(model.policy, params["policy"], params.get("policy.optimizer"))
+        return None
+    data, params, _ = load_from_zip_file(str(saved.model), device="cpu")
+    return params if tuple(data["observation_space"].shape) == (model.policy.actor_inputs,) else None
 
 
 def _grow_statistics(venv: Any) -> None:
@@ -358,7 +351,7 @@ def _policy(cfg: dict[str, Any], env_id: str) -> tuple[Any, dict[str, Any] | Non
     """SB3's policy argument and ``policy_kwargs`` for ``cfg``'s ``policy``: ``MlpPolicy`` as it is, or the
     asymmetric policy with ``actor_inputs`` the size of the task's policy observation (``OBS_LAYOUT``)."""
     kwargs = dict(cfg["policy_kwargs"]) or None
-    if cfg["policy"] != "AsymmetricMlpPolicy":
+    if cfg["policy"] != ASYMMETRIC_POLICY:
         return cfg["policy"], kwargs
     if env_id != ENV_ID:
         raise ValueError(f"policy AsymmetricMlpPolicy needs {ENV_ID}: only its env has critic_observation")

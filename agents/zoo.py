@@ -25,7 +25,7 @@ from typing import Any
 
 import yaml
 
-from .config import load_train_config
+from .config import ASYMMETRIC_POLICY, load_train_config
 from .policies import ENV_ID, RESIDUAL_WRAPPER, find_run
 from .resources import package_path
 
@@ -38,7 +38,7 @@ ALGO = "ppo"
 def zoo_hyperparameters(cfg: dict[str, Any]) -> dict[str, Any]:
     """The flat rl-zoo3 hyperparameters (one env id's entry) of a validated pps-train config. The asymmetric
     policy goes by its class path, which rl-zoo3 imports, with its ``actor_inputs``."""
-    from .asymmetric import ASYMMETRIC_POLICY, ASYMMETRIC_POLICY_PATH, actor_inputs
+    from .asymmetric import ASYMMETRIC_POLICY_PATH, actor_inputs
 
     policy, policy_kwargs = cfg["policy"], dict(cfg["policy_kwargs"])
     if policy == ASYMMETRIC_POLICY:

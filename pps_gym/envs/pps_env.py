@@ -55,25 +55,26 @@ TAIL_ENTRIES: dict[str, tuple[int, float, float, str]] = {
 def task_layout(task_entries: dict[str, tuple[int, float, float, str]]) -> Layout:
     """The observation layout (name -> (slice, low, high, unit)): the robot's entries, the task's
     ``task_entries`` (name -> (size, low, high, unit)), then the robot's compliance and previous action."""
-    layout: Layout = {}
-    start = 0
-    for name, (size, low, high, unit) in {**ROBOT_ENTRIES, **task_entries, **TAIL_ENTRIES}.items():
-        layout[name] = (slice(start, start + size), low, high, unit)
+    return _appended({}, {**ROBOT_ENTRIES, **task_entries, **TAIL_ENTRIES})
+
+
+def _appended(layout: Layout, entries: dict[str, tuple[int, float, float, str]]) -> Layout:
+    """``layout`` followed by ``entries`` (name -> (size, low, high, unit)), each sliced after the last."""
+    extended = dict(layout)
+    start = observation_size(layout) if layout else 0
+    for name, (size, low, high, unit) in entries.items():
+        extended[name] = (slice(start, start + size), low, high, unit)
         start += size
-    return layout
+    return extended
 
 
 def with_critic_entries(layout: Layout, critic_entries: dict[str, tuple[int, float, float, str]]) -> Layout:
     """``layout`` followed by ``critic_entries`` (name -> (size, low, high, unit)): simulator state that only
     an asymmetric critic reads. The actor's layout stays a prefix, so its entries keep their slices."""
-    extended = dict(layout)
-    start = observation_size(layout)
-    for name, (size, low, high, unit) in critic_entries.items():
-        if name in extended:
+    for name in critic_entries:
+        if name in layout:
             raise ValueError(f"critic entry {name!r} is already an entry of the layout")
-        extended[name] = (slice(start, start + size), low, high, unit)
-        start += size
-    return extended
+    return _appended(layout, critic_entries)
 
 
 def observed(obs: ArrayLike, name: str, layout: Layout) -> NDArray[np.float64]:
