@@ -27,17 +27,17 @@ $(BENCH_STAMP): $(STAMP)
 ## against the four scripted shape policies on 200 fresh seeded episodes each, report in out/demo/eval
 demo: $(STAMP)
 	$(PY) -m pps_gym.maps --out out/demo
-	$(PY) -m pps_agents.evaluate pretrained stiff compliant switch early_switch --episodes 200 --out out/demo/eval
+	$(PY) -m pps_agents.evaluation.cli pretrained stiff compliant switch early_switch --episodes 200 --out out/demo/eval
 
 ## test: lint, type-check the core, run the test suite
 test: $(STAMP)
-	$(VENV)/bin/ruff check pps_gym agents tests benchmarks
+	$(VENV)/bin/ruff check pps_gym agents tests benchmarks docs/examples
 	$(VENV)/bin/mypy
 	$(PY) -m pytest -q --durations=10
 
 lint: $(STAMP)
-	$(VENV)/bin/ruff check pps_gym agents tests benchmarks
-	$(VENV)/bin/ruff format --check pps_gym agents tests benchmarks
+	$(VENV)/bin/ruff check pps_gym agents tests benchmarks docs/examples
+	$(VENV)/bin/ruff format --check pps_gym agents tests benchmarks docs/examples
 
 ## bench: speed figures (ratios measured in the same run), with panda-gym as the peer env
 bench: $(BENCH_STAMP)
@@ -101,7 +101,7 @@ fuzz: $(STAMP)
 
 ## media: the README's frame and GIF of a shape switch (docs/media), from the shipped policy
 media: $(STAMP)
-	$(PY) -m pps_agents.media --out docs/media
+	$(PY) -m pps_agents.evaluation.media --out docs/media
 
 ## reproduce: regenerate docs/reproduction.md, docs/figures and docs/data
 reproduce: $(STAMP)
@@ -113,40 +113,40 @@ validate: $(STAMP)
 
 ## baselines: the three scripted shape policies on 200 seeded episodes (about 10 min)
 baselines: $(STAMP)
-	$(PY) -m pps_agents.baselines --episodes 200
+	$(PY) -m pps_agents.scripted.insert --episodes 200
 
 ## suite-baselines: the 200-episode baseline tables of PPS-Track-v0 and PPS-Flush-v0 in the README (about 4 min)
 suite-baselines: $(STAMP)
-	$(PY) -m pps_agents.evaluate stiff compliant --env-id PPS-Track-v0 --episodes 200 --seed 600000 --out out/baselines_track
-	$(PY) -m pps_agents.evaluate stiff compliant switch stiff_active --env-id PPS-Flush-v0 --episodes 200 --seed 620000 --out out/baselines_flush
+	$(PY) -m pps_agents.evaluation.cli stiff compliant --env-id PPS-Track-v0 --episodes 200 --seed 600000 --out out/baselines_track
+	$(PY) -m pps_agents.evaluation.cli stiff compliant switch stiff_active --env-id PPS-Flush-v0 --episodes 200 --seed 620000 --out out/baselines_flush
 
 ## robustness: the shipped policy and the scripted ones on a grid of shifted conditions (configs/robustness_insert.yaml)
 robustness: $(STAMP)
-	$(PY) -m pps_agents.robustness configs/robustness_insert.yaml --out out/robustness
+	$(PY) -m pps_agents.evaluation.robustness configs/robustness_insert.yaml --out out/robustness
 
 ## train: the shipped policy from configs/ppo_insert.yaml into runs/ppo_insert (see the README for the time)
 train: $(STAMP)
-	$(PY) -m pps_agents.train --run-dir runs/ppo_insert
+	$(PY) -m pps_agents.ppo.train --run-dir runs/ppo_insert
 
 ## train-early: the warm start from early_switch, friction in [0.2, 1.0] (configs/ppo_insert_early.yaml) into runs/ppo_insert_early
 train-early: $(STAMP)
-	$(PY) -m pps_agents.train --config configs/ppo_insert_early.yaml --run-dir runs/ppo_insert_early
+	$(PY) -m pps_agents.ppo.train --config configs/ppo_insert_early.yaml --run-dir runs/ppo_insert_early
 
 ## train-residual: PPO corrections of early_switch, priced on the peak force (configs/ppo_insert_residual.yaml) into runs/ppo_insert_residual
 train-residual: $(STAMP)
-	$(PY) -m pps_agents.train --config configs/ppo_insert_residual.yaml --run-dir runs/ppo_insert_residual
+	$(PY) -m pps_agents.ppo.train --config configs/ppo_insert_residual.yaml --run-dir runs/ppo_insert_residual
 
 ## train-robust: fine-tune runs/ppo_insert with friction randomised in [0.2, 1.0] (configs/ppo_insert_robust.yaml) into runs/ppo_insert_robust
 train-robust: $(STAMP) runs/ppo_insert/model.zip
-	$(PY) -m pps_agents.train --config configs/ppo_insert_robust.yaml --run-dir runs/ppo_insert_robust
+	$(PY) -m pps_agents.ppo.train --config configs/ppo_insert_robust.yaml --run-dir runs/ppo_insert_robust
 
 ## train-robust-clearance: fine-tune runs/ppo_insert_robust with the hole clearance randomised in 0.2-0.5 mm and friction in [0.2, 1.0] (configs/ppo_insert_robust_clearance.yaml) into runs/ppo_insert_robust_clearance
 train-robust-clearance: $(STAMP) runs/ppo_insert_robust/model.zip
-	$(PY) -m pps_agents.train --config configs/ppo_insert_robust_clearance.yaml --run-dir runs/ppo_insert_robust_clearance
+	$(PY) -m pps_agents.ppo.train --config configs/ppo_insert_robust_clearance.yaml --run-dir runs/ppo_insert_robust_clearance
 
 ## train-robust-tight: fine-tune runs/ppo_insert_robust_clearance with four of six clearances at 0.3 mm or tighter (0.15-0.5 mm; configs/ppo_insert_robust_tight.yaml) into runs/ppo_insert_robust_tight
 train-robust-tight: $(STAMP) runs/ppo_insert_robust_clearance/model.zip
-	$(PY) -m pps_agents.train --config configs/ppo_insert_robust_tight.yaml --run-dir runs/ppo_insert_robust_tight
+	$(PY) -m pps_agents.ppo.train --config configs/ppo_insert_robust_tight.yaml --run-dir runs/ppo_insert_robust_tight
 
 runs/ppo_insert_robust_clearance/model.zip: | $(STAMP)
 	$(MAKE) train-robust-clearance
@@ -159,23 +159,23 @@ runs/ppo_insert/model.zip: | $(STAMP)
 
 ## train-robust-force: fine-tune runs/ppo_insert_robust with the contact-force penalty five times as heavy (reward_weights.force 1.0) and friction in [0.2, 1.0] (configs/ppo_insert_robust_force.yaml) into runs/ppo_insert_robust_force
 train-robust-force: $(STAMP) runs/ppo_insert_robust/model.zip
-	$(PY) -m pps_agents.train --config configs/ppo_insert_robust_force.yaml --run-dir runs/ppo_insert_robust_force
+	$(PY) -m pps_agents.ppo.train --config configs/ppo_insert_robust_force.yaml --run-dir runs/ppo_insert_robust_force
 
 ## train-robust-peak: the clearance fine-tune with the episode's peak contact force priced (reward_weights.peak 4.0; configs/ppo_insert_robust_peak.yaml) into runs/ppo_insert_robust_peak
 train-robust-peak: $(STAMP) runs/ppo_insert_robust/model.zip
-	$(PY) -m pps_agents.train --config configs/ppo_insert_robust_peak.yaml --run-dir runs/ppo_insert_robust_peak
+	$(PY) -m pps_agents.ppo.train --config configs/ppo_insert_robust_peak.yaml --run-dir runs/ppo_insert_robust_peak
 
 ## train-robust-patient: fine-tune runs/ppo_insert_robust with the discount 0.999 and the peak contact force priced (reward_weights.peak 8.0; configs/ppo_insert_robust_patient.yaml) into runs/ppo_insert_robust_patient, with training seed 2: shipped until the asymmetric critic's run below
 train-robust-patient: $(STAMP) runs/ppo_insert_robust/model.zip
-	$(PY) -m pps_agents.train --config configs/ppo_insert_robust_patient.yaml --seed 2 --run-dir runs/ppo_insert_robust_patient
+	$(PY) -m pps_agents.ppo.train --config configs/ppo_insert_robust_patient.yaml --seed 2 --run-dir runs/ppo_insert_robust_patient
 
 ## train-robust-patient-tight: the patient fine-tune of runs/ppo_insert_robust with the clearance drawn from 0.15-0.5 mm, four of six at 0.3 mm or tighter (configs/ppo_insert_robust_patient_tight.yaml) into runs/ppo_insert_robust_patient_tight, with training seed 2
 train-robust-patient-tight: $(STAMP) runs/ppo_insert_robust/model.zip
-	$(PY) -m pps_agents.train --config configs/ppo_insert_robust_patient_tight.yaml --seed 2 --run-dir runs/ppo_insert_robust_patient_tight
+	$(PY) -m pps_agents.ppo.train --config configs/ppo_insert_robust_patient_tight.yaml --seed 2 --run-dir runs/ppo_insert_robust_patient_tight
 
 ## train-robust-patient-critic: the patient fine-tune of runs/ppo_insert_robust with an asymmetric critic that also reads the simulator's state (configs/ppo_insert_robust_patient_critic.yaml) into runs/ppo_insert_robust_patient_critic, with training seed 2: the shipped policy
 train-robust-patient-critic: $(STAMP) runs/ppo_insert_robust/model.zip
-	$(PY) -m pps_agents.train --config configs/ppo_insert_robust_patient_critic.yaml --seed 2 --run-dir runs/ppo_insert_robust_patient_critic
+	$(PY) -m pps_agents.ppo.train --config configs/ppo_insert_robust_patient_critic.yaml --seed 2 --run-dir runs/ppo_insert_robust_patient_critic
 
 ## ship: copy a trained run (RUN, default runs/ppo_insert) into agents/pretrained: its model, normalisation,
 ## config and logs, and the record of its warm start (pretrain.yaml) or of the policy it was fine-tuned from (init_from.yaml)

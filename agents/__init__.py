@@ -1,1 +1,50 @@
-"""Training, scripted baselines and evaluation for pps_gym (depends on pps_gym, never the reverse)."""
+"""pps_agents: training, evaluation, sweeps and scripted shape policies for the pps_gym tasks.
+
+The package is layered, each layer importing only those below it: ``resources``, ``stats`` and ``runs``
+(the one module that knows a run folder's layout); ``tasks`` (what the agents know of each task);
+``scripted`` (one module per task); ``ppo`` (training); ``evaluation``; ``sweep``; ``zoo``. The user-facing
+API is exported here, imported on first use so that ``import pps_agents`` stays light::
+
+    import pps_agents
+    pps_agents.train(config, run_dir, seed, env_id)   # pps-train
+    rows = pps_agents.evaluate(env_id, ["pretrained", "stiff"], episodes=50)   # pps-eval
+    policy = pps_agents.load_policy("pretrained", env)
+"""
+
+from __future__ import annotations
+
+import importlib
+from typing import Any
+
+__all__ = [
+    "FlushScriptedPolicy",
+    "InsertScriptedPolicy",
+    "PolicySpec",
+    "TrackScriptedPolicy",
+    "evaluate",
+    "load_policy",
+    "load_train_config",
+    "train",
+]
+
+#: public name -> the module that defines it
+_EXPORTS = {
+    "FlushScriptedPolicy": "pps_agents.scripted",
+    "InsertScriptedPolicy": "pps_agents.scripted",
+    "TrackScriptedPolicy": "pps_agents.scripted",
+    "PolicySpec": "pps_agents.runs",
+    "evaluate": "pps_agents.evaluation.rollouts",
+    "load_policy": "pps_agents.evaluation.policies",
+    "load_train_config": "pps_agents.ppo.config",
+    "train": "pps_agents.ppo.train",
+}
+
+
+def __getattr__(name: str) -> Any:
+    if name not in _EXPORTS:
+        raise AttributeError(f"module 'pps_agents' has no attribute {name!r}")
+    return getattr(importlib.import_module(_EXPORTS[name]), name)
+
+
+def __dir__() -> list[str]:
+    return sorted(__all__)

@@ -1,5 +1,9 @@
-"""What the agents need to know of each task id: its scripted policies, the metrics an evaluation reports
-and the keys training logs. One entry per id of ``pps_gym.ENVIRONMENTS``."""
+"""What the agents know of each task id: its scripted policies (the class itself), its default training
+config and the info keys training logs; the episode metrics come from the task (``Task.episode_metrics``).
+
+The shipped tasks are registered here; a task of one's own registers its spec with :func:`register`
+next to :func:`pps_gym.register_task`.
+"""
 
 from __future__ import annotations
 
@@ -7,87 +11,88 @@ import importlib
 from dataclasses import dataclass
 from typing import Any
 
-__all__ = ["INSERT_ID", "TASKS", "Metric", "TaskSpec", "task"]
+from pps_gym import task_ids
+from pps_gym.envs import EpisodeMetric, env_class
 
-INSERT_ID = "PPS-Insert-v0"
+from .resources import package_path
+from .scripted import FlushScriptedPolicy, InsertScriptedPolicy, ScriptedBase, TrackScriptedPolicy
+
+__all__ = ["TASKS", "ContactReport", "TaskSpec", "register", "task", "task_of"]
 
 
 @dataclass(frozen=True)
-class Metric:
-    """An episode metric: the final info's ``key`` times ``scale``, shown as ``label``."""
+class ContactReport:
+    """An evaluation of a contact task also reports the contact phase: how each episode ended (success, a
+    physics fault, damage, stuck after touching, no contact), the mean and peak contact force, the time to
+    success (``time_label``), the mean shape in free space and in contact, and the shape switches, with a
+    plot of force and shape over time."""
 
-    key: str
-    label: str
-    scale: float = 1.0
+    time_label: str = "time to success (s)"
 
 
 @dataclass(frozen=True)
 class TaskSpec:
-    """A task id's scripted policies, the episode metrics of its evaluation table and the info keys that
-    training's ``Monitor`` logs.
-
-    ``scripted_policy`` names the scripted policy class as ``"module:Class"`` (a
-    :class:`~agents.scripted.ScriptedBase`); it is imported on first use, so that reading a spec needs no
-    simulator, and its ``kinds`` are the task's scripted policy names (one source for them).
-    """
+    """A task id's scripted policy class (a :class:`~pps_agents.scripted.ScriptedBase`, whose ``kinds`` are
+    the task's scripted policy names), its default training config (a path, or None without one) and, for
+    a contact task, its :class:`ContactReport`."""
 
     env_id: str
-    scripted_policy: str
-    metrics: tuple[Metric, ...]
-    monitor_keys: tuple[str, ...]
-    default_config: str  # file in configs/
-
-    def _scripted_class(self) -> Any:
-        module, name = self.scripted_policy.split(":")
-        return getattr(importlib.import_module(module, __package__), name)
+    scripted_policy: type[ScriptedBase]
+    default_config: str | None = None
+    contact_report: ContactReport | None = None
 
     @property
     def policies(self) -> tuple[str, ...]:
         """The names of the task's scripted policies."""
-        return tuple(self._scripted_class().kinds)
+        return tuple(self.scripted_policy.kinds)
 
-    def scripted(self, kind: str, env: Any) -> Any:
-        """The scripted policy ``kind`` on ``env``."""
-        return self._scripted_class()(kind, env)
+    @property
+    def metrics(self) -> tuple[EpisodeMetric, ...]:
+        """The episode metrics an evaluation of the task reports (its ``Task.episode_metrics``)."""
+        return env_class(self.env_id).task_class.episode_metrics
+
+    @property
+    def monitor_keys(self) -> tuple[str, ...]:
+        """The info keys training's ``Monitor`` logs per episode: success and the episode metrics."""
+        return ("is_success", *(m.key for m in self.metrics))
 
 
+#: the tasks by env id: the shipped ones, then those registered with :func:`register`
 TASKS: dict[str, TaskSpec] = {
-    INSERT_ID: TaskSpec(
-        INSERT_ID,
-        ".baselines:ScriptedPolicy",
-        (
-            Metric("peak_contact_force", "peak contact force (N)"),
-            Metric("positioning_error", "positioning error (mm)", 1e3),
-        ),
-        ("is_success", "peak_contact_force"),
-        "ppo_insert.yaml",
+    "PPS-Insert-v0": TaskSpec(
+        "PPS-Insert-v0",
+        InsertScriptedPolicy,
+        str(package_path("configs", "ppo_insert.yaml")),
+        ContactReport("time to insertion (s)"),
     ),
-    "PPS-Track-v0": TaskSpec(
-        "PPS-Track-v0",
-        ".track_baselines:TrackScriptedPolicy",
-        (
-            Metric("rms_tracking_error", "RMS tool pose error (mm)", 1e3),
-            Metric("max_tracking_error", "max tool pose error (mm)", 1e3),
-        ),
-        ("is_success", "rms_tracking_error"),
-        "ppo_track.yaml",
-    ),
-    "PPS-Flush-v0": TaskSpec(
-        "PPS-Flush-v0",
-        ".flush_baselines:FlushScriptedPolicy",
-        (
-            Metric("peak_contact_force", "peak contact force (N)"),
-            Metric("rms_force_error", "RMS normal-force error (N)"),
-            Metric("alignment_error", "final misalignment (deg)", 57.29577951308232),
-        ),
-        ("is_success", "peak_contact_force", "rms_force_error"),
-        "ppo_flush.yaml",
-    ),
+    "PPS-Track-v0": TaskSpec("PPS-Track-v0", TrackScriptedPolicy, str(package_path("configs", "ppo_track.yaml"))),
+    "PPS-Flush-v0": TaskSpec("PPS-Flush-v0", FlushScriptedPolicy, str(package_path("configs", "ppo_flush.yaml"))),
 }
 
 
+def register(spec: TaskSpec) -> None:
+    """Make the agents know ``spec``'s task (its env id registered with :func:`pps_gym.register_task`)."""
+    if spec.env_id not in task_ids():
+        raise ValueError(f"register the env first (pps_gym.register_task): {spec.env_id!r} is not registered")
+    TASKS[spec.env_id] = spec
+
+
 def task(env_id: str) -> TaskSpec:
-    """The :class:`TaskSpec` of ``env_id``; an unknown id raises ``ValueError`` naming the known ones."""
+    """The :class:`TaskSpec` of ``env_id``; ``module:ID`` imports ``module`` first (which registers the task),
+    as ``gymnasium.make`` does; an unknown id raises ``ValueError`` naming the known ones."""
+    module, sep, name = env_id.rpartition(":")
+    if sep:
+        importlib.import_module(module)
+        env_id = name
     if env_id not in TASKS:
         raise ValueError(f"env id must be one of {sorted(TASKS)}, got {env_id!r}")
     return TASKS[env_id]
+
+
+def task_of(env: Any) -> TaskSpec:
+    """The :class:`TaskSpec` of the task env ``env`` (wrapped or not); ``ValueError`` for an env of no known task."""
+    base = env.unwrapped
+    for spec in TASKS.values():
+        if type(base) is env_class(spec.env_id):
+            return spec
+    raise ValueError(f"{type(base).__name__} is the env of no registered task: {sorted(TASKS)}")

@@ -25,9 +25,10 @@ from typing import Any
 
 import yaml
 
-from .config import ASYMMETRIC_POLICY, load_train_config
-from .policies import ENV_ID, RESIDUAL_WRAPPER, find_run
+from .ppo.asymmetric import ASYMMETRIC_POLICY_PATH, actor_inputs
+from .ppo.config import ASYMMETRIC_POLICY, DEFAULT_CONFIG, config_env_id, load_train_config
 from .resources import package_path
+from .runs import CONFIG, RESIDUAL_WRAPPER, VECNORMALIZE, find_run, read_run_config
 
 __all__ = ["ZOO_CONFIG", "export_run", "zoo_hyperparameters", "main"]
 
@@ -35,14 +36,12 @@ ZOO_CONFIG = package_path("configs", "rl_zoo3", "ppo.yml")
 ALGO = "ppo"
 
 
-def zoo_hyperparameters(cfg: dict[str, Any]) -> dict[str, Any]:
-    """The flat rl-zoo3 hyperparameters (one env id's entry) of a validated pps-train config. The asymmetric
+def zoo_hyperparameters(cfg: dict[str, Any], env_id: str) -> dict[str, Any]:
+    """The flat rl-zoo3 hyperparameters (``env_id``'s entry) of a validated pps-train config. The asymmetric
     policy goes by its class path, which rl-zoo3 imports, with its ``actor_inputs``."""
-    from .asymmetric import ASYMMETRIC_POLICY_PATH, actor_inputs
-
     policy, policy_kwargs = cfg["policy"], dict(cfg["policy_kwargs"])
     if policy == ASYMMETRIC_POLICY:
-        policy, policy_kwargs = ASYMMETRIC_POLICY_PATH, {**policy_kwargs, "actor_inputs": actor_inputs()}
+        policy, policy_kwargs = ASYMMETRIC_POLICY_PATH, {**policy_kwargs, "actor_inputs": actor_inputs(env_id)}
     flat: dict[str, Any] = {
         "n_envs": cfg["n_envs"],
         "n_timesteps": cfg["n_timesteps"],
@@ -64,30 +63,31 @@ def _call(name: str, kwargs: dict[str, Any]) -> str:
     return f"{name}({', '.join(f'{k}={v!r}' for k, v in kwargs.items())})"
 
 
-def _next_experiment(folder: Path) -> Path:
-    """``folder/ppo/PPS-Insert-v0_<N>`` with N one above the highest there (the zoo's numbering)."""
+def _next_experiment(folder: Path, env_id: str) -> Path:
+    """``folder/ppo/<env_id>_<N>`` with N one above the highest there (the zoo's numbering)."""
     ids = [0]
-    for path in (folder / ALGO).glob(f"{ENV_ID}_*"):
-        m = re.fullmatch(rf"{re.escape(ENV_ID)}_(\d+)", path.name)
+    for path in (folder / ALGO).glob(f"{env_id}_*"):
+        m = re.fullmatch(rf"{re.escape(env_id)}_(\d+)", path.name)
         if m and path.is_dir():
             ids.append(int(m.group(1)))
-    return folder / ALGO / f"{ENV_ID}_{max(ids) + 1}"
+    return folder / ALGO / f"{env_id}_{max(ids) + 1}"
 
 
 def export_run(spec: str, folder: Path) -> Path:
     """Copy a pps-train run (``pretrained`` or a run directory) into rl-zoo3's layout under ``folder``;
     returns the experiment folder."""
     run = find_run(spec)
-    saved = run.folder / "config.yaml"
+    saved = run.folder / CONFIG
     if not saved.exists():
-        raise ValueError(f"{spec!r} has no config.yaml: only pps-train runs can be exported")
-    hyperparameters = zoo_hyperparameters(yaml.safe_load(saved.read_text())[ENV_ID])  # before anything is written
-    exp = _next_experiment(folder)
-    stats = exp / ENV_ID
+        raise ValueError(f"{spec!r} has no {CONFIG}: only pps-train runs can be exported")
+    env_id, cfg, _ = read_run_config(saved)
+    hyperparameters = zoo_hyperparameters(cfg, env_id)  # before anything is written
+    exp = _next_experiment(folder, env_id)
+    stats = exp / env_id
     stats.mkdir(parents=True)
-    shutil.copyfile(run.model, exp / f"{ENV_ID}.zip")
+    shutil.copyfile(run.model, exp / f"{env_id}.zip")
     if run.vecnormalize is not None:
-        shutil.copyfile(run.vecnormalize, stats / "vecnormalize.pkl")
+        shutil.copyfile(run.vecnormalize, stats / VECNORMALIZE)
     (stats / "config.yml").write_text(yaml.safe_dump(hyperparameters, sort_keys=True))
     return exp
 
@@ -100,7 +100,10 @@ def config_text() -> str:
         "# warm start. Train: python -m rl_zoo3.train --algo ppo --env PPS-Insert-v0 --gym-packages pps_gym \\\n"
         "#   -conf configs/rl_zoo3/ppo.yml\n"
     )
-    return header + yaml.safe_dump({ENV_ID: zoo_hyperparameters(load_train_config())}, sort_keys=False)
+    env_id = config_env_id(DEFAULT_CONFIG)
+    return header + yaml.safe_dump(
+        {env_id: zoo_hyperparameters(load_train_config(DEFAULT_CONFIG), env_id)}, sort_keys=False
+    )
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -119,9 +122,9 @@ def main(argv: list[str] | None = None) -> int:
         exp = export_run(args.run, args.folder)
     except ValueError as exc:
         parser.error(str(exc))
-    exp_id = exp.name.rsplit("_", 1)[1]
+    env_id, exp_id = exp.name.rsplit("_", 1)
     print(
-        f"wrote {exp}; play it with: python -m rl_zoo3.enjoy --algo {ALGO} --env {ENV_ID} --gym-packages pps_gym "
+        f"wrote {exp}; play it with: python -m rl_zoo3.enjoy --algo {ALGO} --env {env_id} --gym-packages pps_gym "
         f"-f {args.folder} --exp-id {exp_id}"
     )
     return 0

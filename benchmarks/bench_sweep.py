@@ -14,7 +14,7 @@ from dataclasses import replace
 from pathlib import Path
 
 from pps_agents.resources import package_path
-from pps_agents.sweep import FinalEvaluation, _tuner, load_sweep, run_trial
+from pps_agents.sweep.driver import FinalEvaluation, _tuner, load_sweep, run_trial
 
 __all__ = ["run", "sweep_seconds"]
 

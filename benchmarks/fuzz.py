@@ -29,7 +29,6 @@ from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
-from pps_agents.train import ENV_ID
 
 from pps_gym.envs.thresholds import CONTACT_FORCE, FREE_SPACE_HEIGHT
 
@@ -117,14 +116,17 @@ def independent_fault(env: Any, previous_position: np.ndarray | None) -> str:
     pose = sim.platform_pose()
     if not np.all(np.isfinite(pose)):
         return "non-finite MP pose"
-    tip, _ = sim.peg_tip()
+    tip, _ = sim.tool_tip()
     lateral, depth = unwrapped.task.hole_state(tip)
     # compared at the tip: the compliant shapes swing the MP about the remote centre of compliance there
     # (free-space MP rotations of 0.1-0.2 rad at delta = 2 deg), which the measured inputs cannot show.
     # In free space only: in or near the hole at delta = 2 deg a 6-10 N contact moved the tip 4-10 mm
     # from the rigid estimate (nonlinearly: the linear compliance predicted 4-8 mm), and the peg stays
     # deflected between contacts
-    free = depth < -FREE_SPACE_HEIGHT and float(np.linalg.norm(sim.contact_wrench())) < CONTACT_FORCE
+    free = (
+        depth < -FREE_SPACE_HEIGHT
+        and float(np.linalg.norm(sim.contact_wrench(unwrapped.task.hole_fixture))) < CONTACT_FORCE
+    )
     if free:
         mismatch = float(np.linalg.norm(unwrapped.robot.tracker.tool_point() - tip))
         if mismatch > TIP_MISMATCH:
@@ -133,10 +135,10 @@ def independent_fault(env: Any, previous_position: np.ndarray | None) -> str:
         speed = float(np.linalg.norm(pose[:3] - previous_position)) / unwrapped.dt
         if speed > MAX_MP_SPEED:
             return f"MP speed {speed:.2f} m/s"
-    spec = sim.hole_spec
+    spec = unwrapped.task.hole_spec
     if depth > spec.depth + WALL_MARGIN:
         return f"peg tip {depth * 1e3:.1f} mm below the hole top: through the floor"
-    bore = (unwrapped.robot.peg.width + spec.clearance) / 2 * np.sqrt(2.0)  # half-diagonal of the bore
+    bore = (unwrapped.robot.tool.width + spec.clearance) / 2 * np.sqrt(2.0)  # half-diagonal of the bore
     if depth > WALL_MARGIN and bore + WALL_MARGIN < lateral < spec.outer / 2:
         return f"peg tip {lateral * 1e3:.1f} mm off the axis at {depth * 1e3:.1f} mm depth: inside a wall"
     return ""
@@ -215,7 +217,7 @@ def fuzz_worker(job: tuple[int, int]) -> FuzzReport:
     import pps_gym  # noqa: F401
 
     rng = np.random.default_rng(seed)
-    envs = {mode: gym.make(ENV_ID, control_mode=mode) for mode in ("actuator", "pose")}
+    envs = {mode: gym.make("PPS-Insert-v0", control_mode=mode) for mode in ("actuator", "pose")}
     report = FuzzReport()
     start = time.perf_counter()
     warm_up = max(physics_steps // 20, 1)

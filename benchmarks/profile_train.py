@@ -28,8 +28,8 @@ from pathlib import Path
 from typing import Any
 
 import gymnasium as gym
-from pps_agents.config import apply_overrides, load_train_config
-from pps_agents.train import learn, prepare
+from pps_agents.ppo.config import DEFAULT_CONFIG, apply_overrides, load_train_config
+from pps_agents.ppo.train import learn, prepare
 from stable_baselines3.common.callbacks import BaseCallback
 
 __all__ = ["PhaseClock", "StepClock", "TrainingProfile", "profile"]
@@ -192,7 +192,13 @@ def profile(overrides: list[str], seed: int = 0) -> TrainingProfile:
     """Train with the default config plus ``overrides`` in a temporary folder; where the time went."""
     with tempfile.TemporaryDirectory() as tmp:
         t0 = time.perf_counter()
-        prepared = prepare(apply_overrides(load_train_config(), overrides), Path(tmp), seed, env_wrapper=StepClock)
+        prepared = prepare(
+            apply_overrides(load_train_config(DEFAULT_CONFIG), overrides, "PPS-Insert-v0"),
+            Path(tmp),
+            seed,
+            "PPS-Insert-v0",
+            env_wrapper=StepClock,
+        )
         startup = time.perf_counter() - t0
         steps_before = prepared.model.num_timesteps
         phases, workers = PhaseClock(), _WorkerClocks()

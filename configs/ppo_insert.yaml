@@ -3,7 +3,7 @@
 # The shipped policy (agents/pretrained/) is `make train` with this file: a behaviour-cloning warm start
 # from the scripted `switch` policy, then PPO fine-tuning with conservative steps (small learning rate,
 # clip range and exploration noise, so that the first updates do not undo the warm start).
-# Collection: 16 envs in 2 worker processes (pps_agents.vec_env.PinnedSubprocVecEnv: 8 envs each, pinned one
+# Collection: 16 envs in 2 worker processes (pps_agents.ppo.vec_env.PinnedSubprocVecEnv: 8 envs each, pinned one
 # per CPU), 128 steps each per rollout (2048 per update, as 2 x 1024 before).
 PPS-Insert-v0:
   n_envs: 16

@@ -1,6 +1,6 @@
 # The warm start from `early_switch` instead of `switch`: the base config (configs/ppo_insert.yaml) with the
 # behaviour-cloning demonstrations of the scripted policy that turns compliant before the peg touches and
-# yields sideways 3.3 times as readily (pps_agents.baselines), and the peg-hole friction drawn per episode
+# yields sideways 3.3 times as readily (pps_agents.scripted.insert), and the peg-hole friction drawn per episode
 # from [0.2, 1.0] from the start (the shipped policy got it from a fine-tuning run). `make train-early`.
 base: ppo_insert.yaml
 PPS-Insert-v0:

@@ -1,7 +1,7 @@
 # A residual policy: PPO learns a correction of `early_switch` (the scripted policy that turns compliant
-# before the peg touches, pps_agents.baselines) instead of the whole action: the env's action is
+# before the peg touches, pps_agents.scripted.insert) instead of the whole action: the env's action is
 # clip(early_switch's + 0.3 x PPO's, -1, 1), and PPO sees early_switch's action beside the observation
-# (pps_agents.residual). It starts as early_switch (SB3's near-zero initial mean action) and is priced on
+# (pps_agents.ppo.residual). It starts as early_switch (SB3's near-zero initial mean action) and is priced on
 # the episode's peak contact force (reward_weights.peak 4.0, as configs/ppo_insert_robust_peak.yaml), so it
 # is paid for pressing less than its scripted policy. For its first 50 000 steps only the critic learns
 # (critic_warmup), as residual RL does: in a first run without it (and with log_std_init -1.0) the training

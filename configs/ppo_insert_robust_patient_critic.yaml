@@ -4,7 +4,7 @@
 # CRITIC_ENTRIES in pps_gym/envs/insert_env.py), the actor reads the 33 entries the robot senses, as Factory
 # and IndustReal train insertion. The peak term prices the rise of the episode's peak force, which the
 # policy's observation does not hold: with it the critic's values are of the state the reward depends on.
-# The source is a symmetric policy: pps_agents.asymmetric grows its critic's first layer (zero weights on the
+# The source is a symmetric policy: pps_agents.ppo.asymmetric grows its critic's first layer (zero weights on the
 # new entries) and its observation normalisation; the 50 000 steps of critic warm-up let the critic learn
 # to use them before the actor moves. Everything else, the budget included, is the patient fine-tune's.
 # `make train-robust-patient-critic` (seed 2).

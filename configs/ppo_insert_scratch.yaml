@@ -1,6 +1,6 @@
 # PPO on PPS-Insert-v0 from scratch (no demonstrations, no scripted actions), in pose control (actions move
 # the commanded z, psi, theta: one action descends), with a success-driven curriculum
-# (pps_agents.callbacks.CurriculumCallback): training starts with the hole straight below the tip and a
+# (pps_agents.ppo.callbacks.CurriculumCallback): training starts with the hole straight below the tip and a
 # success depth of 2 mm, and each stage (+0.1) widens the hole's offsets, tilt, estimate noise and
 # disturbances and deepens the success depth towards 15 mm, whenever 70 % of the last 200 training
 # episodes succeed; evaluation always runs the full task. Every training episode starts at one of nine

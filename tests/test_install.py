@@ -89,8 +89,8 @@ def test_wheel_holds_the_packages_configs_and_policy_and_no_generic_names(wheel)
 def test_installed_package_makes_envs_and_finds_its_data_outside_the_repo(installed, tmp_path):
     script = (
         "import importlib.util, gymnasium as gym, pps_gym, pps_agents\n"
-        "from pps_agents.config import DEFAULT_CONFIG\n"
-        "from pps_agents.evaluate import PRETRAINED\n"
+        "from pps_agents.ppo.config import DEFAULT_CONFIG\n"
+        "from pps_agents.runs import PRETRAINED\n"
         f"assert not pps_gym.__file__.startswith({str(REPO)!r}), pps_gym.__file__\n"
         "assert 'site-packages' in pps_agents.__file__ and DEFAULT_CONFIG.exists() and PRETRAINED.is_dir()\n"
         "assert importlib.util.find_spec('agents') is None\n"

@@ -1,26 +1,56 @@
-"""Gymnasium environments of the 3-PPS (task logic separate from the robot)."""
+"""Gymnasium environments of the 3-PPS: a robot and a task on one shared cell (task logic separate from the robot)."""
 
-from .config import Randomisation, RewardWeights
 from .config_io import load_env_config
-from .core import RobotTaskEnv
-from .insert_env import DEFAULT_DESIGN, OBS_LAYOUT, PPSInsertEnv
+from .core import EpisodeMetric, RobotTaskEnv, StepResult, Task
+from .layout import ObsEntry, ObsLayout
+from .pps_env import DEFAULT_DESIGN, PPSTaskEnv
+from .registry import env_class
 from .robot import Health, Measurement, PPSRobot
-from .task import InsertRules, InsertTask, Scenario
+from .tasks.flush import FLUSH_OBS_LAYOUT, FlushRandomisation, FlushRewardWeights, FlushTask, PPSFlushEnv
+from .tasks.insert import (
+    CRITIC_OBS_LAYOUT,
+    OBS_LAYOUT,
+    InsertRules,
+    InsertTask,
+    PPSInsertEnv,
+    Randomisation,
+    RewardWeights,
+    Scenario,
+)
+from .tasks.track import TRACK_OBS_LAYOUT, PPSTrackEnv, TrackRandomisation, TrackRewardWeights, TrackTask
 from .vector import make_vec
 
 __all__ = [
+    "CRITIC_OBS_LAYOUT",
     "DEFAULT_DESIGN",
+    "FLUSH_OBS_LAYOUT",
     "OBS_LAYOUT",
+    "TRACK_OBS_LAYOUT",
+    "EpisodeMetric",
+    "FlushRandomisation",
+    "FlushRewardWeights",
+    "FlushTask",
     "Health",
     "InsertRules",
     "InsertTask",
     "Measurement",
-    "PPSRobot",
-    "RobotTaskEnv",
+    "ObsEntry",
+    "ObsLayout",
+    "PPSFlushEnv",
     "PPSInsertEnv",
+    "PPSRobot",
+    "PPSTaskEnv",
+    "PPSTrackEnv",
     "Randomisation",
     "RewardWeights",
+    "RobotTaskEnv",
     "Scenario",
+    "StepResult",
+    "Task",
+    "TrackRandomisation",
+    "TrackRewardWeights",
+    "TrackTask",
+    "env_class",
     "load_env_config",
     "make_vec",
 ]

@@ -5,33 +5,27 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
-__all__ = ["env_overrides", "load_env_config", "load_mapping", "parse_value"]
+from .. import task_ids
+from .registry import env_class
+
+__all__ = ["config_kwargs", "env_overrides", "load_env_config", "load_mapping", "overridable_kwargs", "parse_value"]
 
 _TOP = {"env_id", "env_kwargs"}
-_COMMON = {
-    "control_mode",
-    "shape_action",
-    "fixed_shape",
-    "start_shapes",
-    "randomisation",
-    "reward_weights",
-    "render_mode",
-    "render_width",
-    "render_height",
-}
-#: the env kwargs a config file may set, per task (the values are validated by the env's constructor)
-_KWARGS = {
-    "PPS-Insert-v0": _COMMON | {"clearance", "damage_force"},
-    "PPS-Track-v0": _COMMON | {"success_error"},
-    "PPS-Flush-v0": _COMMON | {"damage_force"},
-}
-#: env kwargs that are not a task's conditions: the rendering, the shape action (a trained policy acts
-#: as it was trained) and the start shapes (a training device; every evaluation starts as the task does)
-_NOT_CONDITIONS = {"render_mode", "render_width", "render_height", "shape_action", "start_shapes"}
-#: keys that ``env_overrides`` accepts: the env kwargs that change a task's conditions (the physics too);
-#: a key the task does not take is reported when the env is built
-_OVERRIDABLE = (set().union(*_KWARGS.values()) - _NOT_CONDITIONS) | {"sim_config"}
+#: the sections of env kwargs whose fields ``env_overrides`` sets one by one
 _SECTIONS = {"randomisation", "reward_weights", "sim_config"}
+
+
+def config_kwargs(env_id: str) -> tuple[str, ...]:
+    """The env kwargs a config file may set for ``env_id``: every argument of its env but the design (not
+    a YAML value); their values are validated by the env's constructor."""
+    return tuple(name for name in env_class(env_id).kwarg_names() if name != "design")
+
+
+def overridable_kwargs() -> tuple[str, ...]:
+    """The keys ``env_overrides`` accepts: the arguments that set a registered task's conditions
+    (:meth:`~pps_gym.envs.pps_env.PPSTaskEnv.condition_kwargs`); a key the task does not take is reported
+    when its env is built."""
+    return tuple(dict.fromkeys(k for env_id in task_ids() for k in env_class(env_id).condition_kwargs()))
 
 
 def load_mapping(path: str | Path, allowed: set[str], required: tuple[str, ...] = ()) -> dict[str, Any]:
@@ -56,14 +50,15 @@ def load_env_config(path: str | Path) -> tuple[str, dict[str, Any]]:
 
     The values themselves are validated by the environment's constructor.
     """
-    data = load_mapping(path, _TOP)
-    env_id = str(data.get("env_id", "PPS-Insert-v0"))
-    if env_id not in _KWARGS:
-        raise ValueError(f"{path}: env_id must be one of {sorted(_KWARGS)}, got {env_id!r}")
+    data = load_mapping(path, _TOP, required=("env_id",))
+    env_id = str(data["env_id"])
+    if env_id not in task_ids():
+        raise ValueError(f"{path}: env_id must be one of {sorted(task_ids())}, got {env_id!r}")
     kwargs = data.get("env_kwargs") or {}
-    bad = sorted(set(kwargs) - _KWARGS[env_id])
+    allowed = config_kwargs(env_id)
+    bad = sorted(set(kwargs) - set(allowed))
     if bad:
-        raise ValueError(f"{path}: unknown env_kwargs {bad} for {env_id}; allowed: {sorted(_KWARGS[env_id])}")
+        raise ValueError(f"{path}: unknown env_kwargs {bad} for {env_id}; allowed: {sorted(allowed)}")
     return env_id, dict(kwargs)
 
 
@@ -102,8 +97,9 @@ def env_overrides(items: list[str]) -> dict[str, Any]:
         if not sep or not key:
             raise ValueError(f"env setting {item!r} must look like KEY=VALUE or SECTION.FIELD=VALUE")
         top, dot, field = key.partition(".")
-        if top not in _OVERRIDABLE:
-            raise ValueError(f"env setting {item!r}: unknown key {top!r}; allowed: {sorted(_OVERRIDABLE)}")
+        allowed = overridable_kwargs()
+        if top not in allowed:
+            raise ValueError(f"env setting {item!r}: unknown key {top!r}; allowed: {sorted(allowed)}")
         if dot and top not in _SECTIONS:
             raise ValueError(f"env setting {item!r}: {top!r} has no fields; sections: {sorted(_SECTIONS)}")
         value = parse_value(raw)

@@ -1,15 +1,18 @@
-"""``RobotTaskEnv``: a robot and a task on one shared simulation, the env only delegating (panda-gym's shape).
+"""The task interface and ``RobotTaskEnv``: a robot and a task on one shared simulation, the env only
+delegating (panda-gym's ``RobotTaskEnv``; dm_control's narrow ``Task`` with the physics passed in).
 
-The robot (actuation and sensing) and the task (scene, scenarios, disturbances, reward, ends) share the
-robot's simulation. The observation is the concatenation, in the order of a layout, of named entries
-that the robot and the task provide.
+The robot (actuation and sensing, :class:`~pps_gym.envs.robot.PPSRobot`) and the task (:class:`Task`: its
+fixtures, scenarios, disturbances, reward, ends and info) share the robot's
+:class:`~pps_gym.sim.CellSim`. The observation is the concatenation, in the order of the task's
+:class:`~pps_gym.envs.layout.ObsLayout`, of named entries that the robot and the task provide.
 """
 
 from __future__ import annotations
 
 import math
 import time
-from collections.abc import Callable
+from abc import ABC, abstractmethod
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from typing import Any, ClassVar
 
@@ -18,17 +21,137 @@ import numpy as np
 from gymnasium import spaces
 from numpy.typing import NDArray
 
-from .robot import CONTROL_PERIOD, Health
+from ..sim import Camera, CellSim, ToolSpec
+from .layout import ObsEntry, ObsLayout
+from .robot import CONTROL_PERIOD, HEAD_ENTRIES, TAIL_ENTRIES, Health, Measurement, PPSRobot
 
-__all__ = ["RobotTaskEnv", "Layout", "FramePacer", "observation_size"]
+__all__ = [
+    "ROBOT_INFO_KEYS",
+    "EpisodeMetric",
+    "FramePacer",
+    "RobotTaskEnv",
+    "StepResult",
+    "Task",
+    "reward_info_keys",
+    "robot_info",
+]
 
-#: name -> (slice, low, high, unit) of each observation entry
-Layout = dict[str, tuple[slice, float, float, str]]
+Array = NDArray[np.float64]
 
 
-def observation_size(layout: Layout) -> int:
-    """The number of values in an observation laid out by ``layout``."""
-    return max(sl.stop for sl, *_ in layout.values())
+@dataclass(frozen=True)
+class StepResult:
+    """A step's outcome for the env: the reward, whether the episode ends, and the step's info."""
+
+    reward: float
+    terminated: bool
+    info: dict[str, Any]
+
+
+@dataclass(frozen=True)
+class EpisodeMetric:
+    """A number an evaluation reports per episode: the final info's ``key`` times ``scale``, shown as ``label``."""
+
+    key: str
+    label: str
+    scale: float = 1.0
+
+
+#: info key -> meaning and unit of the entries every task's info carries (:func:`robot_info`)
+ROBOT_INFO_KEYS: dict[str, str] = {
+    "delta": "rad: measured base shape angle",
+    "stiffness": "N m/rad: rotational stiffness about y at the estimated tip (1 / the compliance observed)",
+    "physics_ok": "bool: the physics guard found no fault (a fault ends the episode as a failure)",
+    "physics_reason": "str: what the guard flagged, empty when physics_ok",
+    "reward_terms": "dict term -> reward part; the reward is their sum",
+}
+
+
+def reward_info_keys(terms: tuple[str, ...]) -> dict[str, str]:
+    """The flat info keys ``reward_<term>`` of a task's reward ``terms``, with their meaning."""
+    return {f"reward_{t}": f"float: the {t} part of the reward (as in reward_terms)" for t in terms}
+
+
+def robot_info(m: Measurement, health: Health, terms: dict[str, float]) -> dict[str, Any]:
+    """The info entries every task shares (:data:`ROBOT_INFO_KEYS`): ``delta`` (rad), ``stiffness``
+    (N m/rad, about y at the estimated tip), ``physics_ok``, ``physics_reason``, ``reward_terms`` and each
+    term as ``reward_<term>``."""
+    return {
+        "delta": float(m.delta),
+        "stiffness": 1.0 / float(m.compliance_ry),
+        "physics_ok": bool(health.ok),
+        "physics_reason": str(health.reason),
+        "reward_terms": terms,
+        **{f"reward_{name}": float(value) for name, value in terms.items()},
+    }
+
+
+class Task(ABC):
+    """A task on the shared :class:`~pps_gym.sim.CellSim`: what it adds to the cell, its episodes and how
+    it scores them. The env calls, per episode and per step:
+
+    - ``__init__(sim, ...)`` once: the task adds its fixtures to ``sim`` (:meth:`CellSim.add_fixture`);
+    - :meth:`reset` after the robot went home: draw (or take from ``options["scenario"]``) the episode's
+      scenario from the env's ``rng`` and place the fixtures;
+    - :meth:`before_physics` before each control step: apply the task's disturbances;
+    - :meth:`after_physics` after it: read the simulator's truth (contacts, the tool's pose);
+    - :meth:`observation` with the robot's measurement: the task's entries, named as in ``entries``;
+    - :meth:`evaluate`: the reward (the sum of ``reward_terms``), whether the episode ends, and the info;
+    - :meth:`reset_info`: the reset's info.
+
+    Class attributes: ``tool`` (what the robot carries under the MP), ``entries`` (the task's observation
+    entries, between the robot's :data:`~pps_gym.envs.robot.HEAD_ENTRIES` and
+    :data:`~pps_gym.envs.robot.TAIL_ENTRIES`), ``reward_terms``, ``info_keys`` (every key of every step's
+    info and of the reset info, which adds ``scenario``) and ``episode_metrics`` (what an evaluation
+    reports of an episode's final info, besides ``is_success``).
+    """
+
+    tool: ClassVar[ToolSpec] = ToolSpec()
+    entries: ClassVar[tuple[ObsEntry, ...]]
+    reward_terms: ClassVar[tuple[str, ...]]
+    info_keys: ClassVar[Mapping[str, str]]
+    episode_metrics: ClassVar[tuple[EpisodeMetric, ...]] = ()
+
+    def __init__(self, sim: CellSim) -> None:
+        self.sim = sim
+
+    @classmethod
+    def layout(cls) -> ObsLayout:
+        """The observation layout: the robot's head entries, the task's ``entries``, the robot's tail."""
+        return ObsLayout([*HEAD_ENTRIES, *cls.entries, *TAIL_ENTRIES])
+
+    @property
+    def observation_layout(self) -> ObsLayout:
+        """This task's observation layout (a task whose entries depend on its arguments overrides it)."""
+        return self.layout()
+
+    @property
+    @abstractmethod
+    def ft_noise(self) -> tuple[float, float]:
+        """White noise of the F/T sensor (N, N m) that the robot's sensing adds."""
+
+    @abstractmethod
+    def reset(self, rng: np.random.Generator, options: dict[str, Any] | None) -> None:
+        """Begin an episode: its scenario from ``rng`` or ``options["scenario"]``, the fixtures placed."""
+
+    def before_physics(self, rng: np.random.Generator) -> None:  # noqa: B027  (no disturbance by default)
+        """Apply the task's disturbances for the coming control step (default: none)."""
+
+    @abstractmethod
+    def after_physics(self) -> None:
+        """Read what the task needs from the simulation after a control step."""
+
+    @abstractmethod
+    def observation(self, m: Measurement) -> dict[str, Array]:
+        """The task's observation entries by name, from the robot's measurement ``m``."""
+
+    @abstractmethod
+    def evaluate(self, robot: PPSRobot, m: Measurement, action: Array) -> StepResult:
+        """Score the step from the robot (its health), its measurement ``m`` and the applied ``action``."""
+
+    @abstractmethod
+    def reset_info(self, m: Measurement, health: Health) -> dict[str, Any]:
+        """The reset's info: the step info's keys at the start state, and ``scenario``."""
 
 
 @dataclass
@@ -64,23 +187,25 @@ class RobotTaskEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
     """
 
     #: ``render_fps`` is one frame per env step: 1 / ``CONTROL_PERIOD``
-    metadata: ClassVar[dict[str, Any]] = {
+    metadata: dict[str, Any] = {  # noqa: RUF012  (Gymnasium declares it an instance variable)
         "render_modes": ["human", "rgb_array"],
         "render_fps": round(1 / CONTROL_PERIOD),
     }
 
     def __init__(
-        self, robot: Any, task: Any, layout: Layout, render_mode: str | None, render_size: tuple[int, int], camera: Any
+        self,
+        robot: PPSRobot,
+        task: Task,
+        render_mode: str | None,
+        render_size: tuple[int, int],
+        camera: Camera,
     ) -> None:
         if task.sim is not robot.sim:
             raise ValueError("the robot and the task must share one simulation")
-        self.robot, self.task, self.layout = robot, task, layout
+        self.robot, self.task = robot, task
+        self.layout = task.observation_layout
         self.render_mode, self.render_size, self.camera = render_mode, render_size, camera
-        size = observation_size(layout)
-        low, high = np.empty(size, np.float32), np.empty(size, np.float32)
-        for sl, lo, hi, _ in layout.values():
-            low[sl], high[sl] = lo, hi
-        self.observation_space = spaces.Box(low, high, (size,), np.float32)
+        self.observation_space = spaces.Box(self.layout.low, self.layout.high, (self.layout.size,), np.float32)
         self.action_space = spaces.Box(-1.0, 1.0, (4,), np.float32)
         self._pacer = FramePacer(self.metadata["render_fps"])
         self._started = False
@@ -93,12 +218,14 @@ class RobotTaskEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
         """Duration of one env step, s (the control period: ``CONTROL_PERIOD`` = 40 ms)."""
         return self.robot.dt
 
-    def _observe(self, m: Any) -> NDArray[np.float32]:
+    def _observe(self, m: Measurement) -> NDArray[np.float32]:
         parts = {**self.robot.observation(m), **self.task.observation(m)}
         obs = np.concatenate([np.asarray(parts[name], dtype=float).ravel() for name in self.layout])
-        return np.clip(obs.astype(np.float32), self.observation_space.low, self.observation_space.high)
+        return np.clip(obs.astype(np.float32), self.layout.low, self.layout.high)
 
-    def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):
+    def reset(
+        self, *, seed: int | None = None, options: dict[str, Any] | None = None
+    ) -> tuple[NDArray[np.float32], dict[str, Any]]:
         super().reset(seed=seed)
         self.robot.reset(self.np_random)
         self.task.reset(self.np_random, options)
@@ -109,11 +236,11 @@ class RobotTaskEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
             self.render()
         return self._observe(m), info
 
-    def step(self, action: Any):
+    def step(self, action: Any) -> tuple[NDArray[np.float32], float, bool, bool, dict[str, Any]]:
         if not self._started:
             raise RuntimeError("call reset() before step()")
         a = self.robot.check_action(action)
-        self.task.before_step(self.np_random, self.robot.peg.length)
+        self.task.before_physics(self.np_random)
         self.robot.apply(a)
         self.robot.sim.control_step()
         self.task.after_physics()

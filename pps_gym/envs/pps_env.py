@@ -7,82 +7,23 @@ Each task's env (``PPSInsertEnv``, ``PPSTrackEnv``, ``PPSFlushEnv``) adds its ow
 
 from __future__ import annotations
 
+import inspect
 import math
-from typing import Any
-
-import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from typing import Any, ClassVar
 
 from ..core import Design
 from ..core.checks import check_range
-from ..sim import Camera, InsertionSim, PegSpec, SimConfig
+from ..sim import Camera, CellSim, SimConfig, ToolSpec
 from .config import from_mapping, values_in_range
-from .core import Layout, RobotTaskEnv, observation_size
+from .core import RobotTaskEnv, Task
 from .robot import SHAPE_ACTIONS, SHAPE_RANGE, PPSRobot
 
-__all__ = [
-    "DEFAULT_DESIGN",
-    "PPSTaskEnv",
-    "ROBOT_ENTRIES",
-    "TAIL_ENTRIES",
-    "observed",
-    "task_layout",
-    "with_critic_entries",
-]
+__all__ = ["DEFAULT_DESIGN", "MAX_START_SHAPES", "PPSTaskEnv"]
 
 
 #: a = b = 125 mm, star shape, gamma = 60 deg: G = sqrt(3)/4 a tan(gamma) = 93.75 mm below the MP
 #: centre, where the default 94 mm tool has its tip (the remote centre of compliance at the tip).
 DEFAULT_DESIGN = Design(0.125, 0.125, math.radians(60.0), math.radians(60.0))
-
-#: the robot's observation entries that open every layout: name -> (size, low, high, unit)
-ROBOT_ENTRIES: dict[str, tuple[int, float, float, str]] = {
-    "actuator_position": (3, 0.0, 0.8, "m"),
-    "actuator_velocity": (3, -1.0, 1.0, "m/s"),
-    "delta": (1, 0.0, math.pi / 2, "rad"),
-    "force": (3, -100.0, 100.0, "N, MP frame, tared, filtered"),
-    "torque": (3, -10.0, 10.0, "N m, MP frame, tared, filtered"),
-    "mp_position_estimate": (3, -1.0, 1.0, "m, forward kinematics of measured inputs"),
-    "mp_orientation_estimate": (3, -math.pi / 2, math.pi / 2, "rad, psi, theta, phi"),
-}
-#: the robot's entries that close every layout
-TAIL_ENTRIES: dict[str, tuple[int, float, float, str]] = {
-    "log10_compliance": (2, -12.0, 4.0, "log10 m/N (tip lateral x), log10 rad/(N m) (about y)"),
-    "previous_action": (4, -1.0, 1.0, "-"),
-}
-
-
-def task_layout(task_entries: dict[str, tuple[int, float, float, str]]) -> Layout:
-    """The observation layout (name -> (slice, low, high, unit)): the robot's entries, the task's
-    ``task_entries`` (name -> (size, low, high, unit)), then the robot's compliance and previous action."""
-    return _appended({}, {**ROBOT_ENTRIES, **task_entries, **TAIL_ENTRIES})
-
-
-def _appended(layout: Layout, entries: dict[str, tuple[int, float, float, str]]) -> Layout:
-    """``layout`` followed by ``entries`` (name -> (size, low, high, unit)), each sliced after the last."""
-    extended = dict(layout)
-    start = observation_size(layout) if layout else 0
-    for name, (size, low, high, unit) in entries.items():
-        extended[name] = (slice(start, start + size), low, high, unit)
-        start += size
-    return extended
-
-
-def with_critic_entries(layout: Layout, critic_entries: dict[str, tuple[int, float, float, str]]) -> Layout:
-    """``layout`` followed by ``critic_entries`` (name -> (size, low, high, unit)): simulator state that only
-    an asymmetric critic reads. The actor's layout stays a prefix, so its entries keep their slices."""
-    for name in critic_entries:
-        if name in layout:
-            raise ValueError(f"critic entry {name!r} is already an entry of the layout")
-    return _appended(layout, critic_entries)
-
-
-def observed(obs: ArrayLike, name: str, layout: Layout) -> NDArray[np.float64]:
-    """The entries ``name`` of the observation ``obs`` laid out by ``layout`` (a task's ``OBS_LAYOUT``), in
-    the layout's units, as float64; a name the layout lacks is a KeyError that lists the names it has."""
-    if name not in layout:
-        raise KeyError(f"name must be one of the observation's entries {list(layout)}, got {name!r}")
-    return np.asarray(np.asarray(obs)[layout[name][0]], dtype=float)
 
 
 def _camera(
@@ -93,7 +34,7 @@ def _camera(
     roll: float | None,
 ) -> Camera:
     """The render camera from the env's ``render_*`` kwargs (None: the default view of the whole robot)."""
-    given = {"target": target, "distance": distance, "yaw": yaw, "pitch": pitch, "roll": roll}
+    given: dict[str, Any] = {"target": target, "distance": distance, "yaw": yaw, "pitch": pitch, "roll": roll}
     return Camera(**{k: v for k, v in given.items() if v is not None})
 
 
@@ -113,15 +54,32 @@ def _start_shapes(value: Any, fixed_shape: float | None) -> tuple[float, ...] | 
 class PPSTaskEnv(RobotTaskEnv):
     """A 3-PPS task env: the shared arguments, validated (errors name the argument and its range).
 
-    Subclasses implement :meth:`make_task` (the task on the robot's simulation), set ``layout`` and
-    ``tool`` (the :class:`~pps_gym.sim.PegSpec` under the MP), take their own arguments and the shared
-    ones as ``**shared`` (as Gymnasium's MuJoCo envs hand theirs to ``MujocoEnv``), validate their own and
-    then call ``self._build(locals(), shared)``, which keeps all of them for pickling and runs this
-    constructor.
+    A subclass names its task class (``task_class``, a :class:`~pps_gym.envs.core.Task`, whose ``tool``
+    the robot carries), implements :meth:`make_task` (the task on the robot's simulation), takes its own
+    arguments and the shared ones as ``**shared`` (as Gymnasium's MuJoCo envs hand theirs to ``MujocoEnv``),
+    validates its own and then calls ``self._build(locals(), shared)``, which keeps all of them for
+    pickling and runs this constructor. The arguments an env takes are its constructor's and these
+    (:meth:`kwarg_names`); the class attributes below say what some of them are for.
     """
 
-    layout: Layout
-    tool: PegSpec = PegSpec()
+    task_class: ClassVar[type[Task]]
+    #: the arguments that say what a trained policy's actions and observation mean: a trained policy is
+    #: evaluated with its own (a subclass adds those of its task)
+    POLICY_INTERFACE: ClassVar[tuple[str, ...]] = ("control_mode", "shape_action", "fixed_shape")
+    #: the arguments that only widen what training explores; every evaluation leaves them out
+    EXPLORATION: ClassVar[tuple[str, ...]] = ("start_shapes",)
+    #: the arguments that change how the scene is shown or built, not what happens in it
+    PRESENTATION: ClassVar[tuple[str, ...]] = (
+        "render_mode",
+        "render_width",
+        "render_height",
+        "render_target_position",
+        "render_distance",
+        "render_yaw",
+        "render_pitch",
+        "render_roll",
+        "scenery",
+    )
 
     def __init__(
         self,
@@ -161,6 +119,7 @@ class PPSTaskEnv(RobotTaskEnv):
         if not isinstance(scenery, bool):
             raise ValueError(f"scenery must be True or False, got {scenery!r}")
         physics = from_mapping(SimConfig, sim_config, "sim_config")
+        self.tool: ToolSpec = self.task_class.tool
         robot = PPSRobot(
             self.design,
             control_mode,
@@ -174,7 +133,7 @@ class PPSTaskEnv(RobotTaskEnv):
         task = self.make_task(robot.sim)
         if self.start_shapes:  # after the task's scene: a saved state holds every body
             robot.add_start_shapes(self.start_shapes)
-        super().__init__(robot, task, self.layout, render_mode, (render_width, render_height), camera)
+        super().__init__(robot, task, render_mode, (render_width, render_height), camera)
 
     def _build(self, arguments: dict[str, Any], shared: dict[str, Any]) -> None:
         """Record a subclass constructor's own ``arguments`` (its ``locals()``) and the ``shared`` ones
@@ -184,9 +143,35 @@ class PPSTaskEnv(RobotTaskEnv):
         self._kwargs = {**own, **shared}
         PPSTaskEnv.__init__(self, **shared)
 
-    def make_task(self, sim: InsertionSim) -> Any:
+    def make_task(self, sim: CellSim) -> Task:
         """The task on ``sim`` (it adds its scene objects there)."""
         raise NotImplementedError
+
+    @classmethod
+    def kwarg_names(cls) -> tuple[str, ...]:
+        """Every argument this env takes, by name: its own constructor's, then the shared ones."""
+        own = [
+            name
+            for name, p in inspect.signature(cls.__init__).parameters.items()
+            if name != "self" and p.kind is not p.VAR_KEYWORD
+        ]
+        shared = [name for name in inspect.signature(PPSTaskEnv.__init__).parameters if name != "self"]
+        return tuple(dict.fromkeys([*own, *shared]))
+
+    @classmethod
+    def kwarg_defaults(cls) -> dict[str, Any]:
+        """The default of every argument this env takes."""
+        params = {**inspect.signature(PPSTaskEnv.__init__).parameters, **inspect.signature(cls.__init__).parameters}
+        return {name: params[name].default for name in cls.kwarg_names()}
+
+    @classmethod
+    def condition_kwargs(cls) -> tuple[str, ...]:
+        """The arguments that set a task's conditions (the physics too): every argument but the design,
+        the presentation, the exploration and those of the policy interface other than the control mode
+        and a fixed shape (under which a policy may be measured)."""
+        interface_only = set(cls.POLICY_INTERFACE) - {"control_mode", "fixed_shape"}
+        left_out = {"design", *cls.PRESENTATION, *cls.EXPLORATION, *interface_only}
+        return tuple(name for name in cls.kwarg_names() if name not in left_out)
 
     def __getstate__(self) -> dict[str, Any]:
         return {"kwargs": self._kwargs}

@@ -1,4 +1,4 @@
-"""The robot side of PPS-Insert-v0: actuation (actions to targets) and sensing (what a real cell measures).
+"""The robot side of every 3-PPS task: actuation (actions to targets) and sensing (what a real cell measures).
 
 The observation's MP pose comes from the core's forward kinematics of the measured actuator positions
 and shape, and the stiffness measure from the core's 6x6 compliance: never from simulator ground truth.
@@ -16,10 +16,13 @@ from numpy.typing import NDArray
 
 from ..core import Design, InfeasiblePoseError, inverse_position
 from ..core.tracking import PoseTracker
-from ..sim import InsertionSim, PegSpec, SimConfig, StartState
+from ..sim import CellSim, SimConfig, StartState, ToolSpec
+from .layout import ObsEntry
 
 __all__ = [
     "ACTUATOR_SPEED",
+    "HEAD_ENTRIES",
+    "TAIL_ENTRIES",
     "CONTROL_PERIOD",
     "POSE_STEP",
     "SHAPE_RANGE",
@@ -47,6 +50,23 @@ FK_TOL = 1e-8  # relative tolerance of the forward kinematics: a few nanometres
 #: random policies; beyond this the springs hold the mechanism away from the rigid model (a jam the fuzz
 #: found at delta = 2 deg). Not checked lower: a peg in the hole stays deflected between contacts.
 ESTIMATE_TOLERANCE = 0.005
+
+
+#: the robot's observation entries that open every task's layout
+HEAD_ENTRIES = (
+    ObsEntry("actuator_position", 3, 0.0, 0.8, "m"),
+    ObsEntry("actuator_velocity", 3, -1.0, 1.0, "m/s"),
+    ObsEntry("delta", 1, 0.0, math.pi / 2, "rad"),
+    ObsEntry("force", 3, -100.0, 100.0, "N, MP frame, tared, filtered"),
+    ObsEntry("torque", 3, -10.0, 10.0, "N m, MP frame, tared, filtered"),
+    ObsEntry("mp_position_estimate", 3, -1.0, 1.0, "m, forward kinematics of measured inputs"),
+    ObsEntry("mp_orientation_estimate", 3, -math.pi / 2, math.pi / 2, "rad, psi, theta, phi"),
+)
+#: the robot's observation entries that close every task's layout
+TAIL_ENTRIES = (
+    ObsEntry("log10_compliance", 2, -12.0, 4.0, "log10 m/N (tip lateral x), log10 rad/(N m) (about y)"),
+    ObsEntry("previous_action", 4, -1.0, 1.0, "-"),
+)
 
 
 def control_config(physics: SimConfig | None = None) -> SimConfig:
@@ -107,25 +127,25 @@ class PPSRobot:
         gui: bool = False,
         physics: SimConfig | None = None,
         scenery: bool = True,
-        tool: PegSpec | None = None,
+        tool: ToolSpec | None = None,
         shape_action: str = "rate",
     ) -> None:
         self.design = design
         self.control_mode = control_mode
         self.fixed_shape = fixed_shape
         self.shape_action = shape_action
-        self.peg = tool or PegSpec()  # the tool under the MP, on the F/T sensor
+        self.tool = tool or ToolSpec()  # the tool under the MP, on the F/T sensor
         start = design if fixed_shape is None else design.with_shape(delta=fixed_shape)
         self.config = control_config(physics)
-        self.sim = InsertionSim(start, self.config, gui, peg=self.peg, scenery=scenery)
-        self.tool = np.array([0.0, 0.0, -self.peg.length])
+        self.sim = CellSim(start, self.config, gui, tool=self.tool, scenery=scenery)
+        self.tool_offset = np.array([0.0, 0.0, -self.tool.length])  # the tip in the MP frame, m
         self.dt = self.sim.control_dt
         # The saved state is the settled home state, whose sensor reading is the bias; read it now:
         # after restoreState the sensor keeps the last computed value until the next step.
         self.home_ft_bias = self.ft_bias = self.sim.ft_raw()
         self._starts: list[tuple[StartState, Array]] = []  # (start state, its F/T bias)
         self.tracker = PoseTracker(
-            self.sim.design, self.sim.home_pose, self.config.k_actuator, self.config.k_constraint, self.tool
+            self.sim.design, self.sim.home_pose, self.config.k_actuator, self.config.k_constraint, self.tool_offset
         )
         self._reset_state()
 
@@ -141,7 +161,7 @@ class PPSRobot:
             return Health(False, "no rigid pose fits the measured inputs (stale pose estimate)")
         if not free_space:
             return Health(True)
-        error = float(np.linalg.norm(self.tracker.tool_point() - self.sim.peg_tip()[0]))
+        error = float(np.linalg.norm(self.tracker.tool_point() - self.sim.tool_tip()[0]))
         if error > ESTIMATE_TOLERANCE:
             return Health(
                 False, f"estimated peg tip {error * 1e3:.1f} mm from the simulated one in free space (jammed)"
@@ -244,7 +264,7 @@ class PPSRobot:
         )
 
     def observation(self, m: Measurement) -> dict[str, Array]:
-        """The robot's entries of the observation layout (``OBS_LAYOUT``), by name."""
+        """The robot's entries of the observation (``HEAD_ENTRIES`` and ``TAIL_ENTRIES``), by name."""
         log_compliance = [math.log10(max(m.compliance_x, 1e-12)), math.log10(max(m.compliance_ry, 1e-12))]
         return {
             "actuator_position": m.l,
@@ -267,8 +287,8 @@ class PPSRobot:
             raise ValueError(f"action must be finite, got {a}")
         return np.clip(a, -1.0, 1.0)
 
-    def commanded_peg_points(self, l_meas: Array) -> tuple[Array, Array]:
-        """Tip and top of the peg where the rigid model puts them for the commanded inputs.
+    def commanded_tool_points(self, l_meas: Array) -> tuple[Array, Array]:
+        """Tip and top of the tool where the rigid model puts them for the commanded inputs.
 
         One Newton step from the current estimate (the commanded and measured inputs differ by the
         spring deflections, micrometres to a millimetre, so the step's error is negligible).

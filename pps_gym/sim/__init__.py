@@ -1,7 +1,7 @@
 """PyBullet model of the 3-PPS: the only package that imports pybullet."""
 
-from .config import LEGACY_SIM_CONFIG, Camera, PegSpec, SimConfig
-from .insertion import Contact, FixtureSpec, HoleSpec, InsertionSim
+from .cell import CellSim, Contact, FixtureSpec, HoleSpec
+from .config import LEGACY_SIM_CONFIG, Camera, SimConfig, ToolSpec
 from .pps_sim import PPSSim, StartState
 
 __all__ = [
@@ -10,9 +10,9 @@ __all__ = [
     "Contact",
     "FixtureSpec",
     "HoleSpec",
-    "InsertionSim",
+    "CellSim",
     "PPSSim",
-    "PegSpec",
+    "ToolSpec",
     "SimConfig",
     "StartState",
 ]

@@ -7,7 +7,7 @@ from dataclasses import dataclass, fields
 
 from ..core.checks import check_range
 
-__all__ = ["LEGACY_SIM_CONFIG", "Camera", "PegSpec", "SimConfig"]
+__all__ = ["LEGACY_SIM_CONFIG", "Camera", "ToolSpec", "SimConfig"]
 
 
 @dataclass(frozen=True)
@@ -160,7 +160,7 @@ LEGACY_SIM_CONFIG = SimConfig(
 
 
 @dataclass(frozen=True)
-class PegSpec:
+class ToolSpec:
     """A square peg fixed under the MP through a joint that carries a force/torque sensor.
 
     ``length`` is from the MP centre to the tip, ``width`` the side of the square section (m),

@@ -20,7 +20,7 @@ import numpy as np
 import pybullet
 
 from ..core import Design, limb_axes, triangle_points
-from .config import PegSpec, SimConfig
+from .config import SimConfig, ToolSpec
 from .scenery import mechanism_visuals
 
 __all__ = ["Link", "Mechanism", "build_mechanism", "link_table"]
@@ -58,7 +58,7 @@ class Link:
     inertial: tuple[float, float, float] = (0.0, 0.0, 0.0)  # COM in the link frame, m
 
 
-def _collision_shapes(c: Any, design: Design, peg: PegSpec | None) -> dict[str, int]:
+def _collision_shapes(c: Any, design: Design, peg: ToolSpec | None) -> dict[str, int]:
     """Collision shapes by role; the mechanism's own collisions are filtered out, only the peg collides."""
     a_pts = triangle_points(design.a)
     shapes = {
@@ -105,7 +105,7 @@ def _limb(k: int, axes: tuple[np.ndarray, ...], config: SimConfig, vis: dict[str
 
 
 def link_table(
-    design: Design, config: SimConfig, peg: PegSpec | None, vis: dict[str, int], shapes: dict[str, int]
+    design: Design, config: SimConfig, peg: ToolSpec | None, vis: dict[str, int], shapes: dict[str, int]
 ) -> list[Link]:
     """The links in PyBullet's depth-first order (see the module docstring for the tree)."""
     a_pts, b_pts = triangle_points(design.a), triangle_points(design.b)
@@ -115,7 +115,8 @@ def link_table(
     prismatic, small = pybullet.JOINT_PRISMATIC, shapes["small"]
     links = [Link("driver_1", None, config.carriage_mass, -1, b_pts[0], prismatic, f1, small)]
     links += _limb(1, (f1, g1, n1), config, vis, small)
-    centre = tuple(float(v) for v in -a_pts[0])  # the MP's COM, at its centre
+    x, y, z = (float(v) for v in -a_pts[0])
+    centre = (x, y, z)  # the MP's COM, at its centre
     links.append(
         Link("platform", "slider_1", config.mp_mass, vis["platform"], zero3, pybullet.JOINT_SPHERICAL, z_axis,
              shapes["platform"], centre)
@@ -162,7 +163,7 @@ def _create_body(c: Any, links: list[Link], base_visual: int) -> int:
     return int(body)
 
 
-def _configure_dynamics(c: Any, body: int, names: list[str], peg: PegSpec | None) -> None:
+def _configure_dynamics(c: Any, body: int, names: list[str], peg: ToolSpec | None) -> None:
     """No sleeping, no damping, no self-collision (only the peg collides), the F/T sensor on the peg."""
     c.changeDynamics(body, -1, activationState=pybullet.ACTIVATION_STATE_DISABLE_SLEEPING)
     for j in range(-1, len(names)):
@@ -193,7 +194,7 @@ def _close_loops(c: Any, body: int, links: dict[str, int], a_pts: np.ndarray) ->
 
 
 def build_mechanism(
-    client: Any, design: Design, config: SimConfig, peg: PegSpec | None = None, scenery: bool = True
+    client: Any, design: Design, config: SimConfig, peg: ToolSpec | None = None, scenery: bool = True
 ) -> Mechanism:
     """Create the multibody in ``client`` (a BulletClient) and return its handles.
 

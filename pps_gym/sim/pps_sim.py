@@ -14,7 +14,7 @@ from ..core import Design, complete_pose, limb_axes, limb_points, pose_delta0, t
 from ..core.checks import check_finite, check_range
 from ..core.rotations import euler_from_matrix
 from .client import PyBullet
-from .config import PegSpec, SimConfig
+from .config import SimConfig, ToolSpec
 from .mechanism import Mechanism, build_mechanism
 
 __all__ = ["PPSSim"]
@@ -44,7 +44,7 @@ class PPSSim:
     config : physical and numerical settings.
     gui : open the PyBullet GUI instead of the headless DIRECT client.
     home : (z, psi, theta) of the initial pose in metres and radians (at delta = 0: (x, z, theta)).
-    peg : optional peg fixed under the MP (see :class:`~pps_gym.sim.InsertionSim`).
+    tool : optional tool fixed under the MP on the F/T sensor (see :class:`~pps_gym.sim.CellSim`).
     settle_steps : physics steps run at the home targets before the initial state is saved (0: the
         saved state is the exact model pose with unloaded springs).
 
@@ -63,14 +63,14 @@ class PPSSim:
         config: SimConfig | None = None,
         gui: bool = False,
         home: tuple[float, float, float] = (0.3, 0.0, 0.0),
-        peg: PegSpec | None = None,
+        tool: ToolSpec | None = None,
         settle_steps: int = 0,
         scenery: bool = True,
     ) -> None:
         self.design = design
         self.scenery = scenery
         self.config = config or SimConfig()
-        self.peg = peg
+        self.tool = tool
         cfg = self.config
         self._pb = PyBullet(
             cfg.dt,
@@ -83,7 +83,7 @@ class PPSSim:
         )
         c = self._pb.client
         c.setGravity(0.0, 0.0, self.config.gravity)
-        self.mech: Mechanism = build_mechanism(c, design, self.config, peg, scenery)
+        self.mech: Mechanism = build_mechanism(c, design, self.config, tool, scenery)
         self._pb.bodies["pps"] = self.mech.body
         if design.delta == 0.0:
             self.home_pose = np.asarray(pose_delta0(design, *home), dtype=float)
@@ -263,7 +263,7 @@ class PPSSim:
         if not isinstance(n, int | np.integer) or n < 0:
             raise ValueError(f"n must be a non-negative integer number of physics steps, got {n!r}")
         c, body = self._pb.client, self.mech.body
-        mp = self.mech.links["peg" if self.peg is not None else "platform"]
+        mp = self.mech.links["peg" if self.tool is not None else "platform"]
         step = c.stepSimulation  # bound once: BulletClient builds a new partial on every attribute access
         if self._wrench is None:
             for _ in range(n):

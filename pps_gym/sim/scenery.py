@@ -16,7 +16,7 @@ import numpy as np
 import pybullet
 
 from ..core import Design, limb_axes, triangle_points
-from .config import PegSpec
+from .config import ToolSpec
 
 __all__ = ["RAIL_LENGTH", "ROD_LENGTH", "mechanism_visuals", "add_floor", "pedestal_visual"]
 
@@ -89,7 +89,7 @@ def _sphere(radius: float) -> dict[str, Any]:
     return {"type": pybullet.GEOM_SPHERE, "radius": radius, "pos": [0.0, 0.0, 0.0]}
 
 
-def mechanism_visuals(client: Any, design: Design, peg: PegSpec | None, scenery: bool) -> dict[str, int]:
+def mechanism_visuals(client: Any, design: Design, peg: ToolSpec | None, scenery: bool) -> dict[str, int]:
     """Visual shape ids by link name (``base``, ``carriage``, ``constraint``, ``slider_1``, ``slider_23``,
     ``arm``, ``platform``, ``peg``); frames as in :func:`~pps_gym.sim.mechanism.build_mechanism`."""
     c = client

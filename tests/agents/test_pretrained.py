@@ -3,12 +3,13 @@
 import numpy as np
 import pytest
 import yaml
-from pps_agents.config import load_train_config
-from pps_agents.evaluate import PRETRAINED, evaluate, targets, training_steps
-from pps_agents.policies import TrainedPolicy, find_run, trained_env_kwargs
+from pps_agents.evaluation.report import targets
+from pps_agents.evaluation.rollouts import evaluate
+from pps_agents.ppo.config import load_train_config
+from pps_agents.ppo.trained import TrainedPolicy
+from pps_agents.runs import PRETRAINED, find_run, trained_env_kwargs, training_steps
 
-from pps_gym.envs.core import observation_size
-from pps_gym.envs.insert_env import OBS_LAYOUT
+from pps_gym.envs.tasks.insert import OBS_LAYOUT
 
 
 def test_shipped_run_is_complete_and_small():
@@ -41,7 +42,8 @@ def test_shipped_policy_is_the_asymmetric_critic_patient_fine_tune_of_the_fricti
 def test_shipped_policy_records_its_whole_budget():
     """The steps of the policy it was fine-tuned from (and of that one's own source) are in init_from.yaml,
     so the budget target is checked."""
-    from pps_agents.evaluate import TARGET_BUDGET, _budget_check, source_steps
+    from pps_agents.evaluation.report import TARGET_BUDGET, _budget_check
+    from pps_agents.runs import source_steps
 
     demo, ppo = training_steps("pretrained")
     assert source_steps("pretrained") == PREVIOUS_SHIPPED_STEPS
@@ -66,14 +68,14 @@ def test_shipped_policy_normalises_through_sb3s_vecnormalize():
     assert action.shape == (4,) and np.all(np.abs(action) <= 1.0)
     np.testing.assert_array_equal(policy.normalisation.obs_rms.mean, before)  # frozen statistics
     hidden = obs.copy()
-    hidden[observation_size(OBS_LAYOUT) :] += 1.0  # the simulator state only the critic reads
+    hidden[OBS_LAYOUT.size :] += 1.0  # the simulator state only the critic reads
     np.testing.assert_array_equal(policy(hidden), action)
     env.close()
 
 
 def test_shipped_policy_acts_and_the_target_report_reads_its_rows():
-    rows = evaluate(["pretrained", "stiff", "switch"], episodes=1, seed=424242, workers=1)
-    report = targets(rows, "pretrained")
+    rows = evaluate("PPS-Insert-v0", ["pretrained", "stiff", "switch"], episodes=1, seed=424242, workers=1)
+    report = targets(rows, "pretrained", "PPS-Insert-v0")
     assert report.count("- [") == 7 and "on 1 episodes" in report
 
 
@@ -81,7 +83,7 @@ def test_shipped_policy_acts_and_the_target_report_reads_its_rows():
 def test_the_shipped_policy_acts_alike_with_and_without_the_critics_entries(stochastic):
     """Its actor reads the sensed entries only, so a plain env (no critic entries) gets the same actions."""
     import gymnasium as gym
-    from pps_agents.policies import start_episode
+    from pps_agents.ppo.trained import start_episode
 
     actions = []
     for kwargs in ({}, trained_env_kwargs("pretrained")):

@@ -4,8 +4,9 @@ pps-train (its config file) that pps-eval then plays."""
 import gymnasium as gym
 import pytest
 import yaml
-from pps_agents import evaluate, train
-from pps_agents.config import config_env_id
+from pps_agents.evaluation.cli import main as eval_main
+from pps_agents.ppo.config import config_env_id
+from pps_agents.ppo.train import main as train_main
 from pps_agents.resources import package_path
 from pps_agents.tasks import TASKS, task
 
@@ -23,17 +24,17 @@ def test_every_registered_id_has_a_task_spec_and_a_training_config():
 
 
 def test_a_task_spec_names_the_kinds_of_its_scripted_policy_class_and_builds_them():
-    from pps_agents.baselines import POLICIES
-    from pps_agents.flush_baselines import FLUSH_POLICIES
-    from pps_agents.track_baselines import TRACK_POLICIES
+    from pps_agents.scripted.flush import FLUSH_POLICIES
+    from pps_agents.scripted.insert import POLICIES
+    from pps_agents.scripted.track import TRACK_POLICIES
 
     expected = {"PPS-Insert-v0": POLICIES, "PPS-Flush-v0": FLUSH_POLICIES, "PPS-Track-v0": tuple(TRACK_POLICIES)}
     assert {env_id: task(env_id).policies for env_id in ENV_IDS} == expected
     env = gym.make("PPS-Track-v0")
     try:
-        assert task("PPS-Track-v0").scripted("compliant", env).kind == "compliant"
+        assert task("PPS-Track-v0").scripted_policy("compliant", env).kind == "compliant"
         with pytest.raises(ValueError, match="kind must be one of"):
-            task("PPS-Track-v0").scripted("switch", env)
+            task("PPS-Track-v0").scripted_policy("switch", env)
     finally:
         env.close()
 
@@ -42,7 +43,7 @@ def test_a_task_spec_names_the_kinds_of_its_scripted_policy_class_and_builds_the
 def test_ppo_smoke_run_then_pps_eval_per_task(env_id, tmp_path, capsys):
     run = tmp_path / "run"
     config = package_path("configs", task(env_id).default_config)
-    rc = train.main(
+    rc = train_main(
         [
             "--config", str(config), "--run-dir", str(run), "--n-timesteps", "512", "--n-envs", "2",
             "--vec-env", "dummy", "--set", "eval_freq=256", "--set", "eval_episodes=1",
@@ -56,7 +57,7 @@ def test_ppo_smoke_run_then_pps_eval_per_task(env_id, tmp_path, capsys):
     out = tmp_path / "eval"
     policies = [*task(env_id).policies, str(run)]
     argv = [*policies, "--env-id", env_id, "--episodes", "2", "--workers", "1", "--out", str(out), "--no-progress"]
-    assert evaluate.main(argv) == 0
+    assert eval_main(argv) == 0
     text = (out / "summary.md").read_text()
     assert f"# {env_id} evaluation" in text
     for name in [*task(env_id).policies, "run"]:
@@ -66,24 +67,25 @@ def test_ppo_smoke_run_then_pps_eval_per_task(env_id, tmp_path, capsys):
     assert len((out / "episodes.csv").read_text().splitlines()) == 1 + 2 * len(policies)
 
 
-def test_pretrain_is_refused_for_tasks_without_demonstrations(tmp_path, capsys):
+def test_pretrain_takes_the_tasks_own_scripted_policies(tmp_path, capsys):
     config = package_path("configs", "ppo_track.yaml")
     with pytest.raises(SystemExit):
-        train.main(["--config", str(config), "--run-dir", str(tmp_path / "r"), "--set",
+        train_main(["--config", str(config), "--run-dir", str(tmp_path / "r"), "--set",
                     "pretrain={policy: switch, episodes: 2, epochs: 1, learning_rate: 0.001}", "--no-progress",
                     "--n-timesteps", "64", "--vec-env", "dummy", "--n-envs", "1"])  # fmt: skip
-    assert "pretrain must be null for PPS-Track-v0" in capsys.readouterr().err
+    assert "pretrain.policy must be one of ['stiff', 'compliant'], got 'switch'" in capsys.readouterr().err
     assert not (tmp_path / "r").exists()
 
 
 def test_pps_eval_names_a_kwarg_the_task_does_not_take(capsys):
     with pytest.raises(SystemExit):
-        evaluate.main(["stiff", "--env-id", "PPS-Track-v0", "--env-set", "clearance=3e-4", "--episodes", "1"])
+        eval_main(["stiff", "--env-id", "PPS-Track-v0", "--env-set", "clearance=3e-4", "--episodes", "1"])
     assert "clearance" in capsys.readouterr().err
 
 
 def test_a_trained_policy_is_evaluated_in_the_env_it_was_trained_in(tmp_path):
-    from pps_agents.evaluate import _close_cached, _env_and_policy, merge_env_kwargs
+    from pps_agents.evaluation.policies import merge_env_kwargs
+    from pps_agents.evaluation.rollouts import _close_cached, _env_and_policy
 
     run = tmp_path / "pose_run"
     config = package_path("configs", "ppo_insert_scratch.yaml")
@@ -101,7 +103,7 @@ def test_a_trained_policy_is_evaluated_in_the_env_it_was_trained_in(tmp_path):
         "hyperparameters.batch_size=64",
         "--no-progress",
     ]
-    assert train.main(argv) == 0
+    assert train_main(argv) == 0
     env, _ = _env_and_policy(str(run), {"clearance": 3e-4}, "PPS-Insert-v0")
     assert env.unwrapped.robot.control_mode == "pose" and env.unwrapped.clearance == 3e-4
     assert env.unwrapped.robot.shape_action == "target"

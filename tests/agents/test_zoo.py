@@ -9,10 +9,11 @@ from pathlib import Path
 
 import numpy as np
 import yaml
-from pps_agents.asymmetric import AsymmetricActorCriticPolicy
-from pps_agents.config import load_train_config
-from pps_agents.policies import TrainedPolicy, find_run
+from pps_agents.ppo.asymmetric import AsymmetricActorCriticPolicy
+from pps_agents.ppo.config import DEFAULT_CONFIG, load_train_config
+from pps_agents.ppo.trained import TrainedPolicy
 from pps_agents.resources import package_path
+from pps_agents.runs import find_run
 from pps_agents.zoo import ZOO_CONFIG, config_text, export_run, main, zoo_hyperparameters
 
 ENV = ["--algo", "ppo", "--env", "PPS-Insert-v0", "--gym-packages", "pps_gym"]
@@ -29,8 +30,8 @@ def _zoo(module: str, args: list[str], cwd: Path) -> str:
 def test_zoo_file_is_the_default_config_in_the_zoos_format():
     assert ZOO_CONFIG.read_text() == config_text()
     entry = yaml.safe_load(ZOO_CONFIG.read_text())["PPS-Insert-v0"]
-    cfg = load_train_config()
-    assert entry == zoo_hyperparameters(cfg)
+    cfg = load_train_config(DEFAULT_CONFIG)
+    assert entry == zoo_hyperparameters(cfg, "PPS-Insert-v0")
     assert {k: entry[k] for k in cfg["hyperparameters"]} == cfg["hyperparameters"]
     assert entry["normalize"] == "dict(norm_obs=True, norm_reward=True, clip_obs=10.0, gamma=0.99)"
     assert eval(entry["normalize"]) == cfg["normalize"]  # the zoo evaluates the string
@@ -41,7 +42,7 @@ def test_the_asymmetric_policy_goes_to_the_zoo_by_its_class_path():
     from rl_zoo3.utils import get_class_by_name
 
     cfg = load_train_config(package_path("configs", "ppo_insert_robust_patient_critic.yaml"))
-    entry = zoo_hyperparameters(cfg)
+    entry = zoo_hyperparameters(cfg, "PPS-Insert-v0")
     assert get_class_by_name(entry["policy"]) is AsymmetricActorCriticPolicy  # as the zoo imports it
     assert entry["policy_kwargs"] == {"net_arch": [128, 128], "actor_inputs": 33}
     assert entry["env_kwargs"]["critic_observation"] is True

@@ -34,11 +34,11 @@ CASES = (
 
 def rollout(policy: str, control_mode: str, seed: int) -> dict[str, np.ndarray]:
     """One seeded episode: per step the observation, reward, terminated, truncated and info values."""
-    from pps_agents.policies import make_policy
+    from pps_agents.evaluation.policies import load_policy
 
     env = gym.make("PPS-Insert-v0", control_mode=control_mode)
     rng = np.random.default_rng(seed)
-    act = None if policy == "random" else make_policy(policy, env)
+    act = None if policy == "random" else load_policy(policy, env)
     obs, info = env.reset(seed=seed)
     if act is not None:
         act.reset(obs)

@@ -19,23 +19,31 @@ import numpy as np
 import pytest
 
 from pps_gym.core import inverse_position
-from pps_gym.envs.insert_env import DEFAULT_DESIGN
+from pps_gym.envs import DEFAULT_DESIGN
 from pps_gym.envs.robot import POSE_STEP, control_config
-from pps_gym.sim import HoleSpec, InsertionSim, PegSpec, SimConfig
+from pps_gym.sim import CellSim, FixtureSpec, HoleSpec, SimConfig, ToolSpec
 from pps_gym.sim.config import PYBULLET_CONTACT_BREAKING_THRESHOLD
 
 PENETRATION_TOL = 2e-4  # m
 DAMAGE_FORCE = 50.0  # N, the env's default damage_force
 START_GAP = 0.005  # m of free descent before the first contact
+HOLE = "hole"  # the fixture's name in these cells
 
 
-def _descend(sim: InsertionSim, offset_x: float, seconds: float) -> Iterator[np.ndarray]:
+def _cell(hole: HoleSpec) -> CellSim:
+    """A cell with the default tool and the hole ``hole``."""
+    sim = CellSim(DEFAULT_DESIGN, control_config(), tool=ToolSpec())
+    sim.add_fixture(HOLE, FixtureSpec.of_hole(sim.tool_spec.width, hole))
+    return sim
+
+
+def _descend(sim: CellSim, offset_x: float, seconds: float) -> Iterator[np.ndarray]:
     """Put the hole ``offset_x`` (m) beside and ``START_GAP`` below the tip, then command the peg straight down
     at the fastest z speed, yielding the hole's top (world, m) after each physics step for at most ``seconds``."""
-    tip, _ = sim.peg_tip()
-    sim.place_hole(tip + np.array([offset_x, 0.0, -START_GAP]))
+    tip, _ = sim.tool_tip()
+    sim.place_fixture(HOLE, tip + np.array([offset_x, 0.0, -START_GAP]))
     sim.refresh_contacts()
-    top, _ = sim.hole_frame()
+    top, _ = sim.fixture_frame(HOLE)
     z0, dt = sim.home_pose[2], sim.config.dt
     for k in range(int(seconds / dt)):
         sim.set_actuator_targets(inverse_position(sim.design, z0 - POSE_STEP[0] * k * dt, 0.0, 0.0))
@@ -46,14 +54,14 @@ def _descend(sim: InsertionSim, offset_x: float, seconds: float) -> Iterator[np.
 def _drive_down(offset_x: float, seconds: float = 3.0) -> dict[str, float]:
     """Descend onto a hole offset by ``offset_x`` (m); deepest penetration (m, >= 0), peak force (N),
     lowest tip height relative to the hole top (m) and whether the damage force was reached."""
-    sim = InsertionSim(DEFAULT_DESIGN, control_config(), peg=PegSpec(), hole=HoleSpec())
+    sim = _cell(HoleSpec())
     try:
         out = {"penetration": 0.0, "force": 0.0, "lowest": np.inf, "damaged": False}
         for top in _descend(sim, offset_x, seconds):
-            for contact in sim.contacts():
+            for contact in sim.contacts(HOLE):
                 out["penetration"] = max(out["penetration"], -contact.distance)  # distance < 0: overlap
-            out["force"] = max(out["force"], float(np.linalg.norm(sim.contact_wrench())))
-            out["lowest"] = min(out["lowest"], float(sim.peg_tip()[0][2] - top[2]))
+            out["force"] = max(out["force"], float(np.linalg.norm(sim.contact_wrench(HOLE))))
+            out["lowest"] = min(out["lowest"], float(sim.tool_tip()[0][2] - top[2]))
             if out["force"] > DAMAGE_FORCE:
                 out["damaged"] = True
                 break
@@ -81,18 +89,18 @@ def test_peg_pressed_onto_the_floor_does_not_tunnel():
 
 def test_contacts_on_the_chamfer_push_the_peg_up_and_towards_the_axis():
     hole = HoleSpec()
-    sim = InsertionSim(DEFAULT_DESIGN, control_config(), peg=PegSpec(), hole=hole)
+    sim = _cell(hole)
     try:
         for _ in _descend(sim, 0.002, seconds=6.0):  # the tip lands on the -x funnel plate
-            if np.linalg.norm(sim.contact_wrench()) >= 10.0:
+            if np.linalg.norm(sim.contact_wrench(HOLE)) >= 10.0:
                 break
-        loaded = [c for c in sim.contacts() if c.normal_force > 0.0]
+        loaded = [c for c in sim.contacts(HOLE) if c.normal_force > 0.0]
         assert loaded, "the descent must press on the chamfer"
         for contact in loaded:
             np.testing.assert_allclose(contact.normal, [math.sqrt(0.5), 0.0, math.sqrt(0.5)], atol=0.05)
             assert contact.distance < PENETRATION_TOL
         normal = np.linalg.norm(sum(c.normal_force * c.normal for c in loaded))
-        total = np.linalg.norm(sim.contact_wrench())  # normal plus friction, at most hole.friction of it
+        total = np.linalg.norm(sim.contact_wrench(HOLE))  # normal plus friction, at most hole.friction of it
         assert normal <= total + 1e-9 <= normal * math.sqrt(1 + hole.friction**2) + 1e-6
     finally:
         sim.close()
@@ -102,11 +110,12 @@ def _wedge_case(threshold: float) -> tuple[bool, float]:
     """The shipped policy's episode 3300 at 0.2 mm clearance, with contact breaking threshold ``threshold``
     (m): (inserted, the farthest any loaded contact's two points drifted apart across its normal, m)."""
     import gymnasium as gym
-    from pps_agents.policies import make_policy, start_episode
+    from pps_agents.evaluation.policies import load_policy
+    from pps_agents.ppo.trained import start_episode
 
     env = gym.make("PPS-Insert-v0", clearance=2e-4, sim_config={"contact_breaking_threshold": threshold})
     try:
-        policy, unwrapped, drift = make_policy("pretrained", env), env.unwrapped, 0.0
+        policy, unwrapped, drift = load_policy("pretrained", env), env.unwrapped, 0.0
         obs, _ = env.reset(seed=3300)
         start_episode(policy, obs, 3300)
         while True:

@@ -15,7 +15,6 @@ import pps_gym  # noqa: F401
 from pps_gym.core import cartesian_compliance, forward_position
 from pps_gym.core.rotations import euler_zyx
 from pps_gym.envs import OBS_LAYOUT
-from pps_gym.envs.pps_env import observed
 
 SCENARIO = {
     "hole_offset": [0.002, -0.0003],
@@ -28,7 +27,7 @@ SCENARIO = {
 
 
 def entry(obs: np.ndarray, name: str) -> np.ndarray:
-    return observed(obs, name, OBS_LAYOUT)
+    return OBS_LAYOUT.read(obs, name)
 
 
 def test_observed_entries_make_up_the_observation_and_a_wrong_name_lists_the_names():
@@ -53,8 +52,8 @@ def test_model_derived_entries_equal_the_cores_functions(control_mode, shape_act
     pose = forward_position(design, l, guess=unwrapped.robot.sim.home_pose)
     np.testing.assert_allclose(entry(obs, "mp_position_estimate"), pose[:3], atol=2e-6)
     np.testing.assert_allclose(entry(obs, "mp_orientation_estimate"), pose[3:], atol=2e-5)
-    tip = pose[:3] + euler_zyx(*pose[3:]) @ np.array([0.0, 0.0, -unwrapped.robot.peg.length])
-    hole_top = unwrapped.robot.sim.hole_frame()[0]  # placed from the start tip (tests/envs/test_robot.py)
+    tip = pose[:3] + euler_zyx(*pose[3:]) @ np.array([0.0, 0.0, -unwrapped.robot.tool.length])
+    hole_top = unwrapped.robot.sim.fixture_frame("hole")[0]  # placed from the start tip (tests/envs/test_robot.py)
     hole_estimate = hole_top + np.array(SCENARIO["position_error"])
     np.testing.assert_allclose(entry(obs, "hole_position_estimate"), hole_estimate, atol=1e-6)
     np.testing.assert_allclose(entry(obs, "hole_tilt_estimate"), [0.006, 0.027], atol=1e-7)
@@ -68,16 +67,16 @@ def test_model_derived_entries_equal_the_cores_functions(control_mode, shape_act
 
 
 def _critic(obs: np.ndarray, name: str) -> np.ndarray:
-    from pps_gym.envs.insert_env import CRITIC_OBS_LAYOUT
+    from pps_gym.envs.tasks.insert import CRITIC_OBS_LAYOUT
 
-    return observed(obs, name, CRITIC_OBS_LAYOUT)
+    return CRITIC_OBS_LAYOUT.read(obs, name)
 
 
 def test_the_critic_entries_follow_the_policys_and_report_the_simulators_truth():
-    from pps_gym.envs.insert_env import CRITIC_ENTRIES
+    from pps_gym.envs.tasks.insert import CRITIC_ENTRIES
 
     plain, critic = gym.make("PPS-Insert-v0"), gym.make("PPS-Insert-v0", critic_observation=True)
-    extra = sum(size for size, *_ in CRITIC_ENTRIES.values())
+    extra = sum(e.size for e in CRITIC_ENTRIES)
     assert critic.observation_space.shape == (plain.observation_space.shape[0] + extra,)
     scenario = {**SCENARIO, "friction": 0.35}
     for env in (plain, critic):

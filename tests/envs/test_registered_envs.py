@@ -97,20 +97,21 @@ def test_conventions_reset_info_dt_and_delegation(env_id):
 
 @pytest.mark.parametrize("env_id", ENV_IDS)
 def test_time_limit_layout_and_documented_info(env_id):
-    import importlib
+    from gymnasium.envs.registration import load_env_creator
 
     env = gym.make(f"pps_gym:{env_id}")
-    entry, steps, _ = pps_gym.ENVIRONMENTS[env_id]
+    entry, steps = pps_gym.ENVIRONMENTS[env_id]
     assert env.spec.max_episode_steps == steps
     unwrapped = env.unwrapped
     covered = np.zeros(env.observation_space.shape[0], dtype=int)
-    for sl, lo, hi, unit in unwrapped.layout.values():
-        covered[sl] += 1
-        assert unit and np.all(env.observation_space.low[sl] == lo) and np.all(env.observation_space.high[sl] == hi)
+    for e in unwrapped.layout.values():
+        covered[e.slice] += 1
+        low, high = env.observation_space.low[e.slice], env.observation_space.high[e.slice]
+        assert e.unit and np.all(low == e.low) and np.all(high == e.high)
     assert np.all(covered == 1)
-    # every info key is in the module's INFO_KEYS table and named in the env's docstring
-    module = importlib.import_module(entry.split(":")[0])
-    table = next(v for k, v in vars(module).items() if k.endswith("INFO_KEYS"))
+    # every info key is in the task's info_keys table and named in the env's docstring
+    table = unwrapped.task.info_keys
+    assert type(unwrapped) is load_env_creator(entry)
     _, info = env.reset(seed=1)
     assert set(info) == set(table) | {"scenario"}
     for key in table:

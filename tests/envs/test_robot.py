@@ -72,8 +72,8 @@ def test_start_shapes_are_drawn_from_np_random_and_settled_before_the_episode(co
         np.testing.assert_allclose(robot.q_cmd, robot.sim.home_pose[2:5])  # the home (z, psi, theta)
         # the hole is placed from the tip where the episode starts
         sc = info["scenario"]
-        hole_top = robot.sim.hole_frame()[0]
-        np.testing.assert_allclose(hole_top - robot.sim.peg_tip()[0], [*sc.hole_offset, -sc.start_height], atol=1e-7)
+        hole_top = robot.sim.fixture_frame("hole")[0]
+        np.testing.assert_allclose(hole_top - robot.sim.tool_tip()[0], [*sc.hole_offset, -sc.start_height], atol=1e-7)
         _, _, terminated, _, step_info = env.step(np.zeros(4, np.float32))
         assert step_info["physics_ok"] and not terminated
         assert np.linalg.norm(robot.ft[:3]) < 0.6  # tared at its own start state: only noise, N
@@ -90,7 +90,7 @@ def test_a_start_shape_state_is_the_state_of_an_env_built_at_that_shape():
     built = gym.make("PPS-Insert-v0", design=DEFAULT_DESIGN.with_shape(delta=START_SHAPES[1])).unwrapped
     for env in (shaped, built):
         env.reset(seed=0)
-    np.testing.assert_allclose(shaped.robot.sim.peg_tip()[0], built.robot.sim.peg_tip()[0], atol=1e-6)
+    np.testing.assert_allclose(shaped.robot.sim.tool_tip()[0], built.robot.sim.tool_tip()[0], atol=1e-6)
     np.testing.assert_allclose(shaped.robot.l_cmd, built.robot.l_cmd, atol=1e-9)
     np.testing.assert_allclose(shaped.robot.ft_bias, built.robot.ft_bias, atol=1e-3)
     shaped.close()

@@ -140,30 +140,30 @@ def test_display_problem_names_the_missing_display(monkeypatch):
     assert display_problem() == "cannot connect to the X display ':97'"
 
 
-def test_a_task_adds_its_hole_after_construction_and_reset_keeps_it():
-    from pps_gym.envs.insert_env import DEFAULT_DESIGN
+def test_a_task_adds_its_fixture_after_construction_and_reset_keeps_it():
+    from pps_gym.envs import DEFAULT_DESIGN
     from pps_gym.envs.robot import control_config
-    from pps_gym.sim import HoleSpec, InsertionSim
+    from pps_gym.sim import CellSim, FixtureSpec, HoleSpec
 
-    sim = InsertionSim(DEFAULT_DESIGN, control_config())
+    sim = CellSim(DEFAULT_DESIGN, control_config())
     assert "hole" not in sim._pb.bodies
-    body = sim.add_hole(HoleSpec(clearance=3e-4))
-    assert sim.hole_body == body and sim.hole_spec.clearance == 3e-4
-    sim.place_hole(np.array([0.0, 0.0, 0.15]))
+    body = sim.add_fixture("hole", FixtureSpec.of_hole(sim.tool_spec.width, HoleSpec(clearance=3e-4)))
+    assert sim.fixtures["hole"] == body
+    sim.place_fixture("hole", np.array([0.0, 0.0, 0.15]))
     sim.reset()  # the saved state includes the fixture, back at its build position
-    assert sim.hole_frame()[0][2] == pytest.approx(-1.0)
+    assert sim.fixture_frame("hole")[0][2] == pytest.approx(-1.0)
     with pytest.raises(RuntimeError, match="has its hole fixture already"):
-        sim.add_hole(HoleSpec())
+        sim.add_fixture("hole", FixtureSpec.of_hole(sim.tool_spec.width, HoleSpec()))
     sim.close()
 
 
 def test_start_shape_states_are_settled_at_their_shape_and_restored_by_index():
-    from pps_gym.envs.insert_env import DEFAULT_DESIGN
+    from pps_gym.envs import DEFAULT_DESIGN
     from pps_gym.envs.robot import control_config
-    from pps_gym.sim import FixtureSpec, HoleSpec, InsertionSim
+    from pps_gym.sim import CellSim, FixtureSpec, HoleSpec
 
-    sim = InsertionSim(DEFAULT_DESIGN, control_config())
-    sim.add_hole(HoleSpec())
+    sim = CellSim(DEFAULT_DESIGN, control_config())
+    sim.add_fixture("hole", FixtureSpec.of_hole(sim.tool_spec.width, HoleSpec()))
     starts = [sim.add_start_shape(math.radians(deg)) for deg in (5.0, 30.0)]
     assert [s.index for s in starts] == [0, 1]
     np.testing.assert_allclose(
@@ -178,7 +178,7 @@ def test_start_shape_states_are_settled_at_their_shape_and_restored_by_index():
         np.testing.assert_allclose(sim.platform_pose(), settled, atol=1e-5)
         assert sim.shape_angle() == pytest.approx(delta, abs=1e-3)
     with pytest.raises(RuntimeError, match="add fixtures before start shapes"):
-        sim.add_fixture("plate", FixtureSpec.of_hole(sim.peg.width, HoleSpec()))
+        sim.add_fixture("plate", FixtureSpec.of_hole(sim.tool.width, HoleSpec()))
     with pytest.raises(ValueError, match=r"delta must be in \(0, 1.5708\]"):
         sim.add_start_shape(0.0)
     sim.close()

@@ -10,7 +10,7 @@ largest force in the first two contact steps and after them (N), and the mean ep
 
 import gymnasium as gym
 import numpy as np
-from pps_agents.baselines import POLICIES, ScriptedPolicy
+from pps_agents.scripted.insert import POLICIES, InsertScriptedPolicy
 
 import pps_gym  # noqa: F401
 

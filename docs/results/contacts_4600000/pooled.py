@@ -18,7 +18,7 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
-from pps_agents.evaluate import summary, targets
+from pps_agents.evaluation.report import summary, targets
 
 BLOCKS = (4600000, 4900000, 5000000)
 SCRIPTED = ("stiff", "compliant", "switch", "early_switch")
@@ -81,8 +81,8 @@ def main() -> None:
     rows = pd.concat(blocks).to_dict("records")
     for row in rows:
         row["trace"] = None
-    print(summary(rows))
-    print(targets(rows, args.policy))
+    print(summary(rows, "PPS-Insert-v0"))
+    print(targets(rows, args.policy, "PPS-Insert-v0"))
 
 
 if __name__ == "__main__":

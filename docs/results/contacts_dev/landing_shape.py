@@ -18,8 +18,9 @@ import sys
 
 import gymnasium as gym
 import numpy as np
-from pps_agents.baselines import height_above_hole_estimate
-from pps_agents.policies import make_policy, start_episode
+from pps_agents.scripted.insert import height_above_hole_estimate
+from pps_agents.evaluation.policies import load_policy
+from pps_agents.ppo.trained import start_episode
 
 import pps_gym  # noqa: F401
 from pps_gym.core.stiffness import cartesian_compliance
@@ -33,7 +34,7 @@ COMPLIANCE_SHAPES = (2.0, 4.0, 10.0, 20.0, 40.0, 60.0)  # deg
 
 def _tip_compliance(robot):
     """Lines: the core's compliance (m/N) along x, y and z at the peg tip of the home pose, per shape."""
-    pose, tip = robot.sim.home_pose, robot.sim.home_pose[:3] + robot.tool
+    pose, tip = robot.sim.home_pose, robot.sim.home_pose[:3] + robot.tool_offset
     lines = []
     for deg in COMPLIANCE_SHAPES:
         design = robot.shape_design(np.radians(deg))
@@ -67,7 +68,7 @@ def _episode(env, policy, seed, band):
 def main(args):
     spec = args[0] if args else "pretrained"
     env = gym.make("PPS-Insert-v0")
-    policy = make_policy(spec, env)
+    policy = load_policy(spec, env)
     print("compliance at the peg tip, home pose:", *_tip_compliance(env.unwrapped.robot), sep="\n")
     print(f"{spec}, seeds {SEEDS.start}-{SEEDS.stop - 1}, the shape action -1 from BAND above the estimated top:")
     for band in BANDS:

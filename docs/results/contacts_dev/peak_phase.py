@@ -18,8 +18,9 @@ import sys
 
 import gymnasium as gym
 import numpy as np
-from pps_agents.baselines import height_above_hole_estimate
-from pps_agents.policies import make_policy, start_episode
+from pps_agents.scripted.insert import height_above_hole_estimate
+from pps_agents.evaluation.policies import load_policy
+from pps_agents.ppo.trained import start_episode
 
 import pps_gym  # noqa: F401
 
@@ -61,7 +62,7 @@ def _phase(trace):
 def main(args):
     spec = args[0] if args else "pretrained"
     env = gym.make("PPS-Insert-v0")
-    policy = make_policy(spec, env)
+    policy = load_policy(spec, env)
     rows = [_phase(_episode(env, policy, s)[0]) for s in SEEDS]
     peaks = np.array([r[1] for r in rows])
     print(f"{spec}, seeds {SEEDS.start}-{SEEDS.stop - 1}: mean peak {peaks.mean():.2f} N")

@@ -22,8 +22,9 @@ import sys
 
 import gymnasium as gym
 import numpy as np
-from pps_agents.baselines import height_above_hole_estimate
-from pps_agents.policies import make_policy, start_episode
+from pps_agents.scripted.insert import height_above_hole_estimate
+from pps_agents.evaluation.policies import load_policy
+from pps_agents.ppo.trained import start_episode
 
 import pps_gym  # noqa: F401
 from pps_gym.core import InfeasiblePoseError, forward_position, inverse_position
@@ -42,7 +43,7 @@ def _correction(robot, gain):
     if gain == 0.0 or np.linalg.norm(robot.ft[:3]) < IN_CONTACT:
         return np.zeros(3)
     move = gain * robot.ft[:2]  # m, MP frame, about the world's at these small tilts
-    length = robot.peg.length
+    length = robot.tool.length
     design = robot.shape_design(robot.delta_cmd)
     try:
         pose = forward_position(design, robot.l_cmd, guess=robot.tracker.pose)
@@ -70,7 +71,7 @@ def _episode(env, policy, seed, gain, scale):
 def main(args):
     spec = args[0] if args else "pretrained"
     env = gym.make("PPS-Insert-v0")
-    policy = make_policy(spec, env)
+    policy = load_policy(spec, env)
     for scale, gain in itertools.product(SCALES, GAINS):
         rows = np.array([_episode(env, policy, s, gain, scale) for s in SEEDS], dtype=float)
         print(

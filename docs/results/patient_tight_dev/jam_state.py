@@ -21,7 +21,7 @@ import sys
 
 import gymnasium as gym
 import numpy as np
-from pps_agents.policies import make_policy
+from pps_agents.evaluation.policies import load_policy
 from touch_episode import touch_and_end
 
 import pps_gym  # noqa: F401
@@ -35,7 +35,7 @@ def _state(unwrapped):
     """(|offset x|, |offset y| (mm), |tilt about x|, |tilt about y| (mrad), depth (mm), rigid x, rigid y (mm)) of
     the peg now. Rigid: the offset of the tip the rigid model puts at the measured inputs (the commanded side of
     the springs), signed so that positive is the true tip's side of the axis and negative past the axis."""
-    tip, axis = unwrapped.robot.sim.peg_tip()
+    tip, axis = unwrapped.robot.sim.tool_tip()
     task = unwrapped.task
     lateral, depth = task.axis_offset(tip)
     rigid, _ = task.axis_offset(unwrapped.robot.tracker.tool_point())
@@ -78,7 +78,7 @@ def main(args):
     env = gym.make("PPS-Insert-v0", clearance=2e-4, sim_config=sim_config)
     print(f"contact breaking threshold {env.unwrapped.robot.sim.config.contact_breaking_threshold:g} m")
     for spec in specs:
-        policy = make_policy(spec, env)
+        policy = load_policy(spec, env)
         rows = [_episode(env, policy, s) for s in SEEDS]
         print(f"{spec}: {np.mean([r[2] for r in rows]):.0%} of {len(rows)} inserted")
         for ok, name in ((True, "inserted"), (False, "failed")):

@@ -1,7 +1,7 @@
 """One seeded episode of a policy, measured at the first touch and at the end: the loop y_aim.py and
 jam_state.py share (each script runs from the repository root; this file sits next to them)."""
 
-from pps_agents.policies import start_episode
+from pps_agents.ppo.trained import start_episode
 
 TOUCH = 0.5  # N: the first step above it is the first touch
 

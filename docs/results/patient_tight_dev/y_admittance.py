@@ -13,7 +13,8 @@ import sys
 
 import gymnasium as gym
 import numpy as np
-from pps_agents.policies import make_policy, start_episode
+from pps_agents.evaluation.policies import load_policy
+from pps_agents.ppo.trained import start_episode
 
 import pps_gym  # noqa: F401
 from pps_gym.core import InfeasiblePoseError, forward_position, inverse_position
@@ -54,7 +55,7 @@ def _episode(env, policy, seed, gain, signal):
 
 def main(seed, episodes, clearance, signal, gains, spec="pretrained"):
     env = gym.make("PPS-Insert-v0", clearance=clearance)
-    policy = make_policy(spec, env)
+    policy = load_policy(spec, env)
     for gain in gains:
         rows = np.array([_episode(env, policy, s, gain, signal) for s in range(seed, seed + episodes)], dtype=float)
         print(

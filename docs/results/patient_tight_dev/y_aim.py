@@ -13,7 +13,7 @@ import sys
 
 import gymnasium as gym
 import numpy as np
-from pps_agents.policies import make_policy
+from pps_agents.evaluation.policies import load_policy
 from touch_episode import touch_and_end
 
 import pps_gym  # noqa: F401
@@ -22,7 +22,7 @@ SEEDS = range(2900, 2960)
 
 
 def _offset(unwrapped):
-    tip, _ = unwrapped.robot.sim.peg_tip()
+    tip, _ = unwrapped.robot.sim.tool_tip()
     lateral, _ = unwrapped.task.axis_offset(tip)
     return lateral[:2]
 
@@ -43,7 +43,7 @@ def _fit(hole, error, offset):
 def main(specs):
     env = gym.make("PPS-Insert-v0", clearance=2e-4)
     for spec in specs:
-        policy = make_policy(spec, env)
+        policy = load_policy(spec, env)
         rows = [_episode(env, policy, s) for s in SEEDS]
         hole, error, touch, end = (np.array([r[i] for r in rows]) for i in range(4))
         success = np.mean([r[4] for r in rows])

@@ -19,7 +19,7 @@ from collections.abc import Callable
 
 import gymnasium as gym
 import numpy as np
-from pps_agents.policies import make_policy
+from pps_agents.evaluation.policies import load_policy
 
 import pps_gym  # noqa: F401
 
@@ -74,7 +74,7 @@ def episode(env, policy, seed: int, modifiers: list[Modifier]) -> tuple[bool, np
 
 
 def summary(env, label: str, spec: str, modifiers: list[Modifier]) -> str:
-    policy = make_policy(spec, env.unwrapped)
+    policy = load_policy(spec, env.unwrapped)
     rows = []
     for seed in SEEDS:
         success, f, d, z = episode(env, policy, seed, modifiers)

@@ -20,7 +20,7 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 import torch
-from pps_agents.baselines import ScriptedPolicy
+from pps_agents.scripted.insert import InsertScriptedPolicy
 
 import pps_gym  # noqa: F401  (registers the environments)
 from pps_gym.envs import OBS_LAYOUT

@@ -9,7 +9,7 @@ import csv
 
 import gymnasium as gym
 import numpy as np
-from pps_agents.policies import make_policy
+from pps_agents.evaluation.policies import load_policy
 
 import pps_gym  # noqa: F401  (registers the envs)
 
@@ -19,7 +19,7 @@ rows = [
     if r["outcome"] == "stuck" and "clearance" in r["policy"]
 ]
 env = gym.make("PPS-Insert-v0", clearance=2e-4)
-pol = make_policy("runs/ppo_insert_robust_clearance", env.unwrapped)
+pol = load_policy("runs/ppo_insert_robust_clearance", env.unwrapped)
 for r in rows:
     seed = int(r["seed"])
     obs, info = env.reset(seed=seed)

@@ -8,13 +8,13 @@ shape at the first contact (deg).
 
 import gymnasium as gym
 import numpy as np
-from pps_agents.policies import make_policy
+from pps_agents.evaluation.policies import load_policy
 
 import pps_gym  # noqa: F401
 
 env = gym.make("PPS-Insert-v0")
 for spec in ["pretrained", "stiff", "compliant", "switch"]:
-    policy = make_policy(spec, env.unwrapped)
+    policy = load_policy(spec, env.unwrapped)
     peaks, to_peak, first, speed, shape = [], [], [], [], []
     for seed in range(2000, 2020):
         obs, info = env.reset(seed=seed)

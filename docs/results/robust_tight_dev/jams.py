@@ -11,7 +11,8 @@ import sys
 
 import gymnasium as gym
 import numpy as np
-from pps_agents.policies import make_policy, start_episode
+from pps_agents.evaluation.policies import load_policy
+from pps_agents.ppo.trained import start_episode
 
 import pps_gym  # noqa: F401
 
@@ -33,7 +34,7 @@ def _episode(env, policy, seed):
 
 def _offset(unwrapped):
     """The tip's offset from the hole axis along x and y (m): the mechanism is compliant along x only."""
-    tip, _ = unwrapped.robot.sim.peg_tip()
+    tip, _ = unwrapped.robot.sim.tool_tip()
     lateral, _ = unwrapped.task.axis_offset(tip)
     return abs(lateral[0]), abs(lateral[1])
 
@@ -45,7 +46,7 @@ def _span(values, scale=1.0):
 
 env = gym.make("PPS-Insert-v0", clearance=2e-4)
 for spec in sys.argv[1:] or ["pretrained"]:
-    policy = make_policy(spec, env.unwrapped)
+    policy = load_policy(spec, env.unwrapped)
     runs = [_episode(env, policy, seed) for seed in SEEDS]
     missed = [t for ok, _, t in runs if not ok]
     tilt_missed = [abs(y) for ok, y, _ in runs if not ok]

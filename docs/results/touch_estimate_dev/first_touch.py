@@ -16,7 +16,8 @@ import sys
 
 import gymnasium as gym
 import numpy as np
-from pps_agents.policies import make_policy, start_episode
+from pps_agents.evaluation.policies import load_policy
+from pps_agents.ppo.trained import start_episode
 from touch_estimate import SEEDS
 
 import pps_gym  # noqa: F401
@@ -33,7 +34,7 @@ def _trace(env, policy, seed):
     task, rows = env.unwrapped.task, []
     while True:
         obs, _, terminated, truncated, info = env.step(policy(obs))
-        offset, depth = task.axis_offset(env.unwrapped.robot.sim.peg_tip()[0])
+        offset, depth = task.axis_offset(env.unwrapped.robot.sim.tool_tip()[0])
         rows.append((info["contact_force"], depth, np.degrees(info["delta"]), *offset))
         if terminated or truncated:
             return np.array(rows)
@@ -63,7 +64,7 @@ def _arrival(rows):
 def main(args):
     spec = args[0] if args else "pretrained"
     env = gym.make("PPS-Insert-v0")
-    policy = make_policy(spec, env)
+    policy = load_policy(spec, env)
     traces = [_trace(env, policy, s) for s in SEEDS]
     rows = np.array([a for a in map(_arrival, traces) if a is not None])
     names = ("lateral speed to the axis", "descent speed")

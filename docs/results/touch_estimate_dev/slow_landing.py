@@ -20,7 +20,7 @@ import itertools
 import sys
 
 import gymnasium as gym
-from pps_agents.policies import make_policy
+from pps_agents.evaluation.policies import load_policy
 from touch_estimate import SEEDS, measure
 
 import pps_gym  # noqa: F401
@@ -33,7 +33,7 @@ GAINS = (0.0, 1e-4)  # touch refinement, m per N per step
 def main(args):
     spec = args[0] if args else "pretrained"
     env = gym.make("PPS-Insert-v0")
-    policy = make_policy(spec, env)
+    policy = load_policy(spec, env)
     for scale, band, gain in itertools.product(SCALES, BANDS, GAINS):
         if scale == 1.0 and band != BANDS[0]:
             continue  # no slowing: the band does not matter

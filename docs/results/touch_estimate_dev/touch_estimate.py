@@ -19,11 +19,12 @@ import time
 
 import gymnasium as gym
 import numpy as np
-from pps_agents.baselines import SENSED_CONTACT_FORCE, height_above_hole_estimate, sensed_contact
-from pps_agents.policies import make_policy, start_episode
+from pps_agents.scripted.insert import SENSED_CONTACT_FORCE, height_above_hole_estimate, sensed_contact
+from pps_agents.evaluation.policies import load_policy
+from pps_agents.ppo.trained import start_episode
 
 import pps_gym  # noqa: F401
-from pps_gym.envs.insert_env import OBS_LAYOUT
+from pps_gym.envs.tasks.insert import OBS_LAYOUT
 from pps_gym.envs.thresholds import CONTACT_FORCE
 
 SEEDS = range(6000, 6100)
@@ -39,7 +40,7 @@ def _refine(obs, shift, gain):
         shift = shift + gain * (f_ext - (f_ext @ axis) * axis)
     seen = np.array(obs, dtype=np.float32)
     for name in SHIFTED:
-        seen[OBS_LAYOUT[name][0]] += shift.astype(np.float32)
+        seen[OBS_LAYOUT[name].slice] += shift.astype(np.float32)
     return shift, seen
 
 
@@ -77,7 +78,7 @@ def measure(env, policy, **setting):
 def main(args):
     spec = args[0] if args else "pretrained"
     env = gym.make("PPS-Insert-v0")
-    policy = make_policy(spec, env)
+    policy = load_policy(spec, env)
     for gain in GAINS:
         line = measure(env, policy, gain=gain)
         print(f"{spec}, seeds {SEEDS.start}-{SEEDS.stop - 1}, touch gain {gain:g} m/N per step: {line}", flush=True)

@@ -1,0 +1,1 @@
+"""Evaluation: seeded rollouts of scripted and trained policies, their reports, robustness grids and media."""

@@ -1,0 +1,60 @@
+"""Every policy pps-eval runs, behind one loader: a task's scripted shape policies and saved PPO runs
+(pps-train or rl-zoo3, plain or residual), named by a :class:`~pps_agents.runs.PolicySpec`."""
+
+from __future__ import annotations
+
+from typing import Any, Protocol
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..ppo.config import ResidualSpec
+from ..ppo.residual import ResidualPolicy
+from ..ppo.trained import TrainedPolicy
+from ..runs import PolicySpec, find_run, trained_env_kwargs, trained_residual
+from ..tasks import task_of
+
+__all__ = ["Policy", "load_policy", "merge_env_kwargs", "policy_env_kwargs"]
+
+
+class Policy(Protocol):
+    """What pps-eval runs: ``reset`` with an episode's first observation, then ``policy(obs) -> action``."""
+
+    def reset(self, obs: NDArray[np.float32]) -> None: ...
+
+    def __call__(self, obs: NDArray[np.float32]) -> NDArray[np.float32]: ...
+
+
+def load_policy(spec: str | PolicySpec, env: Any) -> Any:
+    """The policy ``spec`` names, acting in ``env``: one of the env's task's scripted policies, or a saved
+    run (:func:`~pps_agents.runs.find_run`), which acts as its scripted base plus its correction when it
+    was trained as a residual policy."""
+    spec = spec if isinstance(spec, PolicySpec) else PolicySpec.parse(spec)
+    scripted = task_of(env)
+    if spec.name in scripted.policies and spec.steps is None:
+        if spec.stochastic:
+            raise ValueError(f"policy {spec.text!r}: only a trained policy acts stochastically")
+        return scripted.scripted_policy(spec.name, env)
+    run = find_run(spec)
+    residual = trained_residual(run)
+    if residual is None:
+        return TrainedPolicy(run, env, stochastic=spec.stochastic)
+    return ResidualPolicy(run, env, ResidualSpec.from_config(residual), stochastic=spec.stochastic)
+
+
+def merge_env_kwargs(base: dict[str, Any], changes: dict[str, Any]) -> dict[str, Any]:
+    """``base`` env kwargs with ``changes`` on top; a section given in both (``randomisation``, ...)
+    keeps the fields ``changes`` does not set."""
+    merged = dict(base)
+    for key, value in changes.items():
+        if isinstance(value, dict) and isinstance(merged.get(key), dict):
+            merged[key] = {**merged[key], **value}
+        else:
+            merged[key] = value
+    return merged
+
+
+def policy_env_kwargs(spec: str, env_kwargs: dict[str, Any] | None) -> dict[str, Any]:
+    """The env kwargs a policy is run with: its own policy interface (a trained policy acts in the env it
+    was trained in: its control mode, ...), under the conditions ``env_kwargs``."""
+    return merge_env_kwargs(trained_env_kwargs(spec), env_kwargs or {})

@@ -1,0 +1,204 @@
+"""Seeded evaluation rollouts: every policy on the same seeded episodes of a task, in worker processes.
+
+Seeds start at ``seed`` (pps-eval's default 500000), disjoint from the training seeds (0 + worker index),
+the training evaluation seeds (900000) and the demonstration seeds of the warm start (2000000 + 100000 x
+seed). Each row is one episode; a contact task's rows (:class:`~pps_agents.tasks.ContactReport`) also
+describe the contact phase.
+"""
+
+from __future__ import annotations
+
+import csv
+import multiprocessing as mp
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+from tqdm import tqdm
+
+from pps_gym.envs.thresholds import COMPLIANT_SHAPE, CONTACT_FORCE, STIFF_SHAPE
+
+from ..ppo.trained import start_episode
+from ..tasks import task
+from .policies import load_policy, policy_env_kwargs
+
+__all__ = ["CHUNK", "OUTCOMES", "check_env_kwargs", "evaluate", "write_episodes"]
+
+CHUNK = 10  # episodes per job: the progress bar advances by one job
+
+
+@dataclass(frozen=True)
+class Job:
+    """Episodes of one policy on the given seeds of task ``env_id``; the first ``keep_traces`` keep their
+    force/delta traces (contact tasks)."""
+
+    spec: str
+    seeds: tuple[int, ...]
+    env_kwargs: dict[str, Any]
+    keep_traces: int
+    env_id: str
+
+
+#: the env and policy of this process's last job: a worker reuses them for the next job of the same policy
+_CACHED: dict[str, Any] = {}
+
+
+def _env_and_policy(spec: str, env_kwargs: dict[str, Any], env_id: str) -> tuple[Any, Any]:
+    # a trained policy acts in the env it was trained in (its control mode, ...), under these conditions
+    env_kwargs = policy_env_kwargs(spec, env_kwargs)
+    key = repr((env_id, spec, sorted(env_kwargs.items())))
+    if _CACHED.get("key") != key:
+        _close_cached()
+        env = gym.make(env_id, **env_kwargs)
+        _CACHED.update(key=key, env=env, policy=load_policy(spec, env))
+    return _CACHED["env"], _CACHED["policy"]
+
+
+def _close_cached() -> None:
+    if "env" in _CACHED:
+        _CACHED["env"].close()
+    _CACHED.clear()
+
+
+def _switches(deltas: np.ndarray) -> int:
+    """Changes between stiff (delta >= STIFF_SHAPE, 40 deg) and compliant (<= COMPLIANT_SHAPE, 20 deg)
+    shapes in a delta trace (rad)."""
+    state = 0  # 1 stiff, -1 compliant, 0 not yet either
+    switches = 0
+    for value in deltas:
+        new = 1 if value >= STIFF_SHAPE else (-1 if value <= COMPLIANT_SHAPE else state)
+        switches += int(state != 0 and new != state)
+        state = new
+    return switches
+
+
+#: how a contact task's episode ended (``outcome`` in episodes.csv): a success; a physics fault; a contact
+#: force above the damage limit; the time limit after touching the fixture (stuck), or without touching it
+OUTCOMES = ("success", "physics", "damage", "stuck", "no_contact")
+
+
+def _outcome(info: dict[str, Any], touched: bool, damage_force: float) -> str:
+    if info["is_success"]:
+        return "success"
+    if not info["physics_ok"]:
+        return "physics"
+    if info["peak_contact_force"] > damage_force:
+        return "damage"
+    return "stuck" if touched else "no_contact"
+
+
+def _contact_episode(env: Any, policy: Any, spec: str, seed: int, keep_trace: bool, env_id: str) -> dict[str, Any]:
+    """One seeded episode of a contact task: its contact phase (forces N, time s, deltas deg) and the
+    task's metrics (unscaled, as in the info: the positioning error of PPS-Insert-v0 in m)."""
+    obs, info = env.reset(seed=seed)
+    start_episode(policy, obs, seed)
+    forces, deltas, touched = [], [], []
+    while True:
+        obs, _, terminated, truncated, info = env.step(policy(obs))
+        forces.append(info["contact_force"])
+        deltas.append(info["delta"])
+        touched.append(info["peak_contact_force"] >= CONTACT_FORCE)
+        if terminated or truncated:
+            break
+    f, d, t = np.array(forces), np.array(deltas), np.array(touched)
+    return {
+        "policy": spec,
+        "seed": seed,
+        "success": bool(info["is_success"]),
+        "outcome": _outcome(info, bool(t.any()), env.unwrapped.damage_force),
+        "peak_force": float(f.max()),
+        "mean_contact_force": float(f[f >= CONTACT_FORCE].mean()) if (f >= CONTACT_FORCE).any() else 0.0,
+        **{m.key: float(info[m.key]) for m in task(env_id).metrics if m.key != "peak_contact_force"},
+        "time_to_insertion": len(f) * env.unwrapped.dt if info["is_success"] else float("nan"),
+        "delta_free": float(np.degrees(d[~t].mean())) if (~t).any() else float("nan"),
+        "delta_contact": float(np.degrees(d[t].mean())) if t.any() else float("nan"),
+        "switches": _switches(d),
+        "trace": (f.tolist(), np.degrees(d).tolist()) if keep_trace else None,
+    }
+
+
+def _metric_episode(env: Any, policy: Any, spec: str, seed: int, env_id: str) -> dict[str, Any]:
+    """One seeded episode: success, steps, mean delta (deg) and the task's metrics
+    (:class:`~pps_gym.envs.EpisodeMetric`, scaled) from the final info."""
+    obs, info = env.reset(seed=seed)
+    start_episode(policy, obs, seed)
+    deltas = []
+    while True:
+        obs, _, terminated, truncated, info = env.step(policy(obs))
+        deltas.append(info["delta"])
+        if terminated or truncated:
+            break
+    row: dict[str, Any] = {"policy": spec, "seed": seed, "success": bool(info["is_success"]), "steps": len(deltas)}
+    row.update({m.key: float(info[m.key]) * m.scale for m in task(env_id).metrics})
+    row["mean_delta"] = float(np.degrees(np.mean(deltas)))
+    row["physics_ok"] = bool(info["physics_ok"])
+    row["trace"] = None
+    return row
+
+
+def _run_job(job: Job) -> list[dict[str, Any]]:
+    env, policy = _env_and_policy(job.spec, job.env_kwargs, job.env_id)
+    if task(job.env_id).contact_report is None:
+        return [_metric_episode(env, policy, job.spec, seed, job.env_id) for seed in job.seeds]
+    seeds = enumerate(job.seeds)
+    return [_contact_episode(env, policy, job.spec, seed, i < job.keep_traces, job.env_id) for i, seed in seeds]
+
+
+def _jobs(specs: list[str], seeds: list[int], env_kwargs: dict[str, Any], keep_traces: int, env_id: str) -> list[Job]:
+    return [
+        Job(spec, tuple(seeds[i : i + CHUNK]), env_kwargs, keep_traces if i == 0 else 0, env_id)
+        for spec in specs
+        for i in range(0, len(seeds), CHUNK)
+    ]
+
+
+def evaluate(
+    env_id: str,
+    specs: list[str],
+    episodes: int,
+    seed: int = 500_000,
+    workers: int = 2,
+    env_kwargs: dict[str, Any] | None = None,
+    keep_traces: int = 3,
+    progress: bool = False,
+) -> list[dict[str, Any]]:
+    """Run every policy on the seeds ``seed .. seed + episodes - 1`` of task ``env_id`` in ``workers``
+    processes, under the env kwargs ``env_kwargs`` (default conditions when None); ``progress`` shows a
+    bar with an ETA."""
+    seeds = list(range(seed, seed + episodes))
+    jobs = _jobs(specs, seeds, dict(env_kwargs or {}), keep_traces, env_id)
+    rows: list[dict[str, Any]] = []
+    with tqdm(total=len(specs) * episodes, unit="episode", disable=not progress, desc="pps-eval") as bar:
+        if workers <= 1:
+            try:
+                for job in jobs:
+                    rows += _run_job(job)
+                    bar.update(len(job.seeds))
+            finally:
+                _close_cached()
+        else:
+            with mp.get_context("spawn").Pool(workers) as pool:
+                for part in pool.imap_unordered(_run_job, jobs):
+                    rows += part
+                    bar.update(len(part))
+    return sorted(rows, key=lambda r: (specs.index(r["policy"]), r["seed"]))
+
+
+def check_env_kwargs(env_kwargs: dict[str, Any], env_id: str) -> None:
+    """Build the env once here so that a bad value is reported before any worker starts."""
+    try:
+        gym.make(env_id, **env_kwargs).close()
+    except TypeError as exc:  # a keyword the task does not take
+        raise ValueError(f"{env_id}: {exc}") from None
+
+
+def write_episodes(rows: list[dict[str, Any]], path: Path) -> None:
+    """The rows of :func:`evaluate` as a CSV file, one episode per line (without the traces)."""
+    fields = [k for k in rows[0] if k != "trace"]
+    with open(path, "w", newline="") as fh:
+        writer = csv.DictWriter(fh, fieldnames=fields)
+        writer.writeheader()
+        for r in rows:
+            writer.writerow({k: r[k] for k in fields})

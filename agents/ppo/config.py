@@ -1,0 +1,355 @@
+"""Training configuration: rl-zoo3 style YAML keyed by env id, validated strictly."""
+
+from __future__ import annotations
+
+import copy
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from pps_gym import task_ids
+from pps_gym.envs.config_io import parse_value
+
+from ..resources import package_path
+from ..tasks import task
+
+__all__ = [
+    "ASYMMETRIC_POLICY",
+    "RESIDUAL_KEYS",
+    "SCALE_RANGE",
+    "ResidualSpec",
+    "POLICY_NAMES",
+    "DEFAULT_CONFIG",
+    "VEC_ENVS",
+    "config_env_id",
+    "linear_schedule_start",
+    "load_train_config",
+    "merge_config",
+    "apply_overrides",
+    "validate_train_config",
+]
+
+DEFAULT_CONFIG = package_path("configs", "ppo_insert.yaml")
+
+#: Training vector envs: ``pinned`` (``pps_agents.vec_env.PinnedSubprocVecEnv``: pinned, polling workers that
+#: each step a group of envs), ``subproc`` (SB3's SubprocVecEnv) and ``dummy`` (all envs in the main process).
+VEC_ENVS = ("pinned", "subproc", "dummy")
+
+#: ``policy``: SB3's ``MlpPolicy``, or ``AsymmetricMlpPolicy`` (``pps_agents.ppo.asymmetric``: a critic that also
+#: reads the simulator state ``env_kwargs.critic_observation`` appends, an actor that does not)
+#: the asymmetric policy's name in a config (``pps_agents.ppo.asymmetric.AsymmetricActorCriticPolicy``)
+ASYMMETRIC_POLICY = "AsymmetricMlpPolicy"
+POLICY_NAMES = ("MlpPolicy", ASYMMETRIC_POLICY)
+
+_SCHEMA: dict[str, Any] = {
+    "n_envs": (int, 1, 64),
+    "n_timesteps": (int, 1, 10**9),
+    "policy": (str, POLICY_NAMES),
+    "policy_kwargs": (dict,),
+    "normalize": (dict,),
+    "hyperparameters": (dict,),
+    "env_kwargs": (dict,),
+    "vec_env": (str, VEC_ENVS),
+    "eval_freq": (int, 1, 10**9),
+    "eval_episodes": (int, 1, 10**5),
+    "eval_seed": (int, 0, 2**31 - 1),
+    "checkpoint_freq": (int, 1, 10**9),
+}
+_HYPER = {
+    "learning_rate",
+    "n_steps",
+    "batch_size",
+    "n_epochs",
+    "gamma",
+    "gae_lambda",
+    "clip_range",
+    "ent_coef",
+    "vf_coef",
+    "max_grad_norm",
+    "target_kl",
+    "normalize_advantage",
+}
+#: may be absent or null
+_OPTIONAL = {"pretrain", "init_from", "torch_threads", "vec_env_kwargs", "curriculum", "residual", "critic_warmup"}
+#: keyword arguments each vector env accepts in ``vec_env_kwargs``
+VEC_ENV_KWARGS = {
+    "pinned": {"n_workers", "spin_wait", "pin_cpus", "start_method"},
+    "subproc": {"start_method"},
+    "dummy": set(),
+}
+_PRETRAIN = {"episodes": (1, 10**5), "epochs": (1, 10**4)}
+
+#: the keys of a training config's ``residual`` section
+RESIDUAL_KEYS = ("policy", "scale")
+#: the correction's weight: 0 (excluded, that is the scripted policy) to 1 (the correction alone can
+#: command any action)
+SCALE_RANGE = (0.0, 1.0)
+
+
+@dataclass(frozen=True)
+class ResidualSpec:
+    """What a residual policy corrects and by how much (``pps_agents.ppo.residual``).
+
+    policy : the scripted base, one of the task's scripted policies (checked against the task's names
+        where the env id is known: :func:`validate_train_config`, the residual env wrapper).
+    scale : the correction's weight in (0, 1]: the env's action is ``clip(base + scale * correction, -1, 1)``.
+    """
+
+    policy: str
+    scale: float
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.policy, str) or not self.policy:
+            raise ValueError(f"residual.policy must be the name of a scripted policy, got {self.policy!r}")
+        low, high = SCALE_RANGE
+        if isinstance(self.scale, bool) or not isinstance(self.scale, int | float) or not low < self.scale <= high:
+            raise ValueError(f"residual.scale must be a number in ({low:g}, {high:g}], got {self.scale!r}")
+        object.__setattr__(self, "scale", float(self.scale))
+
+    @classmethod
+    def from_config(cls, section: Any) -> ResidualSpec:
+        """The spec of a training config's ``residual`` section (a mapping with exactly :data:`RESIDUAL_KEYS`)."""
+        if not isinstance(section, dict) or set(section) != set(RESIDUAL_KEYS):
+            raise ValueError(
+                f"residual must be null or a mapping with exactly the keys {list(RESIDUAL_KEYS)}, got {section!r}"
+            )
+        return cls(section["policy"], section["scale"])
+
+
+_NORMALIZE = {"norm_obs", "norm_reward", "clip_obs", "clip_reward", "gamma"}
+_POLICY_KWARGS = {"net_arch", "log_std_init", "ortho_init", "activation_fn"}
+
+
+def validate_train_config(cfg: dict[str, Any], env_id: str) -> dict[str, Any]:
+    """Check every key and value of a training config of ``env_id``; raise ``ValueError`` naming the key and
+    the allowed values."""
+    unknown = sorted(set(cfg) - set(_SCHEMA) - _OPTIONAL)
+    if unknown:
+        raise ValueError(f"unknown config keys {unknown}; allowed: {sorted(set(_SCHEMA) | _OPTIONAL)}")
+    missing = sorted(set(_SCHEMA) - set(cfg))
+    if missing:
+        raise ValueError(f"missing config keys {missing}")
+    for key, spec in _SCHEMA.items():
+        value = cfg[key]
+        kind = spec[0]
+        if kind is int and (isinstance(value, bool) or not isinstance(value, int)):
+            raise ValueError(f"{key} must be an integer, got {value!r}")
+        if not isinstance(value, kind):
+            raise ValueError(f"{key} must be a {kind.__name__}, got {value!r}")
+        if kind is int and not spec[1] <= value <= spec[2]:
+            raise ValueError(f"{key} must be in [{spec[1]}, {spec[2]}], got {value!r}")
+        if kind is str and len(spec) > 1 and value not in spec[1]:
+            raise ValueError(f"{key} must be one of {list(spec[1])}, got {value!r}")
+    for key, allowed in (("hyperparameters", _HYPER), ("normalize", _NORMALIZE), ("policy_kwargs", _POLICY_KWARGS)):
+        bad = sorted(set(cfg[key]) - allowed)
+        if bad:
+            raise ValueError(f"unknown {key} keys {bad}; allowed: {sorted(allowed)}")
+    _validate_critic(cfg["policy"], cfg["env_kwargs"], cfg.get("pretrain"))
+    policies = task(env_id).policies
+    _validate_pretrain(cfg.get("pretrain"), policies)
+    _validate_init_from(cfg.get("init_from"), cfg.get("pretrain"))
+    _validate_curriculum(cfg.get("curriculum"))
+    _validate_residual(cfg.get("residual"), cfg.get("pretrain"), policies)
+    kwargs = cfg.get("vec_env_kwargs") or {}
+    allowed_kwargs = VEC_ENV_KWARGS[cfg["vec_env"]]
+    if not isinstance(kwargs, dict) or set(kwargs) - allowed_kwargs:
+        raise ValueError(
+            f"vec_env_kwargs must be a mapping with keys from {sorted(allowed_kwargs)} for vec_env "
+            f"{cfg['vec_env']!r}, got {kwargs!r}"
+        )
+    warmup = cfg.get("critic_warmup")
+    if warmup is not None and (isinstance(warmup, bool) or not isinstance(warmup, int) or not 0 <= warmup <= 10**9):
+        raise ValueError(
+            f"critic_warmup must be null or an integer in [0, 1000000000] (env steps in which only the critic "
+            f"learns), got {warmup!r}"
+        )
+    threads = cfg.get("torch_threads")
+    if threads is not None and (isinstance(threads, bool) or not isinstance(threads, int) or not 1 <= threads <= 64):
+        raise ValueError(
+            f"torch_threads must be null (the CPUs the workers leave free, at least 1) or an integer in [1, 64], "
+            f"got {threads!r}"
+        )
+    hp = cfg["hyperparameters"]
+    for name in ("learning_rate", "gamma", "gae_lambda", "clip_range"):
+        if name not in hp:
+            continue
+        value = linear_schedule_start(hp[name]) if name in SCHEDULABLE else hp[name]
+        if not (isinstance(value, int | float) and not isinstance(value, bool) and 0 < value <= 1):
+            schedule = " or 'lin_<number>' (rl-zoo3's linear decay to 0)" if name in SCHEDULABLE else ""
+            raise ValueError(f"hyperparameters.{name} must be a number in (0, 1]{schedule}, got {hp[name]!r}")
+    for name in ("n_steps", "batch_size", "n_epochs"):
+        if name in hp and (not isinstance(hp[name], int) or hp[name] < 1):
+            raise ValueError(f"hyperparameters.{name} must be a positive integer, got {hp[name]!r}")
+    return cfg
+
+
+#: hyperparameters that may be given as rl-zoo3's ``lin_<x>``: a linear decay from x to 0 over the run
+SCHEDULABLE = ("learning_rate", "clip_range")
+
+
+def linear_schedule_start(value: Any) -> Any:
+    """The start value of ``lin_<x>`` (x as a float), or ``value`` unchanged when it is not such a string
+    (an unparsable one comes back as the string, which the range check then rejects)."""
+    if isinstance(value, str) and value.startswith("lin_"):
+        try:
+            return float(value[4:])
+        except ValueError:
+            return value
+    return value
+
+
+def _validate_critic(policy: str, env_kwargs: dict[str, Any], pre: Any) -> None:
+    """``AsymmetricMlpPolicy`` and ``env_kwargs.critic_observation: true`` go together: without the entries
+    there is nothing privileged to read, and an ``MlpPolicy``'s actor would read the simulator's state."""
+    critic = env_kwargs.get("critic_observation", False)
+    if (policy == ASYMMETRIC_POLICY) != (critic is True):
+        raise ValueError(
+            f"policy AsymmetricMlpPolicy needs env_kwargs.critic_observation true, and critic_observation true "
+            f"needs policy AsymmetricMlpPolicy (an MlpPolicy's actor would read the simulator's state); got "
+            f"policy {policy!r} with critic_observation {critic!r}"
+        )
+    if critic is True and pre:
+        raise ValueError("pretrain must be null with critic_observation: the warm start fits an MlpPolicy")
+
+
+def _validate_curriculum(cur: Any) -> None:
+    """``curriculum``: null, or {start, step, success_threshold, window} (see ``pps_agents.callbacks.Curriculum``)."""
+    if cur is None:
+        return
+    allowed = {"start", "step", "success_threshold", "window"}
+    if not isinstance(cur, dict) or set(cur) != allowed:
+        raise ValueError(f"curriculum must be null or a mapping with exactly the keys {sorted(allowed)}, got {cur!r}")
+    for name, low, low_open in (("start", 0.0, False), ("step", 0.0, True), ("success_threshold", 0.0, True)):
+        v = cur[name]
+        if isinstance(v, bool) or not isinstance(v, int | float) or not (low < v <= 1 if low_open else low <= v <= 1):
+            raise ValueError(f"curriculum.{name} must be a number in {'(' if low_open else '['}0, 1], got {v!r}")
+    w = cur["window"]
+    if isinstance(w, bool) or not isinstance(w, int) or not 1 <= w <= 10**5:
+        raise ValueError(f"curriculum.window must be an integer in [1, 100000], got {w!r}")
+
+
+def _validate_init_from(source: Any, pre: Any) -> None:
+    """``init_from``: null, or the saved policy a run starts from (a spec as pps-eval takes it:
+    ``pretrained``, a pps-train run directory or an rl-zoo3 folder); not with a ``pretrain`` warm start."""
+    if source is None:
+        return
+    if not isinstance(source, str) or not source:
+        raise ValueError(f"init_from must be null or a saved policy (pretrained, or a run directory), got {source!r}")
+    if pre is not None:
+        raise ValueError("init_from and pretrain are both warm starts: set one of them to null")
+
+
+def _validate_residual(section: Any, pre: Any, policies: tuple[str, ...]) -> None:
+    """``residual``: null, or {policy, scale} of a residual policy (:class:`ResidualSpec`, ``policy`` one of
+    the task's scripted ``policies``); not with a ``pretrain`` warm start, whose demonstrations are the
+    scripted policy's actions, not corrections."""
+    if section is None:
+        return
+    spec = ResidualSpec.from_config(section)
+    if spec.policy not in policies:
+        raise ValueError(f"residual.policy must be one of {list(policies)}, got {spec.policy!r}")
+    if pre is not None:
+        raise ValueError(
+            "residual and pretrain do not combine (a residual policy starts as its scripted policy): "
+            "set pretrain to null"
+        )
+
+
+def _validate_pretrain(pre: Any, policies: tuple[str, ...]) -> None:
+    """``pretrain``: null, or {policy, episodes, epochs, learning_rate} of the behaviour-cloning warm start."""
+    if pre is None:
+        return
+    if not isinstance(pre, dict):
+        raise ValueError(f"pretrain must be null or a mapping, got {pre!r}")
+    allowed = {"policy", *_PRETRAIN, "learning_rate"}
+    if set(pre) != allowed:
+        raise ValueError(f"pretrain must have exactly the keys {sorted(allowed)}, got {sorted(pre)}")
+    if pre["policy"] not in policies:
+        raise ValueError(f"pretrain.policy must be one of {list(policies)}, got {pre['policy']!r}")
+    for name in ("episodes", "epochs"):
+        lo, hi = _PRETRAIN[name]
+        v = pre[name]
+        if isinstance(v, bool) or not isinstance(v, int) or not lo <= v <= hi:
+            raise ValueError(f"pretrain.{name} must be an integer in [{lo}, {hi}], got {v!r}")
+    lr = pre["learning_rate"]
+    if isinstance(lr, bool) or not isinstance(lr, int | float) or not 0 < lr <= 1:
+        raise ValueError(f"pretrain.learning_rate must be a number in (0, 1], got {lr!r}")
+
+
+#: a training config's optional top-level key: the config file it changes (a path relative to its own folder)
+BASE_KEY = "base"
+
+
+def config_env_id(path: str | Path) -> str:
+    """The env id a YAML training config is keyed by (its one top-level key besides ``base``, a registered id)."""
+    data = yaml.safe_load(Path(path).read_text())
+    keys = sorted(set(data) - {BASE_KEY}) if isinstance(data, dict) else []
+    if len(keys) != 1 or keys[0] not in task_ids():
+        raise ValueError(f"{path}: expected one top-level key, a registered env id ({sorted(task_ids())}), got {keys}")
+    return keys[0]
+
+
+def merge_config(base: dict[str, Any], changes: dict[str, Any]) -> dict[str, Any]:
+    """``base`` with ``changes`` applied: a mapping in both is merged key by key, anything else (a list, a
+    value, a null) replaces what ``base`` has."""
+    out = copy.deepcopy(base)
+    for key, value in changes.items():
+        if isinstance(value, dict) and isinstance(out.get(key), dict):
+            out[key] = merge_config(out[key], value)
+        else:
+            out[key] = copy.deepcopy(value)
+    return out
+
+
+def _config_section(path: Path, env_id: str, seen: tuple[Path, ...] = ()) -> dict[str, Any]:
+    """The unvalidated section ``env_id`` of the config file ``path``, merged over its ``base``'s."""
+    if path.resolve() in seen:
+        chain = " -> ".join(str(p) for p in (*seen, path.resolve()))
+        raise ValueError(f"{path}: its base configs form a cycle: {chain}")
+    data = yaml.safe_load(path.read_text())
+    if not isinstance(data, dict) or env_id not in data:
+        raise ValueError(f"{path}: expected a mapping with the env id {env_id!r} as its top-level key")
+    unknown = sorted(set(data) - {env_id, BASE_KEY})
+    if unknown:
+        raise ValueError(f"{path}: unknown top-level keys {unknown}; only {env_id!r} and {BASE_KEY!r} are allowed")
+    section = data[env_id]
+    if not isinstance(section, dict):
+        raise ValueError(f"{path}: {env_id} must be a mapping of config keys, got {section!r}")
+    if BASE_KEY not in data:
+        return copy.deepcopy(section)
+    base = data[BASE_KEY]
+    if not isinstance(base, str) or not base:
+        raise ValueError(
+            f"{path}: {BASE_KEY} must be the path of a config file (relative to {path.parent}), got {base!r}"
+        )
+    base_path = path.parent / base
+    if not base_path.is_file():
+        raise ValueError(f"{path}: {BASE_KEY} {base!r} is not a file ({base_path})")
+    return merge_config(_config_section(base_path, env_id, (*seen, path.resolve())), section)
+
+
+def load_train_config(path: str | Path, env_id: str | None = None) -> dict[str, Any]:
+    """The validated section ``env_id`` of a YAML training config. A top-level ``base: <file>`` (relative to
+    the config's folder) names a config this one changes: its section is merged over the base's
+    (:func:`merge_config`), bases of bases too; a run's saved ``config.yaml`` is the merged result."""
+    env_id = env_id or config_env_id(path)
+    return validate_train_config(_config_section(Path(path), env_id), env_id)
+
+
+def apply_overrides(cfg: dict[str, Any], overrides: list[str], env_id: str) -> dict[str, Any]:
+    """Apply ``key.sub=value`` overrides (values parsed as YAML, ``3e-4`` as a number) and validate."""
+    out = copy.deepcopy(cfg)
+    for item in overrides:
+        if "=" not in item:
+            raise ValueError(f"override {item!r} must look like key=value or key.sub=value")
+        path, raw = item.split("=", 1)
+        keys = path.split(".")
+        node = out
+        for k in keys[:-1]:
+            if not isinstance(node.get(k), dict):
+                raise ValueError(f"override {item!r}: {k!r} is not a section of the config")
+            node = node[k]
+        node[keys[-1]] = parse_value(raw)
+    return validate_train_config(out, env_id)

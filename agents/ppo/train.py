@@ -1,0 +1,460 @@
+"""PPO training on the PPS tasks (stable-baselines3): ``pps-train`` or ``python -m pps_agents.ppo.train``.
+
+The config file's top-level key is the env id it trains (``configs/ppo_insert.yaml``: PPS-Insert-v0,
+``ppo_track.yaml``, ``ppo_flush.yaml``).
+
+Each run directory holds ``config.yaml`` (the resolved configuration), ``checkpoints/``, ``model.zip``,
+``vecnormalize.pkl``, ``eval_log.csv`` (success rate, contact forces and the evaluation's wall time on
+held-out seeds, ``pps_agents.callbacks.EVAL_LOG_COLUMNS``), ``tb/``
+(TensorBoard) and, with a ``pretrain`` section, ``pretrain.yaml`` (the behaviour-cloning warm start:
+demonstration steps, their success rate, the fit's losses); with ``residual`` ({policy, scale}), the policy
+learns a correction of a scripted policy's actions (``pps_agents.ppo.residual``); with ``init_from`` (a saved policy:
+``pretrained`` or a run directory, as pps-eval names it), the run starts from that policy's parameters and
+normalisation and writes ``init_from.yaml``. ``n_timesteps`` is the run's whole budget of
+environment steps, demonstrations included. ``--resume RUN_DIR`` continues from the newest checkpoint;
+Ctrl-C saves before exiting.
+"""
+
+from __future__ import annotations
+
+import argparse
+import functools
+import hashlib
+import pickle
+import sys
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import torch
+import yaml
+from stable_baselines3 import PPO
+from stable_baselines3.common.callbacks import CheckpointCallback
+from stable_baselines3.common.env_util import make_vec_env
+from stable_baselines3.common.running_mean_std import RunningMeanStd
+from stable_baselines3.common.save_util import load_from_zip_file
+from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv, VecNormalize
+
+from pps_gym.envs import env_class
+from pps_gym.envs.vector import available_cpus
+
+from ..runs import (
+    CHECKPOINT_PREFIX,
+    CONFIG,
+    CURRICULUM_LOG,
+    EVAL_LOG,
+    INIT_RECORD,
+    MODEL,
+    PRETRAIN_RECORD,
+    VECNORMALIZE,
+    SavedRun,
+    demo_steps,
+    find_run,
+    latest_checkpoint,
+    read_run_config,
+    source_env_steps,
+    trained_env_kwargs,
+    trained_residual,
+    write_run_config,
+)
+from ..tasks import task
+from .asymmetric import AsymmetricActorCriticPolicy, actor_inputs, grow_critic_inputs, grow_observation_statistics
+from .callbacks import CriticWarmup, Curriculum, CurriculumCallback, TaskEvalCallback
+from .config import (
+    ASYMMETRIC_POLICY,
+    DEFAULT_CONFIG,
+    SCHEDULABLE,
+    VEC_ENVS,
+    apply_overrides,
+    config_env_id,
+    linear_schedule_start,
+    load_train_config,
+    validate_train_config,
+)
+from .pretrain import DEMO_SEED, collect_demonstrations, warm_start
+from .residual import ResidualWrapper
+from .trained import legacy_policy_class
+from .vec_env import PinnedSubprocVecEnv, default_workers, learner_threads
+
+__all__ = ["TrainingRun", "prepare", "learn", "train", "main"]
+
+
+def make_id(env_id: str) -> str:
+    """``env_id`` with the module prefix that makes subprocess workers import pps_gym (registration)."""
+    return f"pps_gym:{env_id}"
+
+
+def _callbacks(cfg: dict[str, Any], run: Path, eval_env: Any, on_evaluation: Callable[[Any], None] | None) -> list[Any]:
+    n_envs = cfg["n_envs"]
+    extra: list[Any] = []
+    if cfg.get("curriculum"):
+        extra.append(CurriculumCallback(Curriculum(**cfg["curriculum"]), run / CURRICULUM_LOG))
+    if cfg.get("critic_warmup"):
+        extra.append(CriticWarmup(cfg["critic_warmup"]))
+    return [
+        *extra,
+        TaskEvalCallback(
+            eval_env,
+            log_csv=run / EVAL_LOG,
+            on_evaluation=on_evaluation,
+            n_eval_episodes=cfg["eval_episodes"],
+            eval_freq=max(cfg["eval_freq"] // n_envs, 1),
+            best_model_save_path=str(run / "best"),
+            log_path=str(run / "eval"),
+            deterministic=True,
+            verbose=0,
+        ),
+        CheckpointCallback(
+            save_freq=max(cfg["checkpoint_freq"] // n_envs, 1),
+            save_path=str(run / "checkpoints"),
+            name_prefix=CHECKPOINT_PREFIX,
+            save_vecnormalize=True,
+        ),
+    ]
+
+
+def _vec_env_cls(kind: str) -> type:
+    return {"pinned": PinnedSubprocVecEnv, "subproc": SubprocVecEnv, "dummy": DummyVecEnv}[kind]
+
+
+def _stepping_processes(cfg: dict[str, Any]) -> int:
+    """Worker processes that step the training envs (0: they step in the main process)."""
+    if cfg["vec_env"] == "dummy":
+        return 0
+    if cfg["vec_env"] == "subproc":
+        return cfg["n_envs"]
+    return (cfg.get("vec_env_kwargs") or {}).get("n_workers") or default_workers(cfg["n_envs"])
+
+
+def _wrap_twice(env: Any, inner: Callable[[Any], Any], outer: Callable[[Any], Any]) -> Any:
+    return outer(inner(env))
+
+
+def _env_wrapper(cfg: dict[str, Any], env_wrapper: Callable[[Any], Any] | None) -> Callable[[Any], Any] | None:
+    """What wraps each env: the config's ``residual`` (``pps_agents.ppo.residual.ResidualWrapper``, innermost),
+    then ``env_wrapper``; picklable for the subprocess workers."""
+    if not cfg.get("residual"):
+        return env_wrapper
+    residual = functools.partial(ResidualWrapper, **cfg["residual"])
+    return residual if env_wrapper is None else functools.partial(_wrap_twice, inner=residual, outer=env_wrapper)
+
+
+def _vec_envs(
+    cfg: dict[str, Any], seed: int, env_id: str, env_wrapper: Callable[[Any], Any] | None = None
+) -> tuple[Any, Any]:
+    """The training VecEnv (``n_envs`` envs in ``vec_env``) and the evaluation VecEnv (one env per
+    training worker process, of the same kind, so that an evaluation uses the cores the paused training
+    workers leave), both under ``VecNormalize`` when the config normalises."""
+    cls = _vec_env_cls(cfg["vec_env"])
+    kwargs = cfg.get("vec_env_kwargs") or {}
+    monitor_keys = task(env_id).monitor_keys
+    env_wrapper = _env_wrapper(cfg, env_wrapper)
+
+    def make(n_envs: int, first_seed: int, vec_env_kwargs: dict[str, Any], env_kwargs: dict[str, Any]) -> Any:
+        return make_vec_env(
+            make_id(env_id),
+            n_envs=n_envs,
+            seed=first_seed,
+            vec_env_cls=cls,
+            vec_env_kwargs=vec_env_kwargs,
+            env_kwargs=env_kwargs,
+            monitor_kwargs={"info_keywords": monitor_keys},
+            wrapper_class=env_wrapper,
+        )
+
+    venv = make(cfg["n_envs"], seed, kwargs, cfg["env_kwargs"])
+    n_eval = min(max(_stepping_processes(cfg), 1), cfg["eval_episodes"])
+    eval_kwargs = {k: v for k, v in kwargs.items() if k != "n_workers"}  # one env per eval worker
+    exploration = env_class(env_id).EXPLORATION
+    eval_env_kwargs = {k: v for k, v in cfg["env_kwargs"].items() if k not in exploration}
+    eval_env = make(n_eval, cfg["eval_seed"], eval_kwargs, eval_env_kwargs)
+    norm = cfg["normalize"]
+    if not norm:
+        return venv, eval_env
+    eval_norm = {"norm_obs": norm.get("norm_obs", True), "clip_obs": norm.get("clip_obs", 10.0)}
+    return VecNormalize(venv, **norm), VecNormalize(eval_env, training=False, norm_reward=False, **eval_norm)
+
+
+def linear_schedule(start: float) -> Callable[[float], float]:
+    """SB3 schedule falling linearly from ``start`` (at progress_remaining 1) to 0 (at the run's end)."""
+
+    def schedule(progress_remaining: float) -> float:
+        return progress_remaining * start
+
+    return schedule
+
+
+def hyperparameters(hp: dict[str, Any]) -> dict[str, Any]:
+    """PPO's keyword arguments: ``lin_<x>`` strings become :func:`linear_schedule` (x)."""
+    out = dict(hp)
+    for name in SCHEDULABLE:
+        if isinstance(out.get(name), str):
+            out[name] = linear_schedule(linear_schedule_start(out[name]))
+    return out
+
+
+def _pretrain(model: Any, venv: Any, cfg: dict[str, Any], run: Path, seed: int, env_id: str) -> None:
+    pre = cfg["pretrain"]
+    t0 = time.perf_counter()
+    # in as many processes as step the training envs (a sweep's trial gets only its own CPUs), at most one per CPU
+    workers = max(1, min(_stepping_processes(cfg), len(available_cpus())))
+    demos = collect_demonstrations(
+        env_id, pre["policy"], pre["episodes"], DEMO_SEED + 100_000 * seed, cfg["env_kwargs"], workers
+    )
+    losses = warm_start(model, venv, demos, pre["epochs"], pre["learning_rate"], seed=seed)
+    record = {
+        "policy": pre["policy"],
+        "episodes": pre["episodes"],
+        "demo_steps": demos.steps,
+        "demo_success_rate": float(demos.successes.mean()),
+        **losses,
+        "seconds": round(time.perf_counter() - t0, 1),
+    }
+    (run / PRETRAIN_RECORD).write_text(yaml.safe_dump(record, sort_keys=False))
+
+
+def _interface(env_kwargs: dict[str, Any], env_id: str) -> dict[str, Any]:
+    """The policy interface env kwargs of task ``env_id`` (``POLICY_INTERFACE``), its defaults filled in."""
+    cls = env_class(env_id)
+    defaults = cls.kwarg_defaults()
+    return {key: env_kwargs.get(key, defaults[key]) for key in cls.POLICY_INTERFACE}
+
+
+#: interface env kwargs a fine-tune may change from its source's: a symmetric policy's critic may grow the
+#: critic's inputs (``pps_agents.ppo.asymmetric``); its actor reads the same observation entries
+GROWABLE_INTERFACE = {"critic_observation": (False, True)}
+
+
+def check_init_from(cfg: dict[str, Any], env_id: str) -> SavedRun:
+    """The :class:`~pps_agents.runs.SavedRun` of ``cfg``'s ``init_from``; ``ValueError`` when there is
+    none, or when it was trained with other policy interface env kwargs (``POLICY_INTERFACE``)."""
+    source = cfg["init_from"]
+    saved = find_run(source)
+    theirs_residual = trained_residual(saved)
+    if theirs_residual != cfg.get("residual"):
+        raise ValueError(
+            f"init_from {source!r} was trained with residual={theirs_residual!r}, this config has "
+            f"{cfg.get('residual')!r}: a policy's actions mean what they meant in training"
+        )
+    theirs, mine = _interface(trained_env_kwargs(source), env_id), _interface(cfg["env_kwargs"], env_id)
+    for key in theirs:
+        if theirs[key] != mine[key] and GROWABLE_INTERFACE.get(key) != (theirs[key], mine[key]):
+            raise ValueError(
+                f"init_from {source!r} was trained with env_kwargs.{key}={theirs[key]!r}, this config has "
+                f"{mine[key]!r}: a policy's actions mean what they meant in training"
+            )
+    return saved
+
+
+def _init_from(model: Any, venv: Any, source: str, saved: SavedRun, run: Path) -> None:
+    """Start from the saved policy ``source`` (``init_from``, found as ``saved`` by :func:`check_init_from`;
+    rl-zoo3's ``--trained-agent``): its network parameters and its observation and return normalisation;
+    this config's hyperparameters, envs and budget stay."""
+    symmetric = _symmetric_source(model, saved)
+    try:
+        if symmetric is not None:
+            grow_critic_inputs(model.policy, symmetric["policy"], symmetric.get("policy.optimizer"))
+        else:
+            model.set_parameters(str(saved.model), exact_match=True, device="cpu")
+    except (RuntimeError, ValueError) as exc:  # another network shape or observation size
+        raise ValueError(f"init_from {source!r} does not fit this config's policy: {exc}") from exc
+    if isinstance(venv, VecNormalize):
+        if saved.vecnormalize is None:
+            raise ValueError(f"init_from {source!r} has no vecnormalize.pkl, and this config normalises")
+        with saved.vecnormalize.open("rb") as f:
+            stats = pickle.load(f)
+        venv.obs_rms, venv.ret_rms = stats.obs_rms, stats.ret_rms
+        if symmetric is not None:
+            _grow_statistics(venv)
+    record = {
+        "init_from": source,
+        "model": str(saved.model.resolve()),
+        "model_sha256": hashlib.sha256(saved.model.read_bytes()).hexdigest(),  # names the source once it is gone
+        "source_env_steps": source_env_steps(source),
+        "env_kwargs": trained_env_kwargs(source),
+    }
+    (run / INIT_RECORD).write_text(yaml.safe_dump(record, sort_keys=False))
+
+
+def _symmetric_source(model: Any, saved: SavedRun) -> dict[str, Any] | None:
+    """The saved parameters (``policy``, ``policy.optimizer``) when ``model`` is an asymmetric policy started
+    from a symmetric one on its actor's entries, whose critic then grows
+    (:func:`~pps_agents.ppo.asymmetric.grow_critic_inputs`); None otherwise."""
+    if not isinstance(model.policy, AsymmetricActorCriticPolicy):
+        return None
+    data, params, _ = load_from_zip_file(str(saved.model), device="cpu")
+    assert data is not None and params is not None, f"{saved.model} holds no model"
+    return params if tuple(data["observation_space"].shape) == (model.policy.actor_inputs,) else None
+
+
+def _grow_statistics(venv: Any) -> None:
+    """Widen the source's observation normalisation (loaded into ``venv``) to the critic's entries, from their
+    layout bounds (:func:`~pps_agents.ppo.asymmetric.grow_observation_statistics`)."""
+    space, rms = venv.observation_space, venv.obs_rms
+    actor = rms.mean.shape[0]
+    mean, var = grow_observation_statistics(rms.mean, rms.var, space.low[actor:], space.high[actor:])
+    grown = RunningMeanStd(shape=mean.shape)
+    grown.mean, grown.var, grown.count = mean, var, rms.count
+    venv.obs_rms = grown
+
+
+def _policy(cfg: dict[str, Any], env_id: str) -> tuple[Any, dict[str, Any] | None]:
+    """SB3's policy argument and ``policy_kwargs`` for ``cfg``'s ``policy``: ``MlpPolicy`` as it is, or the
+    asymmetric policy with ``actor_inputs`` the size of the task's policy observation (``Task.layout()``)."""
+    kwargs = dict(cfg["policy_kwargs"]) or None
+    if cfg["policy"] != ASYMMETRIC_POLICY:
+        return cfg["policy"], kwargs
+    if "critic_observation" not in env_class(env_id).kwarg_names():
+        raise ValueError(f"policy AsymmetricMlpPolicy needs a task env with critic_observation; {env_id} has none")
+    return AsymmetricActorCriticPolicy, {**(kwargs or {}), "actor_inputs": actor_inputs(env_id)}
+
+
+@dataclass
+class TrainingRun:
+    """A prepared run: the model on its training VecEnv, the evaluation VecEnv, the callbacks and the
+    env steps still to go (``n_timesteps`` minus demonstrations minus steps already trained)."""
+
+    run: Path
+    model: Any
+    venv: Any
+    eval_env: Any
+    callbacks: list[Any]
+    remaining: int
+    resume: bool
+
+    @property
+    def eval_callback(self) -> TaskEvalCallback:
+        """The run's ``TaskEvalCallback`` (its ``eval_seconds`` is the time spent evaluating)."""
+        return next(cb for cb in self.callbacks if isinstance(cb, TaskEvalCallback))
+
+
+def prepare(
+    cfg: dict[str, Any],
+    run: Path,
+    seed: int,
+    env_id: str,
+    resume: bool = False,
+    env_wrapper: Callable[[Any], Any] | None = None,
+    on_evaluation: Callable[[Any], None] | None = None,
+) -> TrainingRun:
+    """Build (or load, with ``resume``) the model, its envs and callbacks, and run the warm start.
+
+    ``env_wrapper`` wraps every training and evaluation env (outermost, after ``Monitor``);
+    ``on_evaluation`` gets each evaluation's :class:`~pps_agents.callbacks.EvalRecord`; ``env_id`` is
+    the task trained.
+    """
+    cfg = validate_train_config(cfg, env_id)
+    if cfg.get("curriculum") and not hasattr(env_class(env_id), "set_difficulty"):
+        raise ValueError(f"curriculum must be null for {env_id}: its env has no difficulty to raise (set_difficulty)")
+    # the saved policy to start from, checked before anything is built or written
+    init_run = check_init_from(cfg, env_id) if cfg.get("init_from") and not resume else None
+    torch.set_num_threads(cfg.get("torch_threads") or learner_threads(_stepping_processes(cfg)))
+    run.mkdir(parents=True, exist_ok=True)
+    venv, eval_env = _vec_envs(cfg, seed, env_id, env_wrapper)
+    if resume:
+        ckpt, stats = latest_checkpoint(run)
+        if stats is not None and isinstance(venv, VecNormalize):
+            venv = VecNormalize.load(str(stats), venv.venv)
+        model = PPO.load(
+            str(ckpt), env=venv, tensorboard_log=str(run / "tb"), seed=seed, custom_objects=legacy_policy_class(ckpt)
+        )
+    else:
+        write_run_config(run, env_id, cfg, seed)
+        policy, policy_kwargs = _policy(cfg, env_id)
+        model = PPO(
+            policy,
+            venv,
+            seed=seed,
+            policy_kwargs=policy_kwargs,
+            tensorboard_log=str(run / "tb"),
+            verbose=0,
+            device="cpu",
+            **hyperparameters(cfg["hyperparameters"]),
+        )
+        if cfg.get("pretrain"):
+            _pretrain(model, venv, cfg, run, seed, env_id)
+        if init_run is not None:
+            _init_from(model, venv, cfg["init_from"], init_run, run)
+    remaining = max(cfg["n_timesteps"] - demo_steps(run) - model.num_timesteps, 0)
+    callbacks = _callbacks(cfg, run, eval_env, on_evaluation)
+    return TrainingRun(run, model, venv, eval_env, callbacks, remaining, resume)
+
+
+def learn(prepared: TrainingRun, progress_bar: bool = True, extra_callbacks: list[Any] | None = None) -> Path:
+    """Train a prepared run for its remaining steps and save it (also on Ctrl-C); closes its envs and
+    returns the path of the saved model. ``extra_callbacks`` run after the run's own."""
+    model, venv, run = prepared.model, prepared.venv, prepared.run
+    interrupted = False
+    try:
+        model.learn(
+            total_timesteps=prepared.remaining,
+            callback=[*prepared.callbacks, *(extra_callbacks or [])],
+            reset_num_timesteps=not prepared.resume,
+            progress_bar=progress_bar,
+            tb_log_name="ppo",
+        )
+    except KeyboardInterrupt:
+        interrupted = True
+    finally:
+        model.save(str(run / MODEL))
+        if isinstance(venv, VecNormalize):
+            venv.save(str(run / VECNORMALIZE))
+        venv.close()
+        prepared.eval_env.close()
+    if interrupted:
+        print(f"interrupted: saved {run / MODEL} at {model.num_timesteps} steps; resume with --resume {run}")
+    return run / MODEL
+
+
+def train(
+    cfg: dict[str, Any], run: Path, seed: int, env_id: str, resume: bool = False, progress_bar: bool = True
+) -> Path:
+    """Train (or resume) task ``env_id`` with the training config ``cfg`` into ``run``; returns the path of
+    the saved model."""
+    return learn(prepare(cfg, run, seed, env_id, resume), progress_bar)
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Console entry point ``pps-train``."""
+    parser = argparse.ArgumentParser(prog="pps-train", description="PPO on a PPS task (the config's env id)")
+    parser.add_argument("--config", type=Path, default=DEFAULT_CONFIG, help="rl-zoo3 style YAML")
+    parser.add_argument("--run-dir", type=Path, help="output folder (default runs/ppo_insert_<time>_s<seed>)")
+    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--n-timesteps", type=int)
+    parser.add_argument("--n-envs", type=int)
+    parser.add_argument("--vec-env", choices=list(VEC_ENVS))
+    parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="override a config key")
+    parser.add_argument("--resume", type=Path, metavar="RUN_DIR", help="continue a run from its last checkpoint")
+    parser.add_argument("--no-progress", action="store_true", help="no progress bar")
+    args = parser.parse_args(argv)
+    try:
+        if args.resume:
+            env_id, cfg, saved_seed = read_run_config(args.resume / CONFIG)
+            seed, run = args.seed if saved_seed is None else saved_seed, args.resume
+        else:
+            env_id = config_env_id(args.config)
+            cfg, seed = load_train_config(args.config, env_id), args.seed
+            name = env_id.split("-")[1].lower()
+            run = args.run_dir or Path("runs") / f"ppo_{name}_{time.strftime('%Y%m%d-%H%M%S')}_s{seed}"
+        overrides = list(args.set)
+        for key, value in (("n_timesteps", args.n_timesteps), ("n_envs", args.n_envs), ("vec_env", args.vec_env)):
+            if value is not None:
+                overrides.append(f"{key}={value}")
+        cfg = apply_overrides(cfg, overrides, env_id)
+    except (ValueError, FileNotFoundError) as exc:
+        parser.error(str(exc))
+    if args.resume:
+        write_run_config(run, env_id, cfg, seed)
+    t0 = time.perf_counter()
+    try:
+        path = train(cfg, run, seed, env_id, resume=bool(args.resume), progress_bar=not args.no_progress)
+    except ValueError as exc:
+        parser.error(str(exc))
+    print(f"saved {path} ({time.perf_counter() - t0:.0f} s)")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,216 @@
+"""Scripted shape policies for PPS-Insert-v0, built on the analytic core.
+
+All three position the peg tip with the core's inverse kinematics (the tip is reached by tilting),
+insert along the estimated hole axis with a force-limited descent and a lateral admittance (the tip
+target moves along the measured lateral contact force), and differ only in the base shape:
+
+- ``stiff``: delta held at 60 deg (star shape) throughout;
+- ``compliant``: delta held near the singular shape (3 deg) throughout;
+- ``switch``: 60 deg in free space, 3 deg from the first contact (F/T force along the hole axis
+  above 1.5 N) on;
+- ``early_switch``: 60 deg in free space, 3 deg from the approach height on (4 mm above the hole top):
+  it descends from there only once the shape has arrived, so the peg touches in the compliant shape, and
+  its lateral admittance yields 3.3 times as readily. Both were tuned on development seeds 2400-2439
+  (``docs/results/admittance_dev/``) to lower the peak contact force, which is the peg pressing sideways
+  against the chamfer and the wall (the admittance relieves it) and a shape still turning when the peg
+  touches. The three reference policies keep the gain of every figure before it.
+"""
+
+from __future__ import annotations
+
+import argparse
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+from numpy.typing import NDArray
+
+from pps_gym.core import InfeasiblePoseError, inverse_position, tool_inverse
+from pps_gym.core.checks import check_range
+from pps_gym.core.rotations import euler_zyx
+from pps_gym.envs import OBS_LAYOUT
+from pps_gym.envs.thresholds import COMPLIANT_TARGET, STAR_SHAPE
+from pps_gym.sim import LEGACY_SIM_CONFIG
+
+from .base import Observation, ScriptedBase
+
+__all__ = ["POLICIES", "InsertScriptedPolicy", "height_above_hole_estimate", "sensed_contact"]
+
+Array = NDArray[np.float64]
+STIFF, COMPLIANT = STAR_SHAPE, COMPLIANT_TARGET  # rad: the shapes the scripted policies hold
+POLICIES = ("stiff", "compliant", "switch", "early_switch")
+APPROACH_HEIGHT = 0.004  # m above the hole top before descending
+DESCENT_SPEED = 0.008  # m/s along the hole axis
+FINAL_DEPTH = 0.022  # m
+SENSED_CONTACT_FORCE = 1.5  # N along the hole axis on the F/T sensor: the scripted policies sense contact
+PUSH_FORCE = 30.0  # N: descend only below it
+RETREAT_FORCE = 40.0  # N: back off above it
+ADMITTANCE = 6e-5  # m per N per control step, lateral: stiff, compliant and switch
+EARLY_ADMITTANCE = 2e-4  # m per N per control step, lateral: early_switch
+ADMITTANCE_RANGE = (0.0, 1e-3)  # m per N per control step; above about 5e-4 the target chases the noise
+SETTLE = 8  # control steps to wait above the hole for the lateral error to settle
+SHAPE_SETTLED = 0.02  # rad: early_switch descends from the approach height once delta is this close to its target
+
+
+def _get(obs: Observation, name: str) -> Array:
+    return OBS_LAYOUT.read(obs, name)
+
+
+def sensed_contact(obs: Observation) -> tuple[Array, Array]:
+    """From an observation: the contact force on the peg (N, world frame; the F/T sensor reads the reaction,
+    in the MP frame) and the estimated hole axis (unit, world frame, out of the hole) (3,) each."""
+    f_ext = -(euler_zyx(*_get(obs, "mp_orientation_estimate")) @ _get(obs, "force"))
+    tilt = _get(obs, "hole_tilt_estimate")
+    return f_ext, euler_zyx(tilt[0], tilt[1], 0.0)[:, 2]
+
+
+def height_above_hole_estimate(obs: Observation) -> float:
+    """From an observation: the estimated tip's height above the estimated hole top, along z (m)."""
+    return -float(_get(obs, "tip_to_hole_estimate")[2])
+
+
+class InsertScriptedPolicy(ScriptedBase):
+    """Callable ``policy(obs) -> action`` with state; call :meth:`reset` with the first observation."""
+
+    kinds = POLICIES
+
+    def __init__(self, kind: str, env: Any, *, admittance: float | None = None) -> None:
+        """``admittance``: lateral admittance gain (m per N per control step, in ``ADMITTANCE_RANGE``);
+        None for the kind's own (``EARLY_ADMITTANCE`` for ``early_switch``, else ``ADMITTANCE``)."""
+        super().__init__(kind, env)
+        self.tool = env.unwrapped.robot.tool_offset.copy()
+        if admittance is None:
+            admittance = EARLY_ADMITTANCE if kind == "early_switch" else ADMITTANCE
+        self.admittance = check_range("admittance", admittance, *ADMITTANCE_RANGE)
+
+    def reset(self, obs: Observation) -> None:
+        self.start(float(_get(obs, "delta")[0]))
+        self.q = np.array([float(_get(obs, "mp_position_estimate")[2]), 0.0, 0.0])
+        self.h: float | None = None  # height of the tip target above the hole top along the axis
+        self.shift = np.zeros(3)  # lateral admittance offset of the tip target, m
+        self.contact = False
+        self.waited = 0
+
+    def shape_target(self) -> float:
+        if self.kind == "stiff":
+            return STIFF
+        if self.kind == "compliant":
+            return COMPLIANT
+        if self.kind == "early_switch":
+            return COMPLIANT if self.contact or (self.h is not None and self.h <= APPROACH_HEIGHT) else STIFF
+        return COMPLIANT if self.contact else STIFF
+
+    def __call__(self, obs: Observation) -> NDArray[np.float32]:
+        f_ext, axis = sensed_contact(obs)
+        force = float(np.linalg.norm(f_ext))
+        hole = _get(obs, "hole_position_estimate")
+        # the hole pushes back along its axis; disturbances are lateral
+        touching = float(f_ext @ axis) > SENSED_CONTACT_FORCE
+        self.contact |= touching
+        rel = _get(obs, "tip_to_hole_estimate") - self.shift  # target axis minus estimated tip
+        if self.h is None:
+            self.h = float(-(rel @ axis))  # start where the tip is
+        lateral = float(np.linalg.norm(rel - (rel @ axis) * axis))
+        if touching:
+            self.shift += self.admittance * (f_ext - (f_ext @ axis) * axis)
+        delta = float(_get(obs, "delta")[0])
+        self.descend(force, lateral, delta)
+        target = hole + self.shift + self.h * axis
+        design = self.design.with_shape(delta=max(delta, 1e-3))
+        try:
+            self.q = tool_inverse(design, self.tool, target, guess=self.q)
+            l_des = np.asarray(inverse_position(design, *self.q))
+        except InfeasiblePoseError:
+            l_des = self.l_cmd
+        return self.action(l_des, self.shape_target())
+
+    def descend(self, force: float, lateral: float, delta: float) -> None:
+        """Move the tip target's height ``self.h`` (m): fast to the approach height, then (once the lateral
+        error has settled and, for ``early_switch``, the shape has arrived) down at the descent speed
+        while the contact force (N) is below ``PUSH_FORCE``, up when it is above ``RETREAT_FORCE``."""
+        assert self.h is not None
+        below = self.h < APPROACH_HEIGHT
+        shaped = self.kind != "early_switch" or abs(delta - self.shape_target()) < SHAPE_SETTLED
+        if self.h > APPROACH_HEIGHT:
+            self.h = max(APPROACH_HEIGHT, self.h - 2 * DESCENT_SPEED * self.dt)
+        elif force > RETREAT_FORCE:
+            self.h += 0.5 * DESCENT_SPEED * self.dt
+        elif force < PUSH_FORCE and (below or (shaped and (lateral < 5e-4 or self.waited >= SETTLE))):
+            self.h = max(-FINAL_DEPTH, self.h - DESCENT_SPEED * self.dt)
+        else:
+            self.waited += 1
+
+
+def run_episodes(
+    kind: str, episodes: int, seed: int = 10_000, env_kwargs: dict[str, Any] | None = None
+) -> list[dict[str, float]]:
+    """Run ``episodes`` seeded episodes (seeds seed, seed + 1, ...) of a scripted policy."""
+    env = gym.make("PPS-Insert-v0", **(env_kwargs or {}))
+    policy = InsertScriptedPolicy(kind, env)
+    rows = []
+    try:
+        for ep in range(episodes):
+            obs, info = env.reset(seed=seed + ep)
+            policy.reset(obs)
+            steps = 0
+            while True:
+                obs, _, terminated, truncated, info = env.step(policy(obs))
+                steps += 1
+                if terminated or truncated:
+                    break
+            rows.append(
+                {
+                    "success": float(info["is_success"]),
+                    "peak_force": info["peak_contact_force"],
+                    "positioning_error": info["positioning_error"],
+                    "steps": float(steps),
+                    "damaged": float(info["contact_force"] > env.get_wrapper_attr("damage_force")),
+                }
+            )
+    finally:
+        env.close()
+    return rows
+
+
+def summary_table(results: dict[str, list[dict[str, float]]]) -> str:
+    """Markdown table of success rate, forces and free-space positioning error per policy."""
+    lines = [
+        "| policy | episodes | success | mean peak force (N) | max peak force (N) | free-space positioning error (mm) "
+        "| damaged |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    for kind, rows in results.items():
+        col = {k: np.array([r[k] for r in rows]) for k in rows[0]}
+        lines.append(
+            f"| {kind} | {len(rows)} | {col['success'].mean():.1%} | {col['peak_force'].mean():.1f} | "
+            f"{col['peak_force'].max():.1f} | {col['positioning_error'].mean() * 1e3:.2f} | "
+            f"{col['damaged'].mean():.1%} |"
+        )
+    return "\n".join(lines)
+
+
+def main(argv: list[str] | None = None) -> int:
+    """``python -m pps_agents.scripted.insert --episodes 200``: evaluate the scripted policies."""
+    parser = argparse.ArgumentParser(prog="python -m pps_agents.scripted.insert", description="scripted shape policies")
+    parser.add_argument("--episodes", type=int, default=200)
+    parser.add_argument("--seed", type=int, default=10_000)
+    parser.add_argument("--policies", nargs="+", default=list(POLICIES), choices=POLICIES)
+    parser.add_argument(
+        "--physics",
+        choices=["default", "legacy"],
+        default="default",
+        help="the env's physics: the default SimConfig or pps_gym.sim.LEGACY_SIM_CONFIG (1 ms steps, 0.5 kg links)",
+    )
+    args = parser.parse_args(argv)
+    if args.episodes < 1:
+        parser.error(f"--episodes must be >= 1, got {args.episodes}")
+    env_kwargs = {}
+    if args.physics == "legacy":
+        env_kwargs["sim_config"] = LEGACY_SIM_CONFIG
+    results = {kind: run_episodes(kind, args.episodes, args.seed, env_kwargs) for kind in args.policies}
+    print(summary_table(results))
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,363 @@
+"""Seed and configuration sweeps on Ray Tune: ``pps-sweep SWEEP.yaml --out DIR [--address ADDR] [--resume]``.
+
+A sweep file (``configs/sweeps/*.yaml``) names a base training config, named ``variants`` (each a set of
+``pps-train --set`` overrides), a ``grid`` and a ``random`` search over any training-config key, the
+``seeds``, the per-trial budget ``n_timesteps``, ``cpus_per_trial``, ``max_failures`` and the final
+``evaluation`` (episodes, first held-out seed). Every (configuration, seed) is one Tune trial, and every
+trial is an ordinary pps-train run in ``DIR/runs/<configuration>_s<seed>`` (resolved config, model,
+normalisation, eval log, TensorBoard) that reports to Tune at each evaluation and, at the end, the
+final evaluation of its policy on the held-out seeds (``final_eval.csv``). The driver only schedules
+(Tune, state in ``DIR/tune``), evaluates the scripted policies once on the same seeds (as a Ray task)
+and aggregates (:mod:`pps_agents.sweep.report`: ``DIR/summary.md``, ``summary.csv``, plots).
+
+Without ``--address`` (or ``RAY_ADDRESS``) Ray starts embedded on this machine; with it, the trials go
+to that cluster (``ray start --head``; ``DIR`` must be on storage that every node sees). A failed trial
+is retried up to ``max_failures`` times and resumes from its newest checkpoint; Ctrl-C stops the sweep
+and ``--resume`` continues it.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import itertools
+import os
+import re
+import sys
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from pps_gym.envs.config_io import load_mapping
+
+from ..evaluation.rollouts import evaluate, write_episodes
+from ..ppo.config import apply_overrides, config_env_id, load_train_config
+from ..ppo.pretrain import DEMO_SEED
+from ..ppo.train import learn, prepare
+from ..resources import package_path
+from ..runs import EVAL_LOG, latest_checkpoint
+from ..tasks import task
+from .report import write_summary
+
+__all__ = ["SweepSpec", "FinalEvaluation", "load_sweep", "run_trial", "run_sweep", "main"]
+
+_KEYS = {
+    "base_config",
+    "n_timesteps",
+    "seeds",
+    "variants",
+    "grid",
+    "random",
+    "samples",
+    "cpus_per_trial",
+    "max_failures",
+    "evaluation",
+    "baseline",
+}
+_DISTRIBUTIONS = ("uniform", "loguniform", "choice", "randint")
+
+
+@dataclass(frozen=True)
+class FinalEvaluation:
+    """The held-out evaluation of each trial's final policy: ``episodes`` seeds from ``seed``."""
+
+    episodes: int = 200
+    seed: int = 3_000_000
+
+
+@dataclass(frozen=True)
+class SweepSpec:
+    """A validated sweep file (see the module docstring); ``base_config`` is resolved to a path."""
+
+    base_config: str
+    n_timesteps: int
+    seeds: tuple[int, ...]
+    variants: dict[str, dict[str, Any]] = field(default_factory=lambda: {"default": {}})
+    grid: dict[str, list[Any]] = field(default_factory=dict)
+    random: dict[str, dict[str, list[Any]]] = field(default_factory=dict)
+    samples: int = 1
+    cpus_per_trial: int = 1
+    max_failures: int = 1
+    evaluation: FinalEvaluation = field(default_factory=FinalEvaluation)
+    baseline: str | None = None
+
+    def labels(self) -> list[str]:
+        """The configurations' labels: variant names, with the grid's values (random draws are added
+        per trial)."""
+        out = []
+        for name in self.variants:
+            for combo in itertools.product(*self.grid.values()):
+                out.append(label(name, dict(zip(self.grid, combo, strict=True))))
+        return out
+
+
+def label(variant: str, values: dict[str, Any]) -> str:
+    """``variant`` followed by ``key=value`` for each searched key."""
+    return ",".join([variant, *(f"{k}={v}" for k, v in values.items())])
+
+
+def slug(text: str) -> str:
+    """A folder name for a label."""
+    return re.sub(r"[^A-Za-z0-9_.=,-]+", "_", text)[:120]
+
+
+def _int(name: str, value: Any, low: int, high: int) -> int:
+    if isinstance(value, bool) or not isinstance(value, int) or not low <= value <= high:
+        raise ValueError(f"{name} must be an integer in [{low}, {high}], got {value!r}")
+    return value
+
+
+def load_sweep(path: str | Path) -> SweepSpec:
+    """Read and validate a sweep file; errors name the key and what is allowed."""
+    data = load_mapping(path, _KEYS, required=("base_config", "n_timesteps", "seeds"))
+    base = Path(data["base_config"])
+    if not base.is_absolute() and not base.exists():
+        base = package_path("configs", str(base))
+    if not base.exists():
+        raise ValueError(f"base_config {data['base_config']!r} is neither a file nor one of the package's configs")
+    seeds = data["seeds"]
+    if not isinstance(seeds, list) or not seeds or len(set(seeds)) != len(seeds):
+        raise ValueError(f"seeds must be a non-empty list of distinct integers, got {seeds!r}")
+    variants = data.get("variants") or {"default": {}}
+    if not isinstance(variants, dict) or not all(isinstance(v, dict | type(None)) for v in variants.values()):
+        raise ValueError(f"variants must map names to mappings of overrides, got {variants!r}")
+    grid = data.get("grid") or {}
+    if not isinstance(grid, dict) or not all(isinstance(v, list) and v for v in grid.values()):
+        raise ValueError(f"grid must map config keys to non-empty lists of values, got {grid!r}")
+    random = data.get("random") or {}
+    for key, dist in random.items():
+        if not (isinstance(dist, dict) and len(dist) == 1 and next(iter(dist)) in _DISTRIBUTIONS):
+            raise ValueError(f"random.{key} must be one of {{{', '.join(_DISTRIBUTIONS)}: [...]}}, got {dist!r}")
+    evaluation = data.get("evaluation") or {}
+    if not isinstance(evaluation, dict) or set(evaluation) - {"episodes", "seed"}:
+        raise ValueError(f"evaluation must be a mapping with keys episodes and seed, got {evaluation!r}")
+    spec = SweepSpec(
+        base_config=str(base),
+        n_timesteps=_int("n_timesteps", data["n_timesteps"], 1, 10**9),
+        seeds=tuple(_int("seeds[]", s, 0, 10_000) for s in seeds),
+        variants={str(k): dict(v or {}) for k, v in variants.items()},
+        grid={str(k): list(v) for k, v in grid.items()},
+        random={str(k): dict(v) for k, v in random.items()},
+        samples=_int("samples", data.get("samples", 1), 1, 10_000),
+        cpus_per_trial=_int("cpus_per_trial", data.get("cpus_per_trial", 1), 1, 1024),
+        max_failures=_int("max_failures", data.get("max_failures", 1), 0, 100),
+        evaluation=FinalEvaluation(
+            _int("evaluation.episodes", evaluation.get("episodes", 200), 1, 10**6),
+            _int("evaluation.seed", evaluation.get("seed", 3_000_000), 0, 2**31 - 1 - 10**6),
+        ),
+        baseline=data.get("baseline"),
+    )
+    first = {k: v[0] for k, v in spec.grid.items()}
+    for name in spec.variants:  # every variant and every grid value must make a valid training config
+        trial_config(spec, spec.variants[name], first)
+        for key, values in spec.grid.items():
+            for value in values:
+                trial_config(spec, spec.variants[name], {**first, key: value})
+    if spec.baseline is not None and spec.baseline not in spec.labels():
+        raise ValueError(f"baseline {spec.baseline!r} is not one of the configurations {spec.labels()}")
+    check_seeds_disjoint(spec)
+    return spec
+
+
+def trial_config(spec: SweepSpec, overrides: dict[str, Any], searched: dict[str, Any]) -> dict[str, Any]:
+    """The validated pps-train config of one trial: the base config, the variant's and the searched
+    overrides, the sweep's budget, and a vector env that stays inside ``cpus_per_trial`` CPUs (in the
+    trial's own process with one CPU; unpinned workers with more, since trials share the machine)."""
+    items = [f"{k}={yaml.safe_dump(v, default_flow_style=True).strip()}" for k, v in {**overrides, **searched}.items()]
+    items = [i.removesuffix("\n...") for i in items]
+    cpus = spec.cpus_per_trial
+    items += [f"n_timesteps={spec.n_timesteps}", "torch_threads=1"]
+    if cpus == 1:
+        items += ["vec_env=dummy", "vec_env_kwargs=null"]
+    else:
+        items += ["vec_env=pinned", f"vec_env_kwargs={{n_workers: {cpus}, pin_cpus: false}}"]
+    return apply_overrides(load_train_config(spec.base_config), items, config_env_id(spec.base_config))
+
+
+def check_seeds_disjoint(spec: SweepSpec) -> None:
+    """The held-out evaluation seeds must not be training, training-evaluation or demonstration seeds."""
+    first, n = spec.evaluation.seed, spec.evaluation.episodes
+    cfg = load_train_config(spec.base_config)
+    used = [("training evaluation", cfg["eval_seed"], cfg["eval_episodes"])]
+    for seed in spec.seeds:
+        used.append((f"training (seed {seed})", seed, cfg["n_envs"]))
+        episodes = (cfg.get("pretrain") or {}).get("episodes", 0) or 300
+        used.append((f"demonstrations (seed {seed})", DEMO_SEED + 100_000 * seed, episodes))
+    for what, start, count in used:
+        if start < first + n and first < start + count:
+            raise ValueError(
+                f"evaluation seeds {first}-{first + n - 1} overlap the {what} seeds {start}-{start + count - 1}; "
+                "choose another evaluation.seed"
+            )
+
+
+def _report_evaluation(record: Any) -> None:
+    from ray import tune
+
+    tune.report({**asdict(record), "phase": "training"})
+
+
+def run_trial(config: dict[str, Any], spec: dict[str, Any], out: str) -> None:
+    """One trial: an ordinary pps-train run (resumed from its newest checkpoint after a failure or an
+    interrupted sweep), then the final evaluation of its policy on the held-out seeds."""
+    import ray
+    from ray import tune
+
+    sweep = _spec_from_dict(spec)
+    searched = dict(config.get("grid", {}), **config.get("random", {}))
+    name = label(config["variant"], searched)
+    run = Path(out) / "runs" / f"{slug(name)}_s{config['seed']}"
+    cfg = trial_config(sweep, sweep.variants[config["variant"]], searched)
+    env_id = config_env_id(sweep.base_config)
+    final = run / "final_eval.csv"
+    run.mkdir(parents=True, exist_ok=True)
+    (run / "trial.yaml").write_text(yaml.safe_dump({"configuration": name, "seed": config["seed"]}))
+    if not final.exists():
+        try:
+            latest_checkpoint(run)
+            resume = True
+        except FileNotFoundError:
+            resume = False
+            (run / EVAL_LOG).unlink(missing_ok=True)  # a restart from scratch starts a fresh log
+        prepared = prepare(cfg, run, config["seed"], env_id, resume=resume, on_evaluation=_report_evaluation)
+        learn(prepared, progress_bar=False)
+        evaluation = sweep.evaluation
+        rows = evaluate(env_id, [str(run)], evaluation.episodes, evaluation.seed, workers=sweep.cpus_per_trial)
+        write_episodes(rows, final)
+    with open(final) as fh:
+        rows = list(csv.DictReader(fh))
+    tune.report(
+        {
+            "phase": "final",
+            "configuration": name,
+            "run_dir": str(run),
+            "node": ray.get_runtime_context().get_node_id(),
+            "final_success": sum(r["success"] == "True" for r in rows) / len(rows),
+            "final_peak_force": sum(float(r.get("peak_force", "nan")) for r in rows) / len(rows),
+        }
+    )
+
+
+def _spec_from_dict(data: dict[str, Any]) -> SweepSpec:
+    data = dict(data)
+    data["seeds"] = tuple(data["seeds"])
+    data["evaluation"] = FinalEvaluation(**data["evaluation"])
+    return SweepSpec(**data)
+
+
+def _param_space(spec: SweepSpec) -> dict[str, Any]:
+    from ray import tune
+
+    samplers = {"uniform": tune.uniform, "loguniform": tune.loguniform, "randint": tune.randint}
+    random = {}
+    for key, dist in spec.random.items():
+        ((kind, args),) = dist.items()
+        random[key] = tune.choice(args) if kind == "choice" else samplers[kind](*args)
+    return {
+        "variant": tune.grid_search(list(spec.variants)),
+        "grid": {k: tune.grid_search(v) for k, v in spec.grid.items()},
+        "random": random,
+        "seed": tune.grid_search(list(spec.seeds)),
+    }
+
+
+def _tuner(spec: SweepSpec, out: Path, resume: bool, trainable: Any) -> Any:
+    from ray import tune
+
+    fn = tune.with_resources(
+        tune.with_parameters(trainable, spec=asdict(spec), out=str(out)), {"cpu": spec.cpus_per_trial}
+    )
+    state = out / "tune"
+    if resume:
+        if not tune.Tuner.can_restore(str(state)):
+            raise ValueError(f"nothing to resume in {state}: run the sweep without --resume first")
+        return tune.Tuner.restore(str(state), trainable=fn, resume_unfinished=True, resume_errored=True)
+    if state.exists():
+        raise ValueError(f"{state} holds a sweep already: continue it with --resume, or choose another --out")
+    return tune.Tuner(
+        fn,
+        param_space=_param_space(spec),
+        tune_config=tune.TuneConfig(num_samples=spec.samples),
+        run_config=tune.RunConfig(
+            name="tune",
+            storage_path=str(out),
+            failure_config=tune.FailureConfig(max_failures=spec.max_failures),
+            verbose=1,
+        ),
+    )
+
+
+def _scripted(spec: SweepSpec, out: Path) -> Path:
+    """The task's scripted policies on the held-out seeds, once per sweep, as a Ray task (kept on resume)."""
+    import ray
+
+    path = out / "scripted_eval.csv"
+    if path.exists():
+        return path
+    env_id = config_env_id(spec.base_config)
+    remote = ray.remote(num_cpus=spec.cpus_per_trial)(evaluate)
+    policies = list(task(env_id).policies)
+    first, episodes, cpus = spec.evaluation.seed, spec.evaluation.episodes, spec.cpus_per_trial
+    rows = ray.get(remote.remote(env_id, policies, episodes, first, workers=cpus))
+    write_episodes(rows, path)
+    return path
+
+
+def unfinished_trials(results: Any) -> list[Any]:
+    """The trials of a ``ResultGrid`` that errored or stopped (e.g. by Ctrl-C) before their final report."""
+    return [r for r in results if r.error is not None or (r.metrics or {}).get("phase") != "final"]
+
+
+def run_sweep(
+    spec: SweepSpec, out: Path, address: str | None = None, resume: bool = False, trainable: Any = run_trial
+) -> Any:
+    """Run (or ``resume``) the sweep into ``out`` on embedded Ray or the cluster at ``address``; returns
+    Tune's ``ResultGrid``. ``trainable`` is the trial function (``run_trial``). The scripted policies are
+    evaluated only once every trial has finished, so an interrupted sweep stops at once."""
+    import ray
+
+    out = out.resolve()
+    out.mkdir(parents=True, exist_ok=True)
+    address = address or os.environ.get("RAY_ADDRESS")
+    ray.init(address=address, include_dashboard=False, log_to_driver=False, ignore_reinit_error=True)
+    try:
+        tuner = _tuner(spec, out, resume, trainable)
+        (out / "sweep.yaml").write_text(yaml.safe_dump(asdict(spec), sort_keys=False))
+        results = tuner.fit()
+        if not unfinished_trials(results):  # fit() also returns normally after Ctrl-C
+            _scripted(spec, out)
+    finally:
+        ray.shutdown()
+    return results
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Console entry point ``pps-sweep``."""
+    parser = argparse.ArgumentParser(prog="pps-sweep", description="seed and configuration sweeps on Ray Tune")
+    parser.add_argument("sweep", type=Path, help="sweep file, e.g. configs/sweeps/seeds.yaml")
+    parser.add_argument("--out", type=Path, required=True, help="sweep folder (runs/, tune/, summary.md)")
+    parser.add_argument("--address", help="Ray cluster address (default: RAY_ADDRESS, else embedded Ray)")
+    parser.add_argument("--resume", action="store_true", help="continue an interrupted sweep in --out")
+    args = parser.parse_args(argv)
+    try:
+        spec = load_sweep(args.sweep)
+    except (ValueError, FileNotFoundError) as exc:
+        parser.error(str(exc))
+    try:
+        results = run_sweep(spec, args.out, args.address, args.resume)
+    except ValueError as exc:
+        parser.error(str(exc))
+    command = " ".join(["pps-sweep", *(argv if argv is not None else sys.argv[1:])])
+    summary = write_summary(spec, args.out.resolve(), command)
+    unfinished = unfinished_trials(results)
+    print(f"wrote {summary}")
+    if unfinished:
+        print(f"{len(unfinished)} trial(s) did not finish; continue: pps-sweep {args.sweep} --out {args.out} --resume")
+        return 1
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,218 @@
+"""A sweep's statistics over seeds: ``summary.md``, ``summary.csv``, ``curves.csv`` and plots.
+
+Read from the trials' run directories (``trial.yaml``, ``final_eval.csv``, ``eval_log.csv``) and the
+scripted policies' ``scripted_eval.csv``: per configuration, the final success rate and mean peak contact
+force over seeds as IQM with 95 % bootstrap intervals, the probability of improvement over the baseline
+configuration, and learning curves (median and interquartile range over seeds against env steps).
+"""
+
+from __future__ import annotations
+
+import csv
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import yaml
+
+from ..evaluation.report import wilson_interval
+from ..stats import Estimate, improvement_estimate, iqm_estimate
+
+__all__ = ["TrialResult", "collect", "learning_curves", "write_summary"]
+
+
+@dataclass(frozen=True)
+class TrialResult:
+    """One finished trial: its configuration, seed, final success rate and mean peak force (N) on the
+    held-out episodes, and its eval log (env steps, success rate, mean peak force)."""
+
+    configuration: str
+    seed: int
+    success: float
+    peak_force: float
+    curve: np.ndarray  # (evaluations, 3)
+
+
+def _read_csv(path: Path) -> list[dict[str, str]]:
+    with open(path) as fh:
+        return list(csv.DictReader(fh))
+
+
+def collect(out: Path) -> list[TrialResult]:
+    """Every trial of the sweep in ``out`` that finished its final evaluation."""
+    results = []
+    for trial in sorted((out / "runs").glob("*/trial.yaml")):
+        run = trial.parent
+        if not (run / "final_eval.csv").exists():
+            continue
+        meta = yaml.safe_load(trial.read_text())
+        rows = _read_csv(run / "final_eval.csv")
+        log = _read_csv(run / "eval_log.csv") if (run / "eval_log.csv").exists() else []
+        curve = np.array(
+            [[float(r["timesteps"]), float(r["success_rate"]), float(r["mean_peak_contact_force"])] for r in log]
+        ).reshape(-1, 3)
+        results.append(
+            TrialResult(
+                meta["configuration"],
+                int(meta["seed"]),
+                float(np.mean([r["success"] == "True" for r in rows])),
+                float(np.mean([float(r["peak_force"]) for r in rows])),
+                curve,
+            )
+        )
+    return results
+
+
+def learning_curves(trials: list[TrialResult]) -> dict[str, np.ndarray]:
+    """Per configuration: rows (env steps, success median, q25, q75, peak force median, q25, q75) at the
+    evaluation steps that every seed reached."""
+    curves = {}
+    for name in dict.fromkeys(t.configuration for t in trials):
+        logs = [t.curve for t in trials if t.configuration == name and len(t.curve)]
+        if not logs:
+            continue
+        n = min(len(c) for c in logs)
+        stack = np.stack([c[:n] for c in logs])  # (seeds, evaluations, 3)
+        q = np.percentile(stack[:, :, 1:], [50, 25, 75], axis=0)  # (3, evaluations, 2)
+        curves[name] = np.column_stack(
+            [stack[0, :, 0], q[0, :, 0], q[1, :, 0], q[2, :, 0], q[0, :, 1], q[1, :, 1], q[2, :, 1]]
+        )
+    return curves
+
+
+def _configuration_rows(trials: list[TrialResult], baseline: str | None) -> list[dict[str, Any]]:
+    rows = []
+    names = list(dict.fromkeys(t.configuration for t in trials))
+    base = [t for t in trials if t.configuration == baseline]
+    for name in names:
+        sel = [t for t in trials if t.configuration == name]
+        success = np.array([t.success for t in sel])
+        force = np.array([t.peak_force for t in sel])
+        row: dict[str, Any] = {
+            "configuration": name,
+            "seeds": " ".join(str(t.seed) for t in sel),
+            "success": iqm_estimate(success),
+            "peak_force": iqm_estimate(force),
+        }
+        if base and name != baseline:
+            base_success, base_force = np.array([t.success for t in base]), np.array([t.peak_force for t in base])
+            row["improvement_success"] = improvement_estimate(success, base_success)
+            row["improvement_force"] = improvement_estimate(force, base_force, higher_is_better=False)
+        rows.append(row)
+    return rows
+
+
+def _scripted_rows(out: Path) -> list[str]:
+    path = out / "scripted_eval.csv"
+    if not path.exists():
+        return []
+    rows = _read_csv(path)
+    lines = []
+    for policy in dict.fromkeys(r["policy"] for r in rows):
+        sel = [r for r in rows if r["policy"] == policy]
+        k = sum(r["success"] == "True" for r in sel)
+        lo, hi = wilson_interval(k, len(sel))
+        force = np.mean([float(r["peak_force"]) for r in sel])
+        lines.append(
+            f"| {policy} (scripted) | - | {k / len(sel):.3f} [{lo:.3f}, {hi:.3f}] (Wilson) | {force:.1f} | - | - |"
+        )
+    return lines
+
+
+def _cell(e: Estimate | None) -> str:
+    return "-" if e is None else str(e)
+
+
+def _plot(curves: dict[str, np.ndarray], out: Path) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(1, 2, figsize=(10, 3.8), dpi=100)
+    for i, (name, c) in enumerate(curves.items()):
+        for ax, (mid, lo, hi) in zip(axes, ((1, 2, 3), (4, 5, 6)), strict=True):
+            ax.plot(c[:, 0], c[:, mid], color=f"C{i}", label=name)
+            ax.fill_between(c[:, 0], c[:, lo], c[:, hi], color=f"C{i}", alpha=0.2)
+    axes[0].set_ylabel("evaluation success rate")
+    axes[1].set_ylabel("mean peak contact force (N)")
+    for ax in axes:
+        ax.set_xlabel("env steps")
+        ax.grid(True, lw=0.3)
+    axes[0].legend(fontsize=7)
+    fig.suptitle("median and interquartile range over seeds", fontsize=9)
+    fig.tight_layout()
+    fig.savefig(out / "learning_curves.png")
+    plt.close(fig)
+
+
+def write_summary(spec: Any, out: Path, command: str) -> Path:
+    """Write ``summary.md``, ``summary.csv``, ``curves.csv`` and ``learning_curves.png`` into ``out``."""
+    trials = collect(out)
+    rows = _configuration_rows(trials, spec.baseline)
+    fields = ["configuration", "seeds", "success", "peak_force", "improvement_success", "improvement_force"]
+    with open(out / "summary.csv", "w", newline="") as fh:
+        writer = csv.writer(fh)
+        writer.writerow(
+            [
+                f"{f}{s}" if f not in ("configuration", "seeds") else f
+                for f in fields
+                for s in (("",) if f in ("configuration", "seeds") else ("", "_low", "_high"))
+            ]
+        )
+        for r in rows:
+            line: list[Any] = [r["configuration"], r["seeds"]]
+            for f in fields[2:]:
+                e = r.get(f)
+                line += [e.value, e.low, e.high] if e is not None else ["", "", ""]
+            writer.writerow(line)
+    curves = learning_curves(trials)
+    with open(out / "curves.csv", "w", newline="") as fh:
+        writer = csv.writer(fh)
+        writer.writerow(
+            [
+                "configuration",
+                "timesteps",
+                "success_median",
+                "success_q25",
+                "success_q75",
+                "force_median",
+                "force_q25",
+                "force_q75",
+            ]
+        )
+        for name, c in curves.items():
+            writer.writerows([name, *row] for row in c.tolist())
+    if curves:
+        _plot(curves, out)
+    ev = spec.evaluation
+    base = f"`{spec.baseline}`" if spec.baseline else "none named"
+    lines = [
+        "# Sweep summary",
+        "",
+        f"`{command}`",
+        "",
+        f"{len(trials)} finished trials of {spec.n_timesteps:,} env steps each; final evaluation on {ev.episodes} "
+        f"held-out episodes, seeds {ev.seed}-{ev.seed + ev.episodes - 1} (disjoint from training, training-evaluation "
+        "and demonstration seeds), the same for every trial and for the scripted policies.",
+        "",
+        "Per configuration over seeds: IQM with 95 % percentile-bootstrap intervals (2000 resamples); probability "
+        f"of improvement over the baseline ({base}): that a seed of this configuration beats a seed of the baseline "
+        "(higher success; lower peak force).",
+        "",
+        "| configuration | seeds | final success, IQM [95 % CI] | mean peak contact force (N), IQM [95 % CI] "
+        "| P(improvement) success | P(improvement) force |",
+        "|---|---|---|---|---|---|",
+    ]
+    for r in rows:
+        lines.append(
+            f"| {r['configuration']} | {r['seeds']} | {r['success']} | {r['peak_force']} | "
+            f"{_cell(r.get('improvement_success'))} | {_cell(r.get('improvement_force'))} |"
+        )
+    lines += _scripted_rows(out)
+    if curves:
+        lines += ["", "![learning curves](learning_curves.png)", "", "Curves: `curves.csv`; per trial: `runs/*/`."]
+    path = out / "summary.md"
+    path.write_text("\n".join(lines) + "\n")
+    return path

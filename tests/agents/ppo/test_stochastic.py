@@ -1,0 +1,75 @@
+"""A trained policy acting stochastically (``SPEC:stochastic``): a seeded sample of its own Gaussian."""
+
+import gymnasium as gym
+import numpy as np
+import pytest
+from pps_agents.evaluation.policies import load_policy
+from pps_agents.evaluation.rollouts import evaluate
+from pps_agents.ppo.trained import TrainedPolicy, start_episode
+from pps_agents.runs import PolicySpec, find_run
+
+import pps_gym  # noqa: F401
+
+
+@pytest.fixture(scope="module")
+def env():
+    env = gym.make("PPS-Insert-v0")
+    yield env
+    env.close()
+
+
+def _actions(policy, env, seed: int, steps: int = 5) -> np.ndarray:
+    obs, _ = env.reset(seed=seed)
+    start_episode(policy, obs, seed)
+    actions = []
+    for _ in range(steps):
+        actions.append(policy(obs))
+        obs, *_ = env.step(actions[-1])
+    return np.array(actions)
+
+
+def test_the_suffix_names_a_trained_policy_only():
+    assert PolicySpec.parse("pretrained:stochastic") == PolicySpec("pretrained:stochastic", "pretrained", None, True)
+    assert PolicySpec.parse("runs/x") == PolicySpec("runs/x", "runs/x", None, False)
+    assert PolicySpec.parse("runs/x@300:stochastic") == PolicySpec("runs/x@300:stochastic", "runs/x", 300, True)
+    with pytest.raises(ValueError, match="STEPS in RUN@STEPS must be an integer"):
+        PolicySpec.parse("runs/x@latest")
+    assert find_run("pretrained:stochastic") == find_run("pretrained")
+    env = gym.make("PPS-Insert-v0")
+    try:
+        with pytest.raises(ValueError, match="'switch:stochastic': only a trained policy acts stochastically"):
+            load_policy("switch:stochastic", env)
+    finally:
+        env.close()
+
+
+def test_samples_follow_the_policys_gaussian_clipped_to_the_action_space(env):
+    policy = TrainedPolicy(find_run("pretrained"), env, stochastic=True)
+    obs, _ = env.reset(seed=5)
+    mean = TrainedPolicy(find_run("pretrained"), env)(obs)  # SB3's deterministic action, clipped
+    std = policy.model.policy.log_std.exp().detach().numpy()
+    samples = np.array([policy(obs) for _ in range(2000)])
+    assert samples.shape == (2000, 4) and samples.dtype == np.float32
+    assert np.all(np.abs(samples) <= 1.0)
+    inside = np.abs(mean) + 3 * std < 1  # dimensions that the clipping hardly reaches (0.1 % of samples)
+    assert inside.sum() == 3 and not inside[0]  # at this state the first action is at its bound
+    np.testing.assert_allclose(samples.mean(axis=0)[inside], mean[inside], atol=4 * std.max() / np.sqrt(2000))
+    np.testing.assert_allclose(samples.std(axis=0)[inside], std[inside], rtol=0.1)
+    assert np.mean(samples[:, 0] == mean[0]) > 0.5  # a mean beyond the bound: most samples clipped to it
+
+
+def test_episode_actions_depend_on_the_episode_seed_only(env):
+    policy = load_policy("pretrained:stochastic", env.unwrapped)
+    first = _actions(policy, env, 11)
+    _actions(policy, env, 12)
+    np.testing.assert_array_equal(_actions(policy, env, 11), first)  # not on the episodes before it
+    assert not np.allclose(_actions(policy, env, 12)[0], first[0])
+    deterministic = _actions(load_policy("pretrained", env.unwrapped), env, 11)
+    assert not np.allclose(first, deterministic)
+
+
+def test_pps_eval_rows_are_reproducible_across_workers():
+    one = evaluate("PPS-Insert-v0", ["pretrained:stochastic"], episodes=2, seed=3999100, workers=1)
+    two = evaluate("PPS-Insert-v0", ["pretrained:stochastic"], episodes=2, seed=3999100, workers=2)
+    assert [r["policy"] for r in one] == ["pretrained:stochastic"] * 2
+    assert [(r["seed"], r["peak_force"]) for r in one] == [(r["seed"], r["peak_force"]) for r in two]

@@ -1,0 +1,229 @@
+"""pps-sweep on Ray Tune: the statistics by hand, sweep-file validation, an embedded sweep with a trial
+that fails once, resume, and a two-node cluster on loopback."""
+
+from __future__ import annotations
+
+import json
+import os
+import secrets
+import shutil
+import socket
+import subprocess
+import sys
+import time
+from dataclasses import replace
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+from pps_agents.stats import improvement_estimate, iqm, iqm_estimate, probability_of_improvement
+from pps_agents.sweep.driver import load_sweep, run_sweep, run_trial, unfinished_trials
+from pps_agents.sweep.report import write_summary
+from pps_agents.tasks import task
+
+REPO = Path(__file__).resolve().parents[3]
+TINY = REPO / "configs" / "sweeps" / "tiny.yaml"
+
+
+def test_iqm_and_probability_of_improvement_match_hand_values():
+    # IQM of 1..8: a quarter (two runs) off each end, the mean of 3, 4, 5, 6
+    assert iqm(np.arange(1.0, 9.0)) == pytest.approx(4.5)
+    estimate = iqm_estimate(np.arange(1.0, 9.0), seed=1)
+    assert estimate.value == pytest.approx(4.5) and 1.0 <= estimate.low < 4.5 < estimate.high <= 8.0
+    assert iqm_estimate(np.arange(1.0, 9.0), seed=1) == estimate  # seeded bootstrap
+    # X = (1, 2, 3) over Y = (2, 2, 0): wins 1>0, 2>0, 3>2, 3>2, 3>0 (5 of 9), ties 2=2 twice (2 of 9)
+    assert probability_of_improvement(np.array([1.0, 2, 3]), np.array([2.0, 2, 0])) == pytest.approx(6 / 9)
+    lower = improvement_estimate([1.0, 2, 3], [2.0, 2, 0], higher_is_better=False)
+    assert lower.value == pytest.approx(3 / 9)  # 1<2 twice, 2=2 twice (half each): (2 + 1) / 9
+    assert improvement_estimate([5.0, 5.0], [1.0, 2.0]).value == 1.0
+    assert np.isnan(iqm_estimate(np.array([0.5])).low)  # one seed has no interval
+
+
+@pytest.mark.parametrize(
+    ("change", "match"),
+    [
+        ({"seedz": [1]}, r"unknown keys \['seedz'\]"),
+        ({"evaluation": {"episodes": 10, "seed": 2_000_000}}, r"overlap the demonstrations \(seed 0\) seeds"),
+        ({"evaluation": {"episodes": 10, "seed": 900_000}}, "overlap the training evaluation seeds"),
+        ({"baseline": "nope"}, r"baseline 'nope' is not one of the configurations \['default'\]"),
+        ({"cpus_per_trial": 0}, r"cpus_per_trial must be an integer in \[1, 1024\]"),
+        ({"grid": {"hyperparameters.learning_rate": [2.0]}}, r"learning_rate must be a number in \(0, 1\]"),
+        ({"random": {"x": {"normal": [0, 1]}}}, "random.x must be one of"),
+    ],
+)
+def test_bad_sweep_files_name_the_key(tmp_path, change, match):
+    data = {**yaml.safe_load(TINY.read_text()), **change}
+    path = tmp_path / "bad.yaml"
+    path.write_text(yaml.safe_dump(data))
+    with pytest.raises(ValueError, match=match):
+        load_sweep(path)
+
+
+def _test_sweep(tmp_path: Path) -> Path:
+    """configs/sweeps/tiny.yaml cut for the tests: 2048 steps a trial (evaluations at 1024 and 2048) and
+    final evaluations of 2 episodes."""
+    data = yaml.safe_load(TINY.read_text())
+    data["n_timesteps"] = 2048
+    data["evaluation"] = {"episodes": 2, "seed": 3_000_000}
+    tmp_path.mkdir(parents=True, exist_ok=True)
+    path = tmp_path / "sweep.yaml"
+    path.write_text(yaml.safe_dump(data))
+    return path
+
+
+def fail_once(config, spec, out):
+    """The trial function, except that seed 1's first attempt raises (as a crashed trial would)."""
+    marker = Path(out) / f"failed_once_s{config['seed']}"
+    if config["seed"] == 1 and not marker.exists():
+        marker.write_text("x")
+        raise RuntimeError("injected failure")
+    run_trial(config, spec, out)
+
+
+def test_embedded_sweep_retries_a_failed_trial_reports_resumes_and_summarises(tmp_path):
+    spec = load_sweep(_test_sweep(tmp_path / "in"))
+    out = tmp_path / "out"
+    results = run_sweep(spec, out, trainable=fail_once)
+    assert (out / "failed_once_s1").exists() and not results.errors
+    finals = sorted(r.metrics["configuration"] + str(r.config["seed"]) for r in results)
+    assert finals == ["default0", "default1"] and all(r.metrics["phase"] == "final" for r in results)
+    for seed in (0, 1):  # ordinary pps-train runs, reporting at every evaluation
+        run = out / "runs" / f"default_s{seed}"
+        for name in ("config.yaml", "model.zip", "vecnormalize.pkl", "eval_log.csv", "final_eval.csv", "tb"):
+            assert (run / name).exists(), name
+        assert len((run / "eval_log.csv").read_text().splitlines()) >= 1 + 2  # evaluations every 1024 steps
+    progress = [json.loads(line) for p in (out / "tune").glob("*/result.json") for line in p.open()]
+    assert sum(p["phase"] == "training" for p in progress) >= 4 and sum(p["phase"] == "final" for p in progress) == 2
+    assert (out / "scripted_eval.csv").read_text().count("\n") == 1 + len(task("PPS-Insert-v0").policies) * 2
+    summary = write_summary(spec, out, "pps-sweep tiny").read_text()
+    assert "`pps-sweep tiny`" in summary and "| default | 0 1 |" in summary and "switch (scripted)" in summary
+    assert (out / "learning_curves.png").exists() and (out / "summary.csv").exists()
+    with pytest.raises(ValueError, match="holds a sweep already"):
+        run_sweep(spec, out)
+    again = run_sweep(spec, out, resume=True, trainable=fail_once)  # finished trials are kept, not rerun
+    assert len(again) == 2 and not again.errors
+
+
+def always_fails(config, spec, out):
+    """A trial that crashes on every attempt."""
+    raise RuntimeError("injected failure")
+
+
+def stops_before_final(config, spec, out):
+    """A trial that ends after a training report without its final one, as an interrupted trial does."""
+    from ray import tune
+
+    tune.report({"phase": "training", "timesteps": 0})
+
+
+@pytest.mark.parametrize("trainable", [always_fails, stops_before_final])
+def test_a_sweep_with_unfinished_trials_does_not_evaluate_the_scripted_policies(tmp_path, trainable):
+    spec = replace(load_sweep(_test_sweep(tmp_path / "in")), max_failures=0)
+    out = tmp_path / "out"
+    results = run_sweep(spec, out, trainable=trainable)
+    assert len(unfinished_trials(results)) == 2
+    assert not (out / "scripted_eval.csv").exists()
+
+
+def _free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def _ray_processes() -> bool:
+    for cmdline in Path("/proc").glob("[0-9]*/cmdline"):
+        try:
+            cmd = cmdline.read_bytes()
+        except OSError:
+            continue
+        if b"raylet" in cmd or b"gcs_server" in cmd:
+            return True
+    return False
+
+
+def _ray_already_running(wait: float = 20.0) -> bool:
+    """Whether a Ray instance (a raylet or GCS server) runs on this machine, so that ``ray stop`` would
+    kill it; waits up to ``wait`` s for the processes of an earlier test's ``ray.shutdown`` to exit."""
+    deadline = time.monotonic() + wait
+    while _ray_processes():
+        if time.monotonic() > deadline:
+            return True
+        time.sleep(0.5)
+    return False
+
+
+def test_sweep_on_a_two_node_cluster_on_loopback(tmp_path):
+    if _ray_already_running():  # `ray stop` ends every Ray process on the machine, a user's sweep too
+        pytest.skip("another Ray instance runs on this machine; this test's `ray stop` would end it")
+    ray = shutil.which("ray", path=str(Path(sys.executable).parent))
+    address = f"127.0.0.1:{_free_port()}"
+    common = ["--num-cpus", "1", "--disable-usage-stats"]
+    # recent Ray (2.61 here) starts clusters with token authentication: the nodes and the driver share this token
+    env = {**os.environ, "RAY_ADDRESS": "", "RAY_AUTH_TOKEN": secrets.token_hex(32)}
+    env.pop("RAY_AUTH_TOKEN_PATH", None)
+    try:
+        subprocess.run(
+            [ray, "start", "--head", "--node-ip-address", "127.0.0.1", "--port", address.split(":")[1],
+             "--include-dashboard", "false", *common],
+            check=True, capture_output=True, env=env, timeout=120,
+        )  # fmt: skip
+        subprocess.run(
+            [ray, "start", "--address", address, "--node-ip-address", "127.0.0.1", *common],
+            check=True, capture_output=True, env=env, timeout=120,
+        )  # fmt: skip
+        sweep = _test_sweep(tmp_path)
+        done = subprocess.run(
+            [str(Path(sys.executable).parent / "pps-sweep"), str(sweep), "--out", str(tmp_path / "out"),
+             "--address", address],
+            capture_output=True, text=True, env=env, timeout=600,
+        )  # fmt: skip
+        assert done.returncode == 0, done.stdout[-3000:] + done.stderr[-3000:]
+        finals = [
+            json.loads(line)
+            for p in (tmp_path / "out" / "tune").glob("*/result.json")
+            for line in p.open()
+            if '"phase": "final"' in line
+        ]
+        assert sorted(f["config"]["seed"] for f in finals) == [0, 1]
+        assert len({f["node"] for f in finals}) == 2  # one CPU per node: the trials ran on both nodes
+        assert (tmp_path / "out" / "summary.md").exists()
+    finally:
+        subprocess.run([ray, "stop", "--force"], capture_output=True, timeout=120)
+
+
+def test_spec_round_trips_for_the_trials():
+    from dataclasses import asdict
+
+    from pps_agents.sweep.driver import _spec_from_dict
+
+    spec = load_sweep(TINY)
+    assert _spec_from_dict(asdict(spec)) == spec
+    assert replace(spec, baseline=None).labels() == ["default"]
+
+
+@pytest.mark.parametrize("name", sorted(p.name for p in (REPO / "configs" / "sweeps").glob("*.yaml")))
+def test_every_shipped_sweep_file_loads(name):
+    from pps_agents.sweep.driver import check_seeds_disjoint, load_sweep
+
+    spec = load_sweep(REPO / "configs" / "sweeps" / name)
+    check_seeds_disjoint(spec)
+
+
+def test_the_sweeps_of_the_60_deg_config_still_start_at_60_deg():
+    """The from-scratch config gained start shapes on 2026-12-17; the sweeps run before must still make the
+    trials they reported, and those after train with the config's start shapes."""
+    from pps_agents.sweep.driver import trial_config
+
+    from pps_gym.envs.robot import SHAPE_RANGE
+
+    def start_shapes(name: str) -> list[object | None]:
+        spec = load_sweep(REPO / "configs" / "sweeps" / f"{name}.yaml")
+        return [trial_config(spec, v, {})["env_kwargs"].get("start_shapes") for v in spec.variants.values()]
+
+    for name in ("scratch", "scratch_seeds", "scratch_target", "scratch_force"):
+        assert start_shapes(name) == [None], name
+    for name in ("scratch_start_shape", "scratch_ablation"):
+        (shapes,) = start_shapes(name)
+        assert len(shapes) == 9 and (min(shapes), max(shapes)) == pytest.approx(SHAPE_RANGE, abs=1e-6), name

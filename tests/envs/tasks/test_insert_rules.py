@@ -1,0 +1,77 @@
+import math
+
+import numpy as np
+import pytest
+
+from pps_gym.envs.tasks.insert import SUCCESS_DEPTH, InsertRules, Randomisation, RewardWeights, StepState
+
+STIFF, COMPLIANT = math.radians(60.0), math.radians(3.0)
+
+
+def state(lateral, depth, delta=STIFF, force=0.0):
+    return StepState(lateral, depth, force, delta, np.zeros(4), True)
+
+
+def run(task, states):
+    task.start(states[0].depth, states[0].tip_lateral)
+    total = {}
+    for s in states[1:]:
+        _, terms = task.reward(s, False, False)
+        for k, v in terms.items():
+            total[k] = total.get(k, 0.0) + v
+    return total
+
+
+@pytest.fixture
+def task():
+    return InsertRules(Randomisation(), RewardWeights(), 5e-4, 50.0)
+
+
+def test_hovering_earns_nothing(task, rng):
+    # any wandering that ends where it started nets no positioning or insertion reward
+    path = [state(0.002 + 1e-3 * rng.uniform(-1, 1), -0.01 + 1e-3 * rng.uniform(-1, 1)) for _ in range(50)]
+    path.append(path[0])
+    total = run(task, path)
+    assert total["insertion"] == pytest.approx(0.0, abs=1e-12)
+    assert total["positioning"] <= 1e-12  # zero for a stiff shape, negative if any of it was compliant
+
+
+def test_positioning_is_credited_while_stiff_only(task):
+    w = RewardWeights().positioning
+    approach = [state(0.004 - 1e-3 * k, -0.01) for k in range(5)]
+    assert run(task, approach)["positioning"] == pytest.approx(4 * w)
+    assert run(task, [state(s.tip_lateral, s.depth, COMPLIANT) for s in approach])["positioning"] == 0.0
+    # drifting away costs whatever the shape
+    away = [state(1e-3 * k, -0.01, COMPLIANT) for k in range(3)]
+    assert run(task, away)["positioning"] == pytest.approx(-2 * w)
+
+
+def test_insertion_is_a_depth_potential_to_the_success_depth(task):
+    path = [state(0.0, d) for d in np.linspace(-0.05, SUCCESS_DEPTH + 0.005, 30)]
+    assert run(task, path)["insertion"] == pytest.approx(
+        RewardWeights().insertion * (0.03 + SUCCESS_DEPTH) / SUCCESS_DEPTH
+    )
+
+
+def test_force_penalty_above_the_free_force(task):
+    task.start(0.0, 0.0)
+    _, terms = task.reward(state(0.0, 0.005, COMPLIANT, force=4.0), False, False)
+    assert terms["force"] == 0.0
+    _, terms = task.reward(state(0.0, 0.005, COMPLIANT, force=25.0), False, False)
+    assert terms["force"] == pytest.approx(-RewardWeights().force * 2.0)
+
+
+def test_peak_term_sums_to_the_episode_peak_and_is_off_by_default(task):
+    forces = [0.0, 3.0, 12.0, 8.0, 15.0, 15.0, 2.0, 9.0]
+    path = [state(0.0, 0.005, COMPLIANT, force=f) for f in forces]
+    assert run(task, path)["peak"] == 0.0  # RewardWeights().peak is 0
+    rules = InsertRules(Randomisation(), RewardWeights(peak=2.0), 5e-4, 50.0)
+    parts = []
+    rules.start(0.005, 0.0)
+    for s in path[1:]:
+        parts.append(rules.reward(s, False, False)[1]["peak"])
+    assert sum(parts) == pytest.approx(-2.0 * (15.0 - 5.0) / 10.0)
+    assert parts[0] == 0.0 and parts[1] == pytest.approx(-2.0 * 0.7) and parts[2] == 0.0  # below 5 N; a rise; not
+    assert parts[3] == pytest.approx(-2.0 * 0.3) and parts[4:] == [0.0, 0.0, 0.0]  # a new peak, then no more
+    rules.start(0.005, 0.0)  # a new episode starts from no peak
+    assert rules.reward(path[2], False, False)[1]["peak"] == pytest.approx(-2.0 * 0.7)
