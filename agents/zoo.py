@@ -20,13 +20,14 @@ import argparse
 import re
 import shutil
 import sys
+from dataclasses import asdict
 from pathlib import Path
 from typing import Any
 
 import yaml
 
 from .ppo.asymmetric import ASYMMETRIC_POLICY_PATH, actor_inputs
-from .ppo.config import ASYMMETRIC_POLICY, DEFAULT_CONFIG, config_env_id, load_train_config
+from .ppo.config import ASYMMETRIC_POLICY, DEFAULT_CONFIG, TrainConfig, load_train_config
 from .resources import package_path
 from .runs import CONFIG, RESIDUAL_WRAPPER, VECNORMALIZE, find_run, read_run_config
 
@@ -36,25 +37,25 @@ ZOO_CONFIG = package_path("configs", "rl_zoo3", "ppo.yml")
 ALGO = "ppo"
 
 
-def zoo_hyperparameters(cfg: dict[str, Any], env_id: str) -> dict[str, Any]:
-    """The flat rl-zoo3 hyperparameters (``env_id``'s entry) of a validated pps-train config. The asymmetric
+def zoo_hyperparameters(cfg: TrainConfig) -> dict[str, Any]:
+    """The flat rl-zoo3 hyperparameters (the entry of ``cfg``'s env id) of a pps-train config. The asymmetric
     policy goes by its class path, which rl-zoo3 imports, with its ``actor_inputs``."""
-    policy, policy_kwargs = cfg["policy"], dict(cfg["policy_kwargs"])
+    policy, policy_kwargs = cfg.policy, dict(cfg.policy_kwargs)
     if policy == ASYMMETRIC_POLICY:
-        policy, policy_kwargs = ASYMMETRIC_POLICY_PATH, {**policy_kwargs, "actor_inputs": actor_inputs(env_id)}
+        policy, policy_kwargs = ASYMMETRIC_POLICY_PATH, {**policy_kwargs, "actor_inputs": actor_inputs(cfg.env_id)}
     flat: dict[str, Any] = {
-        "n_envs": cfg["n_envs"],
-        "n_timesteps": cfg["n_timesteps"],
+        "n_envs": cfg.n_envs,
+        "n_timesteps": cfg.n_timesteps,
         "policy": policy,
         # as a string: the zoo then plays with raw rewards (it sets norm_reward from --norm-reward)
-        "normalize": _call("dict", cfg["normalize"]) if cfg["normalize"] else False,
+        "normalize": _call("dict", dict(cfg.normalize)) if cfg.normalize else False,
         "policy_kwargs": policy_kwargs,
     }
-    if cfg["env_kwargs"]:
-        flat["env_kwargs"] = dict(cfg["env_kwargs"])
-    if cfg.get("residual"):  # the zoo wraps each env with it, in training and in enjoy
-        flat["env_wrapper"] = [{RESIDUAL_WRAPPER: dict(cfg["residual"])}]
-    flat.update(cfg["hyperparameters"])
+    if cfg.env_kwargs:
+        flat["env_kwargs"] = dict(cfg.env_kwargs)
+    if cfg.residual is not None:  # the zoo wraps each env with it, in training and in enjoy
+        flat["env_wrapper"] = [{RESIDUAL_WRAPPER: asdict(cfg.residual)}]
+    flat.update(cfg.hyperparameters)
     return flat
 
 
@@ -80,8 +81,8 @@ def export_run(spec: str, folder: Path) -> Path:
     saved = run.folder / CONFIG
     if not saved.exists():
         raise ValueError(f"{spec!r} has no {CONFIG}: only pps-train runs can be exported")
-    env_id, cfg, _ = read_run_config(saved)
-    hyperparameters = zoo_hyperparameters(cfg, env_id)  # before anything is written
+    env_id, data, _ = read_run_config(saved)
+    hyperparameters = zoo_hyperparameters(TrainConfig.parse(data, env_id, saved))  # before anything is written
     exp = _next_experiment(folder, env_id)
     stats = exp / env_id
     stats.mkdir(parents=True)
@@ -100,10 +101,8 @@ def config_text() -> str:
         "# warm start. Train: python -m rl_zoo3.train --algo ppo --env PPS-Insert-v0 --gym-packages pps_gym \\\n"
         "#   -conf configs/rl_zoo3/ppo.yml\n"
     )
-    env_id = config_env_id(DEFAULT_CONFIG)
-    return header + yaml.safe_dump(
-        {env_id: zoo_hyperparameters(load_train_config(DEFAULT_CONFIG), env_id)}, sort_keys=False
-    )
+    cfg = load_train_config(DEFAULT_CONFIG)
+    return header + yaml.safe_dump({cfg.env_id: zoo_hyperparameters(cfg)}, sort_keys=False)
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -79,7 +79,7 @@ def workers(n_steps: int = 300, rounds: int = 5, seed: int = 0) -> dict[str, lis
     env.reset(seed=seed)
     vecs = {
         "default": gym.vector.AsyncVectorEnv([lambda: gym.make(ENV_ID) for _ in range(2)]),
-        "pps_gym": make_vec(2, ENV_ID),
+        "pps_gym": make_vec(ENV_ID, 2),
     }
     rng = np.random.default_rng(seed)
     for vec in vecs.values():

@@ -193,11 +193,7 @@ def profile(overrides: list[str], seed: int = 0) -> TrainingProfile:
     with tempfile.TemporaryDirectory() as tmp:
         t0 = time.perf_counter()
         prepared = prepare(
-            apply_overrides(load_train_config(DEFAULT_CONFIG), overrides, "PPS-Insert-v0"),
-            Path(tmp),
-            seed,
-            "PPS-Insert-v0",
-            env_wrapper=StepClock,
+            apply_overrides(load_train_config(DEFAULT_CONFIG), overrides), Path(tmp), seed, env_wrapper=StepClock
         )
         startup = time.perf_counter() - t0
         steps_before = prepared.model.num_timesteps

@@ -15,9 +15,9 @@ from typing import Any
 from pps_gym.envs.config_io import env_overrides
 from pps_gym.envs.robot import CONTROL_PERIOD
 
-from ..runs import find_run
 from ..tasks import task
 from .media import record_video
+from .policies import check_policy
 from .report import conditions, plots, summary, targets
 from .rollouts import check_env_kwargs, evaluate, write_episodes
 
@@ -60,10 +60,9 @@ def _parse(argv: list[str] | None) -> tuple[argparse.Namespace, dict[str, Any]]:
     if args.episodes < 1 or args.workers < 1:
         parser.error("--episodes and --workers must be >= 1")
     try:
-        spec_of_task = task(args.env_id)
+        scripted = task(args.env_id).policies
         for spec in args.policies:
-            if spec not in spec_of_task.policies:
-                find_run(spec)
+            check_policy(spec, scripted)
         env_kwargs = env_overrides(args.env_set)
         check_env_kwargs(env_kwargs, args.env_id)
     except ValueError as exc:

@@ -11,10 +11,10 @@ from numpy.typing import NDArray
 from ..ppo.config import ResidualSpec
 from ..ppo.residual import ResidualPolicy
 from ..ppo.trained import TrainedPolicy
-from ..runs import PolicySpec, find_run, trained_env_kwargs, trained_residual
+from ..runs import PolicySpec, SavedRun, find_run, trained_env_kwargs, trained_residual
 from ..tasks import task_of
 
-__all__ = ["Policy", "load_policy", "merge_env_kwargs", "policy_env_kwargs"]
+__all__ = ["Policy", "check_policy", "load_policy", "merge_env_kwargs", "policy_env_kwargs"]
 
 
 class Policy(Protocol):
@@ -25,17 +25,25 @@ class Policy(Protocol):
     def __call__(self, obs: NDArray[np.float32]) -> NDArray[np.float32]: ...
 
 
-def load_policy(spec: str | PolicySpec, env: Any) -> Any:
+def check_policy(spec: str | PolicySpec, scripted: tuple[str, ...]) -> tuple[PolicySpec, SavedRun | None]:
+    """``spec`` parsed, and the saved run it names (None for one of the ``scripted`` policy names); a spec
+    that names neither raises ``ValueError`` saying what a spec may name."""
+    spec = spec if isinstance(spec, PolicySpec) else PolicySpec.parse(spec)
+    if spec.name in scripted and spec.steps is None:
+        if spec.stochastic:
+            raise ValueError(f"policy {spec.text!r}: only a trained policy acts stochastically")
+        return spec, None
+    return spec, find_run(spec)
+
+
+def load_policy(spec: str | PolicySpec, env: Any) -> Policy:
     """The policy ``spec`` names, acting in ``env``: one of the env's task's scripted policies, or a saved
     run (:func:`~pps_agents.runs.find_run`), which acts as its scripted base plus its correction when it
     was trained as a residual policy."""
-    spec = spec if isinstance(spec, PolicySpec) else PolicySpec.parse(spec)
     scripted = task_of(env)
-    if spec.name in scripted.policies and spec.steps is None:
-        if spec.stochastic:
-            raise ValueError(f"policy {spec.text!r}: only a trained policy acts stochastically")
+    spec, run = check_policy(spec, scripted.policies)
+    if run is None:
         return scripted.scripted_policy(spec.name, env)
-    run = find_run(spec)
     residual = trained_residual(run)
     if residual is None:
         return TrainedPolicy(run, env, stochastic=spec.stochastic)

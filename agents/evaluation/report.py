@@ -173,6 +173,7 @@ def plots(rows: list[dict[str, Any]], out: Path, dt: float, env_id: str) -> None
     representative episode per policy (``traces.png``), and success against peak force
     (``success_vs_force.png``)."""
     from matplotlib.figure import Figure  # the plots only: matplotlib costs half a second to import
+
     specs = list(dict.fromkeys(r["policy"] for r in rows))
     fig = Figure(figsize=(7.5, 5.5), dpi=100)
     axes = fig.subplots(2, 1, sharex=True)

@@ -13,6 +13,8 @@ from typing import Any
 import numpy as np
 from stable_baselines3.common.callbacks import BaseCallback, EvalCallback
 
+from .config import Curriculum
+
 __all__ = ["EVAL_LOG_COLUMNS", "CriticWarmup", "Curriculum", "CurriculumCallback", "EvalRecord", "TaskEvalCallback"]
 
 
@@ -74,18 +76,6 @@ class TaskEvalCallback(EvalCallback):
         if self.on_evaluation is not None:
             self.on_evaluation(record)
         return keep_going
-
-
-@dataclass(frozen=True)
-class Curriculum:
-    """A success-driven curriculum over the task's uncertainties (as in Factory and IndustReal): training
-    starts at difficulty ``start`` and moves up by ``step`` whenever the success rate of the last
-    ``window`` training episodes reaches ``success_threshold``; evaluations always run the full task."""
-
-    start: float
-    step: float
-    success_threshold: float
-    window: int
 
 
 class CurriculumCallback(BaseCallback):

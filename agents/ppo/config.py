@@ -1,9 +1,17 @@
-"""Training configuration: rl-zoo3 style YAML keyed by env id, validated strictly."""
+"""Training configuration: rl-zoo3 style YAML keyed by env id, parsed once into a frozen, typed
+:class:`TrainConfig` whose errors name the key, the file and the allowed values.
+
+The flat sections that go to stable-baselines3 as they are (``hyperparameters``, ``policy_kwargs``,
+``normalize``, ``env_kwargs``, ``vec_env_kwargs``) stay mappings, as in rl-zoo3; the project's own
+sections are typed: ``pretrain`` (:class:`PretrainSpec`), ``curriculum`` (:class:`Curriculum`),
+``residual`` (:class:`ResidualSpec`).
+"""
 
 from __future__ import annotations
 
 import copy
-from dataclasses import dataclass
+from collections.abc import Mapping
+from dataclasses import asdict, dataclass, fields
 from pathlib import Path
 from typing import Any
 
@@ -19,7 +27,10 @@ __all__ = [
     "ASYMMETRIC_POLICY",
     "RESIDUAL_KEYS",
     "SCALE_RANGE",
+    "Curriculum",
+    "PretrainSpec",
     "ResidualSpec",
+    "TrainConfig",
     "POLICY_NAMES",
     "DEFAULT_CONFIG",
     "VEC_ENVS",
@@ -33,7 +44,7 @@ __all__ = [
 
 DEFAULT_CONFIG = package_path("configs", "ppo_insert.yaml")
 
-#: Training vector envs: ``pinned`` (``pps_agents.vec_env.PinnedSubprocVecEnv``: pinned, polling workers that
+#: Training vector envs: ``pinned`` (``pps_agents.ppo.vec_env.PinnedSubprocVecEnv``: pinned, polling workers that
 #: each step a group of envs), ``subproc`` (SB3's SubprocVecEnv) and ``dummy`` (all envs in the main process).
 VEC_ENVS = ("pinned", "subproc", "dummy")
 
@@ -120,6 +131,83 @@ class ResidualSpec:
 
 _NORMALIZE = {"norm_obs", "norm_reward", "clip_obs", "clip_reward", "gamma"}
 _POLICY_KWARGS = {"net_arch", "log_std_init", "ortho_init", "activation_fn"}
+
+
+@dataclass(frozen=True)
+class PretrainSpec:
+    """The behaviour-cloning warm start (``pps_agents.ppo.pretrain``): ``episodes`` of the task's scripted
+    policy ``policy``, fitted for ``epochs`` at ``learning_rate``."""
+
+    policy: str
+    episodes: int
+    epochs: int
+    learning_rate: float
+
+
+@dataclass(frozen=True)
+class Curriculum:
+    """A success-driven curriculum over the task's uncertainties (as in Factory and IndustReal): training
+    starts at difficulty ``start`` and moves up by ``step`` whenever the success rate of the last
+    ``window`` training episodes reaches ``success_threshold``; evaluations always run the full task."""
+
+    start: float
+    step: float
+    success_threshold: float
+    window: int
+
+
+@dataclass(frozen=True)
+class TrainConfig:
+    """A validated training config of task ``env_id`` (see the module docstring and ``configs/``); build it
+    with :meth:`parse`, :func:`load_train_config` or :func:`apply_overrides`, save it with :meth:`as_dict`."""
+
+    env_id: str
+    n_envs: int
+    n_timesteps: int
+    policy: str
+    policy_kwargs: Mapping[str, Any]
+    normalize: Mapping[str, Any]
+    hyperparameters: Mapping[str, Any]
+    env_kwargs: Mapping[str, Any]
+    vec_env: str
+    eval_freq: int
+    eval_episodes: int
+    eval_seed: int
+    checkpoint_freq: int
+    pretrain: PretrainSpec | None = None
+    init_from: str | None = None
+    torch_threads: int | None = None
+    vec_env_kwargs: Mapping[str, Any] | None = None
+    curriculum: Curriculum | None = None
+    residual: ResidualSpec | None = None
+    critic_warmup: int | None = None
+
+    @classmethod
+    def parse(cls, data: Mapping[str, Any], env_id: str, source: str | Path | None = None) -> TrainConfig:
+        """The config of the mapping ``data`` for ``env_id``, validated (:func:`validate_train_config`); an
+        error names ``source`` (the file) too."""
+        try:
+            checked = validate_train_config(copy.deepcopy(dict(data)), env_id)
+        except ValueError as exc:
+            raise ValueError(f"{source}: {exc}" if source is not None else str(exc)) from None
+        sections: dict[str, Any] = {
+            "pretrain": PretrainSpec(**checked["pretrain"]) if checked.get("pretrain") else None,
+            "curriculum": Curriculum(**checked["curriculum"]) if checked.get("curriculum") else None,
+            "residual": ResidualSpec.from_config(checked["residual"]) if checked.get("residual") else None,
+        }
+        own = {f.name for f in fields(cls)} - {"env_id", *sections}
+        return cls(env_id=env_id, **{k: checked[k] for k in own if k in checked}, **sections)
+
+    def __post_init__(self) -> None:
+        validate_train_config(self.as_dict(), self.env_id)  # a config built by hand is checked too
+
+    def as_dict(self) -> dict[str, Any]:
+        """The config as the mapping of its YAML section (without the env id, which keys it)."""
+        out = {f.name: getattr(self, f.name) for f in fields(self) if f.name != "env_id"}
+        for name in ("pretrain", "curriculum", "residual"):
+            if out[name] is not None:
+                out[name] = asdict(out[name])
+        return copy.deepcopy({k: dict(v) if isinstance(v, Mapping) else v for k, v in out.items()})
 
 
 def validate_train_config(cfg: dict[str, Any], env_id: str) -> dict[str, Any]:
@@ -330,17 +418,18 @@ def _config_section(path: Path, env_id: str, seen: tuple[Path, ...] = ()) -> dic
     return merge_config(_config_section(base_path, env_id, (*seen, path.resolve())), section)
 
 
-def load_train_config(path: str | Path, env_id: str | None = None) -> dict[str, Any]:
-    """The validated section ``env_id`` of a YAML training config. A top-level ``base: <file>`` (relative to
-    the config's folder) names a config this one changes: its section is merged over the base's
-    (:func:`merge_config`), bases of bases too; a run's saved ``config.yaml`` is the merged result."""
+def load_train_config(path: str | Path, env_id: str | None = None) -> TrainConfig:
+    """The training config of a YAML file: its section ``env_id`` (default: the file's one env id). A
+    top-level ``base: <file>`` (relative to the config's folder) names a config this one changes: its
+    section is merged over the base's (:func:`merge_config`), bases of bases too; a run's saved
+    ``config.yaml`` is the merged result."""
     env_id = env_id or config_env_id(path)
-    return validate_train_config(_config_section(Path(path), env_id), env_id)
+    return TrainConfig.parse(_config_section(Path(path), env_id), env_id, path)
 
 
-def apply_overrides(cfg: dict[str, Any], overrides: list[str], env_id: str) -> dict[str, Any]:
-    """Apply ``key.sub=value`` overrides (values parsed as YAML, ``3e-4`` as a number) and validate."""
-    out = copy.deepcopy(cfg)
+def apply_overrides(cfg: TrainConfig, overrides: list[str]) -> TrainConfig:
+    """``cfg`` with ``key.sub=value`` overrides (values parsed as YAML, ``3e-4`` as a number), validated."""
+    out = cfg.as_dict()
     for item in overrides:
         if "=" not in item:
             raise ValueError(f"override {item!r} must look like key=value or key.sub=value")
@@ -352,4 +441,4 @@ def apply_overrides(cfg: dict[str, Any], overrides: list[str], env_id: str) -> d
                 raise ValueError(f"override {item!r}: {k!r} is not a section of the config")
             node = node[k]
         node[keys[-1]] = parse_value(raw)
-    return validate_train_config(out, env_id)
+    return TrainConfig.parse(out, cfg.env_id)

@@ -23,8 +23,8 @@ import hashlib
 import pickle
 import sys
 import time
-from collections.abc import Callable
-from dataclasses import dataclass
+from collections.abc import Callable, Mapping
+from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Any
 
@@ -61,17 +61,17 @@ from ..runs import (
 )
 from ..tasks import task
 from .asymmetric import AsymmetricActorCriticPolicy, actor_inputs, grow_critic_inputs, grow_observation_statistics
-from .callbacks import CriticWarmup, Curriculum, CurriculumCallback, TaskEvalCallback
+from .callbacks import CriticWarmup, CurriculumCallback, TaskEvalCallback
 from .config import (
     ASYMMETRIC_POLICY,
     DEFAULT_CONFIG,
     SCHEDULABLE,
     VEC_ENVS,
+    PretrainSpec,
+    TrainConfig,
     apply_overrides,
-    config_env_id,
     linear_schedule_start,
     load_train_config,
-    validate_train_config,
 )
 from .pretrain import DEMO_SEED, collect_demonstrations, warm_start
 from .residual import ResidualWrapper
@@ -86,28 +86,28 @@ def make_id(env_id: str) -> str:
     return f"pps_gym:{env_id}"
 
 
-def _callbacks(cfg: dict[str, Any], run: Path, eval_env: Any, on_evaluation: Callable[[Any], None] | None) -> list[Any]:
-    n_envs = cfg["n_envs"]
+def _callbacks(cfg: TrainConfig, run: Path, eval_env: Any, on_evaluation: Callable[[Any], None] | None) -> list[Any]:
+    n_envs = cfg.n_envs
     extra: list[Any] = []
-    if cfg.get("curriculum"):
-        extra.append(CurriculumCallback(Curriculum(**cfg["curriculum"]), run / CURRICULUM_LOG))
-    if cfg.get("critic_warmup"):
-        extra.append(CriticWarmup(cfg["critic_warmup"]))
+    if cfg.curriculum is not None:
+        extra.append(CurriculumCallback(cfg.curriculum, run / CURRICULUM_LOG))
+    if cfg.critic_warmup:
+        extra.append(CriticWarmup(cfg.critic_warmup))
     return [
         *extra,
         TaskEvalCallback(
             eval_env,
             log_csv=run / EVAL_LOG,
             on_evaluation=on_evaluation,
-            n_eval_episodes=cfg["eval_episodes"],
-            eval_freq=max(cfg["eval_freq"] // n_envs, 1),
+            n_eval_episodes=cfg.eval_episodes,
+            eval_freq=max(cfg.eval_freq // n_envs, 1),
             best_model_save_path=str(run / "best"),
             log_path=str(run / "eval"),
             deterministic=True,
             verbose=0,
         ),
         CheckpointCallback(
-            save_freq=max(cfg["checkpoint_freq"] // n_envs, 1),
+            save_freq=max(cfg.checkpoint_freq // n_envs, 1),
             save_path=str(run / "checkpoints"),
             name_prefix=CHECKPOINT_PREFIX,
             save_vecnormalize=True,
@@ -119,36 +119,35 @@ def _vec_env_cls(kind: str) -> type:
     return {"pinned": PinnedSubprocVecEnv, "subproc": SubprocVecEnv, "dummy": DummyVecEnv}[kind]
 
 
-def _stepping_processes(cfg: dict[str, Any]) -> int:
+def _stepping_processes(cfg: TrainConfig) -> int:
     """Worker processes that step the training envs (0: they step in the main process)."""
-    if cfg["vec_env"] == "dummy":
+    if cfg.vec_env == "dummy":
         return 0
-    if cfg["vec_env"] == "subproc":
-        return cfg["n_envs"]
-    return (cfg.get("vec_env_kwargs") or {}).get("n_workers") or default_workers(cfg["n_envs"])
+    if cfg.vec_env == "subproc":
+        return cfg.n_envs
+    return (cfg.vec_env_kwargs or {}).get("n_workers") or default_workers(cfg.n_envs)
 
 
 def _wrap_twice(env: Any, inner: Callable[[Any], Any], outer: Callable[[Any], Any]) -> Any:
     return outer(inner(env))
 
 
-def _env_wrapper(cfg: dict[str, Any], env_wrapper: Callable[[Any], Any] | None) -> Callable[[Any], Any] | None:
+def _env_wrapper(cfg: TrainConfig, env_wrapper: Callable[[Any], Any] | None) -> Callable[[Any], Any] | None:
     """What wraps each env: the config's ``residual`` (``pps_agents.ppo.residual.ResidualWrapper``, innermost),
     then ``env_wrapper``; picklable for the subprocess workers."""
-    if not cfg.get("residual"):
+    if cfg.residual is None:
         return env_wrapper
-    residual = functools.partial(ResidualWrapper, **cfg["residual"])
+    residual = functools.partial(ResidualWrapper, policy=cfg.residual.policy, scale=cfg.residual.scale)
     return residual if env_wrapper is None else functools.partial(_wrap_twice, inner=residual, outer=env_wrapper)
 
 
-def _vec_envs(
-    cfg: dict[str, Any], seed: int, env_id: str, env_wrapper: Callable[[Any], Any] | None = None
-) -> tuple[Any, Any]:
+def _vec_envs(cfg: TrainConfig, seed: int, env_wrapper: Callable[[Any], Any] | None = None) -> tuple[Any, Any]:
     """The training VecEnv (``n_envs`` envs in ``vec_env``) and the evaluation VecEnv (one env per
     training worker process, of the same kind, so that an evaluation uses the cores the paused training
     workers leave), both under ``VecNormalize`` when the config normalises."""
-    cls = _vec_env_cls(cfg["vec_env"])
-    kwargs = cfg.get("vec_env_kwargs") or {}
+    env_id = cfg.env_id
+    cls = _vec_env_cls(cfg.vec_env)
+    kwargs = dict(cfg.vec_env_kwargs or {})
     monitor_keys = task(env_id).monitor_keys
     env_wrapper = _env_wrapper(cfg, env_wrapper)
 
@@ -164,13 +163,13 @@ def _vec_envs(
             wrapper_class=env_wrapper,
         )
 
-    venv = make(cfg["n_envs"], seed, kwargs, cfg["env_kwargs"])
-    n_eval = min(max(_stepping_processes(cfg), 1), cfg["eval_episodes"])
+    venv = make(cfg.n_envs, seed, kwargs, dict(cfg.env_kwargs))
+    n_eval = min(max(_stepping_processes(cfg), 1), cfg.eval_episodes)
     eval_kwargs = {k: v for k, v in kwargs.items() if k != "n_workers"}  # one env per eval worker
     exploration = env_class(env_id).EXPLORATION
-    eval_env_kwargs = {k: v for k, v in cfg["env_kwargs"].items() if k not in exploration}
-    eval_env = make(n_eval, cfg["eval_seed"], eval_kwargs, eval_env_kwargs)
-    norm = cfg["normalize"]
+    eval_env_kwargs = {k: v for k, v in cfg.env_kwargs.items() if k not in exploration}
+    eval_env = make(n_eval, cfg.eval_seed, eval_kwargs, eval_env_kwargs)
+    norm = cfg.normalize
     if not norm:
         return venv, eval_env
     eval_norm = {"norm_obs": norm.get("norm_obs", True), "clip_obs": norm.get("clip_obs", 10.0)}
@@ -186,7 +185,7 @@ def linear_schedule(start: float) -> Callable[[float], float]:
     return schedule
 
 
-def hyperparameters(hp: dict[str, Any]) -> dict[str, Any]:
+def hyperparameters(hp: Mapping[str, Any]) -> dict[str, Any]:
     """PPO's keyword arguments: ``lin_<x>`` strings become :func:`linear_schedule` (x)."""
     out = dict(hp)
     for name in SCHEDULABLE:
@@ -195,18 +194,17 @@ def hyperparameters(hp: dict[str, Any]) -> dict[str, Any]:
     return out
 
 
-def _pretrain(model: Any, venv: Any, cfg: dict[str, Any], run: Path, seed: int, env_id: str) -> None:
-    pre = cfg["pretrain"]
+def _pretrain(model: Any, venv: Any, cfg: TrainConfig, pre: PretrainSpec, run: Path, seed: int) -> None:
     t0 = time.perf_counter()
     # in as many processes as step the training envs (a sweep's trial gets only its own CPUs), at most one per CPU
     workers = max(1, min(_stepping_processes(cfg), len(available_cpus())))
     demos = collect_demonstrations(
-        env_id, pre["policy"], pre["episodes"], DEMO_SEED + 100_000 * seed, cfg["env_kwargs"], workers
+        cfg.env_id, pre.policy, pre.episodes, DEMO_SEED + 100_000 * seed, dict(cfg.env_kwargs), workers
     )
-    losses = warm_start(model, venv, demos, pre["epochs"], pre["learning_rate"], seed=seed)
+    losses = warm_start(model, venv, demos, pre.epochs, pre.learning_rate, seed=seed)
     record = {
-        "policy": pre["policy"],
-        "episodes": pre["episodes"],
+        "policy": pre.policy,
+        "episodes": pre.episodes,
         "demo_steps": demos.steps,
         "demo_success_rate": float(demos.successes.mean()),
         **losses,
@@ -215,7 +213,7 @@ def _pretrain(model: Any, venv: Any, cfg: dict[str, Any], run: Path, seed: int, 
     (run / PRETRAIN_RECORD).write_text(yaml.safe_dump(record, sort_keys=False))
 
 
-def _interface(env_kwargs: dict[str, Any], env_id: str) -> dict[str, Any]:
+def _interface(env_kwargs: Mapping[str, Any], env_id: str) -> dict[str, Any]:
     """The policy interface env kwargs of task ``env_id`` (``POLICY_INTERFACE``), its defaults filled in."""
     cls = env_class(env_id)
     defaults = cls.kwarg_defaults()
@@ -227,18 +225,20 @@ def _interface(env_kwargs: dict[str, Any], env_id: str) -> dict[str, Any]:
 GROWABLE_INTERFACE = {"critic_observation": (False, True)}
 
 
-def check_init_from(cfg: dict[str, Any], env_id: str) -> SavedRun:
-    """The :class:`~pps_agents.runs.SavedRun` of ``cfg``'s ``init_from``; ``ValueError`` when there is
-    none, or when it was trained with other policy interface env kwargs (``POLICY_INTERFACE``)."""
-    source = cfg["init_from"]
+def check_init_from(cfg: TrainConfig, source: str) -> SavedRun:
+    """The :class:`~pps_agents.runs.SavedRun` of the saved policy ``source`` a run of ``cfg`` starts from;
+    ``ValueError`` when there is none, or when it was trained with another residual or other policy
+    interface env kwargs (``POLICY_INTERFACE``)."""
     saved = find_run(source)
     theirs_residual = trained_residual(saved)
-    if theirs_residual != cfg.get("residual"):
+    mine_residual = None if cfg.residual is None else asdict(cfg.residual)
+    if theirs_residual != mine_residual:
         raise ValueError(
             f"init_from {source!r} was trained with residual={theirs_residual!r}, this config has "
-            f"{cfg.get('residual')!r}: a policy's actions mean what they meant in training"
+            f"{mine_residual!r}: a policy's actions mean what they meant in training"
         )
-    theirs, mine = _interface(trained_env_kwargs(source), env_id), _interface(cfg["env_kwargs"], env_id)
+    env_id = cfg.env_id
+    theirs, mine = _interface(trained_env_kwargs(source), env_id), _interface(cfg.env_kwargs, env_id)
     for key in theirs:
         if theirs[key] != mine[key] and GROWABLE_INTERFACE.get(key) != (theirs[key], mine[key]):
             raise ValueError(
@@ -300,12 +300,12 @@ def _grow_statistics(venv: Any) -> None:
     venv.obs_rms = grown
 
 
-def _policy(cfg: dict[str, Any], env_id: str) -> tuple[Any, dict[str, Any] | None]:
+def _policy(cfg: TrainConfig) -> tuple[Any, dict[str, Any] | None]:
     """SB3's policy argument and ``policy_kwargs`` for ``cfg``'s ``policy``: ``MlpPolicy`` as it is, or the
     asymmetric policy with ``actor_inputs`` the size of the task's policy observation (``Task.layout()``)."""
-    kwargs = dict(cfg["policy_kwargs"]) or None
-    if cfg["policy"] != ASYMMETRIC_POLICY:
-        return cfg["policy"], kwargs
+    kwargs, env_id = dict(cfg.policy_kwargs) or None, cfg.env_id
+    if cfg.policy != ASYMMETRIC_POLICY:
+        return cfg.policy, kwargs
     if "critic_observation" not in env_class(env_id).kwarg_names():
         raise ValueError(f"policy AsymmetricMlpPolicy needs a task env with critic_observation; {env_id} has none")
     return AsymmetricActorCriticPolicy, {**(kwargs or {}), "actor_inputs": actor_inputs(env_id)}
@@ -331,10 +331,9 @@ class TrainingRun:
 
 
 def prepare(
-    cfg: dict[str, Any],
+    cfg: TrainConfig,
     run: Path,
     seed: int,
-    env_id: str,
     resume: bool = False,
     env_wrapper: Callable[[Any], Any] | None = None,
     on_evaluation: Callable[[Any], None] | None = None,
@@ -342,17 +341,16 @@ def prepare(
     """Build (or load, with ``resume``) the model, its envs and callbacks, and run the warm start.
 
     ``env_wrapper`` wraps every training and evaluation env (outermost, after ``Monitor``);
-    ``on_evaluation`` gets each evaluation's :class:`~pps_agents.callbacks.EvalRecord`; ``env_id`` is
-    the task trained.
+    ``on_evaluation`` gets each evaluation's :class:`~pps_agents.ppo.callbacks.EvalRecord`.
     """
-    cfg = validate_train_config(cfg, env_id)
-    if cfg.get("curriculum") and not hasattr(env_class(env_id), "set_difficulty"):
+    env_id = cfg.env_id
+    if cfg.curriculum is not None and not hasattr(env_class(env_id), "set_difficulty"):
         raise ValueError(f"curriculum must be null for {env_id}: its env has no difficulty to raise (set_difficulty)")
     # the saved policy to start from, checked before anything is built or written
-    init_run = check_init_from(cfg, env_id) if cfg.get("init_from") and not resume else None
-    torch.set_num_threads(cfg.get("torch_threads") or learner_threads(_stepping_processes(cfg)))
+    init_run = check_init_from(cfg, cfg.init_from) if cfg.init_from is not None and not resume else None
+    torch.set_num_threads(cfg.torch_threads or learner_threads(_stepping_processes(cfg)))
     run.mkdir(parents=True, exist_ok=True)
-    venv, eval_env = _vec_envs(cfg, seed, env_id, env_wrapper)
+    venv, eval_env = _vec_envs(cfg, seed, env_wrapper)
     if resume:
         ckpt, stats = latest_checkpoint(run)
         if stats is not None and isinstance(venv, VecNormalize):
@@ -361,8 +359,8 @@ def prepare(
             str(ckpt), env=venv, tensorboard_log=str(run / "tb"), seed=seed, custom_objects=legacy_policy_class(ckpt)
         )
     else:
-        write_run_config(run, env_id, cfg, seed)
-        policy, policy_kwargs = _policy(cfg, env_id)
+        write_run_config(run, env_id, cfg.as_dict(), seed)
+        policy, policy_kwargs = _policy(cfg)
         model = PPO(
             policy,
             venv,
@@ -371,13 +369,13 @@ def prepare(
             tensorboard_log=str(run / "tb"),
             verbose=0,
             device="cpu",
-            **hyperparameters(cfg["hyperparameters"]),
+            **hyperparameters(cfg.hyperparameters),
         )
-        if cfg.get("pretrain"):
-            _pretrain(model, venv, cfg, run, seed, env_id)
-        if init_run is not None:
-            _init_from(model, venv, cfg["init_from"], init_run, run)
-    remaining = max(cfg["n_timesteps"] - demo_steps(run) - model.num_timesteps, 0)
+        if cfg.pretrain is not None:
+            _pretrain(model, venv, cfg, cfg.pretrain, run, seed)
+        if init_run is not None and cfg.init_from is not None:
+            _init_from(model, venv, cfg.init_from, init_run, run)
+    remaining = max(cfg.n_timesteps - demo_steps(run) - model.num_timesteps, 0)
     callbacks = _callbacks(cfg, run, eval_env, on_evaluation)
     return TrainingRun(run, model, venv, eval_env, callbacks, remaining, resume)
 
@@ -408,12 +406,10 @@ def learn(prepared: TrainingRun, progress_bar: bool = True, extra_callbacks: lis
     return run / MODEL
 
 
-def train(
-    cfg: dict[str, Any], run: Path, seed: int, env_id: str, resume: bool = False, progress_bar: bool = True
-) -> Path:
-    """Train (or resume) task ``env_id`` with the training config ``cfg`` into ``run``; returns the path of
-    the saved model."""
-    return learn(prepare(cfg, run, seed, env_id, resume), progress_bar)
+def train(cfg: TrainConfig, run: Path, seed: int, resume: bool = False, progress_bar: bool = True) -> Path:
+    """Train (or resume) the task of the training config ``cfg`` into ``run``; returns the path of the
+    saved model."""
+    return learn(prepare(cfg, run, seed, resume), progress_bar)
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -431,25 +427,25 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     try:
         if args.resume:
-            env_id, cfg, saved_seed = read_run_config(args.resume / CONFIG)
+            env_id, saved, saved_seed = read_run_config(args.resume / CONFIG)
+            cfg = TrainConfig.parse(saved, env_id, args.resume / CONFIG)
             seed, run = args.seed if saved_seed is None else saved_seed, args.resume
         else:
-            env_id = config_env_id(args.config)
-            cfg, seed = load_train_config(args.config, env_id), args.seed
-            name = env_id.split("-")[1].lower()
+            cfg, seed = load_train_config(args.config), args.seed
+            name = cfg.env_id.split("-")[1].lower()
             run = args.run_dir or Path("runs") / f"ppo_{name}_{time.strftime('%Y%m%d-%H%M%S')}_s{seed}"
         overrides = list(args.set)
         for key, value in (("n_timesteps", args.n_timesteps), ("n_envs", args.n_envs), ("vec_env", args.vec_env)):
             if value is not None:
                 overrides.append(f"{key}={value}")
-        cfg = apply_overrides(cfg, overrides, env_id)
+        cfg = apply_overrides(cfg, overrides)
     except (ValueError, FileNotFoundError) as exc:
         parser.error(str(exc))
     if args.resume:
-        write_run_config(run, env_id, cfg, seed)
+        write_run_config(run, cfg.env_id, cfg.as_dict(), seed)
     t0 = time.perf_counter()
     try:
-        path = train(cfg, run, seed, env_id, resume=bool(args.resume), progress_bar=not args.no_progress)
+        path = train(cfg, run, seed, resume=bool(args.resume), progress_bar=not args.no_progress)
     except ValueError as exc:
         parser.error(str(exc))
     print(f"saved {path} ({time.perf_counter() - t0:.0f} s)")

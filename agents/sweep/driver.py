@@ -33,7 +33,7 @@ import yaml
 from pps_gym.envs.config_io import load_mapping
 
 from ..evaluation.rollouts import evaluate, write_episodes
-from ..ppo.config import apply_overrides, config_env_id, load_train_config
+from ..ppo.config import TrainConfig, apply_overrides, config_env_id, load_train_config
 from ..ppo.pretrain import DEMO_SEED
 from ..ppo.train import learn, prepare
 from ..resources import package_path
@@ -161,7 +161,7 @@ def load_sweep(path: str | Path) -> SweepSpec:
     return spec
 
 
-def trial_config(spec: SweepSpec, overrides: dict[str, Any], searched: dict[str, Any]) -> dict[str, Any]:
+def trial_config(spec: SweepSpec, overrides: dict[str, Any], searched: dict[str, Any]) -> TrainConfig:
     """The validated pps-train config of one trial: the base config, the variant's and the searched
     overrides, the sweep's budget, and a vector env that stays inside ``cpus_per_trial`` CPUs (in the
     trial's own process with one CPU; unpinned workers with more, since trials share the machine)."""
@@ -173,17 +173,17 @@ def trial_config(spec: SweepSpec, overrides: dict[str, Any], searched: dict[str,
         items += ["vec_env=dummy", "vec_env_kwargs=null"]
     else:
         items += ["vec_env=pinned", f"vec_env_kwargs={{n_workers: {cpus}, pin_cpus: false}}"]
-    return apply_overrides(load_train_config(spec.base_config), items, config_env_id(spec.base_config))
+    return apply_overrides(load_train_config(spec.base_config), items)
 
 
 def check_seeds_disjoint(spec: SweepSpec) -> None:
     """The held-out evaluation seeds must not be training, training-evaluation or demonstration seeds."""
     first, n = spec.evaluation.seed, spec.evaluation.episodes
     cfg = load_train_config(spec.base_config)
-    used = [("training evaluation", cfg["eval_seed"], cfg["eval_episodes"])]
+    used = [("training evaluation", cfg.eval_seed, cfg.eval_episodes)]
     for seed in spec.seeds:
-        used.append((f"training (seed {seed})", seed, cfg["n_envs"]))
-        episodes = (cfg.get("pretrain") or {}).get("episodes", 0) or 300
+        used.append((f"training (seed {seed})", seed, cfg.n_envs))
+        episodes = cfg.pretrain.episodes if cfg.pretrain is not None else 300
         used.append((f"demonstrations (seed {seed})", DEMO_SEED + 100_000 * seed, episodes))
     for what, start, count in used:
         if start < first + n and first < start + count:
@@ -210,7 +210,6 @@ def run_trial(config: dict[str, Any], spec: dict[str, Any], out: str) -> None:
     name = label(config["variant"], searched)
     run = Path(out) / "runs" / f"{slug(name)}_s{config['seed']}"
     cfg = trial_config(sweep, sweep.variants[config["variant"]], searched)
-    env_id = config_env_id(sweep.base_config)
     final = run / "final_eval.csv"
     run.mkdir(parents=True, exist_ok=True)
     (run / "trial.yaml").write_text(yaml.safe_dump({"configuration": name, "seed": config["seed"]}))
@@ -221,10 +220,10 @@ def run_trial(config: dict[str, Any], spec: dict[str, Any], out: str) -> None:
         except FileNotFoundError:
             resume = False
             (run / EVAL_LOG).unlink(missing_ok=True)  # a restart from scratch starts a fresh log
-        prepared = prepare(cfg, run, config["seed"], env_id, resume=resume, on_evaluation=_report_evaluation)
+        prepared = prepare(cfg, run, config["seed"], resume=resume, on_evaluation=_report_evaluation)
         learn(prepared, progress_bar=False)
         evaluation = sweep.evaluation
-        rows = evaluate(env_id, [str(run)], evaluation.episodes, evaluation.seed, workers=sweep.cpus_per_trial)
+        rows = evaluate(cfg.env_id, [str(run)], evaluation.episodes, evaluation.seed, workers=sweep.cpus_per_trial)
         write_episodes(rows, final)
     with open(final) as fh:
         rows = list(csv.DictReader(fh))

@@ -131,8 +131,8 @@ class Worker:
 
 
 def make_vec(
+    env_id: str,
     num_envs: int = 2,
-    env_id: str = "PPS-Insert-v0",
     *,
     spin_wait: float | None = None,
     pin_cpus: bool | None = None,

@@ -5,7 +5,7 @@ import pytest
 import yaml
 from pps_agents.evaluation.report import targets
 from pps_agents.evaluation.rollouts import evaluate
-from pps_agents.ppo.config import load_train_config
+from pps_agents.ppo.config import TrainConfig, load_train_config
 from pps_agents.ppo.trained import TrainedPolicy
 from pps_agents.runs import PRETRAINED, find_run, trained_env_kwargs, training_steps
 
@@ -32,7 +32,7 @@ def test_shipped_policy_is_the_asymmetric_critic_patient_fine_tune_of_the_fricti
 
     saved = yaml.safe_load((PRETRAINED / "config.yaml").read_text())
     config = load_train_config(package_path("configs", "ppo_insert_robust_patient_critic.yaml"))
-    assert saved["PPS-Insert-v0"] == config and saved["seed"] == 2
+    assert TrainConfig.parse(saved["PPS-Insert-v0"], "PPS-Insert-v0") == config and saved["seed"] == 2
     record = yaml.safe_load((PRETRAINED / "init_from.yaml").read_text())
     assert record["model_sha256"] == PREVIOUS_SHIPPED_SHA256 and record["env_kwargs"] == {}
     demo, ppo = training_steps("pretrained")

@@ -31,10 +31,10 @@ def test_zoo_file_is_the_default_config_in_the_zoos_format():
     assert ZOO_CONFIG.read_text() == config_text()
     entry = yaml.safe_load(ZOO_CONFIG.read_text())["PPS-Insert-v0"]
     cfg = load_train_config(DEFAULT_CONFIG)
-    assert entry == zoo_hyperparameters(cfg, "PPS-Insert-v0")
-    assert {k: entry[k] for k in cfg["hyperparameters"]} == cfg["hyperparameters"]
+    assert entry == zoo_hyperparameters(cfg)
+    assert {k: entry[k] for k in cfg.hyperparameters} == cfg.hyperparameters
     assert entry["normalize"] == "dict(norm_obs=True, norm_reward=True, clip_obs=10.0, gamma=0.99)"
-    assert eval(entry["normalize"]) == cfg["normalize"]  # the zoo evaluates the string
+    assert eval(entry["normalize"]) == cfg.normalize  # the zoo evaluates the string
     assert "pretrain" not in entry and "vec_env" not in entry
 
 
@@ -42,7 +42,7 @@ def test_the_asymmetric_policy_goes_to_the_zoo_by_its_class_path():
     from rl_zoo3.utils import get_class_by_name
 
     cfg = load_train_config(package_path("configs", "ppo_insert_robust_patient_critic.yaml"))
-    entry = zoo_hyperparameters(cfg, "PPS-Insert-v0")
+    entry = zoo_hyperparameters(cfg)
     assert get_class_by_name(entry["policy"]) is AsymmetricActorCriticPolicy  # as the zoo imports it
     assert entry["policy_kwargs"] == {"net_arch": [128, 128], "actor_inputs": 33}
     assert entry["env_kwargs"]["critic_observation"] is True

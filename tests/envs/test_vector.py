@@ -29,7 +29,7 @@ def _record(env, action):
 def test_make_vec_steps_exactly_as_separate_envs_through_autoreset(env_id, spin_wait, pin_cpus):
     limit = 5  # episodes truncate at step 5; vector step 6 is the autoreset (Gymnasium's next-step mode)
     actions = _actions(0, limit + 2)
-    vec = make_vec(2, env_id, spin_wait=spin_wait, pin_cpus=pin_cpus, max_episode_steps=limit)
+    vec = make_vec(env_id, 2, spin_wait=spin_wait, pin_cpus=pin_cpus, max_episode_steps=limit)
     try:
         vec_obs = [vec.reset(seed=[11, 12])[0]]
         vec_out, vec_trunc = [], []
@@ -56,7 +56,7 @@ def test_make_vec_steps_exactly_as_separate_envs_through_autoreset(env_id, spin_
 
 
 def test_make_vec_call_and_double_close():
-    vec = make_vec(2)
+    vec = make_vec("PPS-Insert-v0", 2)
     vec.reset(seed=0)
     assert vec.call("spec")[0].id == "PPS-Insert-v0"
     vec.close()
@@ -78,7 +78,7 @@ def test_make_vec_call_and_double_close():
 )
 def test_bad_arguments_name_the_parameter(kwargs, match):
     with pytest.raises(ValueError, match=match):
-        make_vec(**kwargs)
+        make_vec("PPS-Insert-v0", **kwargs)
 
 
 def test_worker_defaults_follow_the_cpu_count():

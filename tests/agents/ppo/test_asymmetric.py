@@ -93,21 +93,17 @@ def test_observation_statistics_grow_from_the_layout_bounds():
 def test_the_policy_and_the_critic_entries_go_together(overrides):
     cfg = load_train_config(DEFAULT_CONFIG)
     with pytest.raises(ValueError, match="policy"):
-        apply_overrides(cfg, [*overrides, "pretrain=null"], "PPS-Insert-v0")
+        apply_overrides(cfg, [*overrides, "pretrain=null"])
 
 
 def test_an_asymmetric_fine_tune_of_a_symmetric_run_trains_and_evaluates(tmp_path):
     import pickle
 
-    base = apply_overrides(
-        load_train_config(DEFAULT_CONFIG), [*SMALL, "n_timesteps=512", "pretrain=null"], "PPS-Insert-v0"
-    )
+    base = apply_overrides(load_train_config(DEFAULT_CONFIG), [*SMALL, "n_timesteps=512", "pretrain=null"])
     source = tmp_path / "source"
-    train(base, source, 3, "PPS-Insert-v0", progress_bar=False)
-    tuned_cfg = apply_overrides(
-        base, [*ASYMMETRIC, f"init_from={source}", "n_timesteps=1024", "critic_warmup=512"], "PPS-Insert-v0"
-    )
-    prepared = prepare(tuned_cfg, tmp_path / "tuned", 4, "PPS-Insert-v0")
+    train(base, source, 3, progress_bar=False)
+    tuned_cfg = apply_overrides(base, [*ASYMMETRIC, f"init_from={source}", "n_timesteps=1024", "critic_warmup=512"])
+    prepared = prepare(tuned_cfg, tmp_path / "tuned", 4)
     symmetric = PPO.load(str(source / "model.zip"), device="cpu")
     obs = th.randn((2, FULL))
     with th.no_grad():
@@ -127,13 +123,11 @@ def test_an_asymmetric_fine_tune_of_a_symmetric_run_trains_and_evaluates(tmp_pat
 
 def test_an_asymmetric_run_from_scratch_is_deterministic(tmp_path):
     cfg = apply_overrides(
-        load_train_config(DEFAULT_CONFIG),
-        [*SMALL, *ASYMMETRIC, "n_envs=1", "n_timesteps=256", "pretrain=null"],
-        "PPS-Insert-v0",
+        load_train_config(DEFAULT_CONFIG), [*SMALL, *ASYMMETRIC, "n_envs=1", "n_timesteps=256", "pretrain=null"]
     )
     params = []
     for name in ("a", "b"):
-        train(cfg, tmp_path / name, 5, "PPS-Insert-v0", progress_bar=False)
+        train(cfg, tmp_path / name, 5, progress_bar=False)
         params.append(PPO.load(str(tmp_path / name / "model.zip"), device="cpu").policy.state_dict())
     assert all(th.equal(params[0][k], params[1][k]) for k in params[0])
     assert params[0]["mlp_extractor.value_net.0.weight"].shape[1] == FULL

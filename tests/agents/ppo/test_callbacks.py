@@ -30,20 +30,16 @@ def _changed(before, after):
 
 
 def test_the_actor_is_frozen_for_the_warmup_and_learns_after_it(tmp_path):
-    cfg = apply_overrides(load_train_config(RESIDUAL_CONFIG), [*SMALL, "n_timesteps=512"], "PPS-Insert-v0")
-    cfg = apply_overrides(
-        cfg, ["critic_warmup=768"], "PPS-Insert-v0"
-    )  # the updates at 256 and 512 env steps are the critic's
-    prepared = prepare(cfg, tmp_path / "warm", 0, "PPS-Insert-v0")
+    cfg = apply_overrides(load_train_config(RESIDUAL_CONFIG), [*SMALL, "n_timesteps=512"])
+    cfg = apply_overrides(cfg, ["critic_warmup=768"])  # the updates at 256 and 512 env steps are the critic's
+    prepared = prepare(cfg, tmp_path / "warm", 0)
     actor0, critic0 = _parameters(prepared.model)
     learn(prepared, progress_bar=False)
     actor1, critic1 = _parameters(prepared.model)
     assert not _changed(actor0, actor1) and _changed(critic0, critic1)
 
-    longer = apply_overrides(
-        cfg, ["n_timesteps=1024"], "PPS-Insert-v0"
-    )  # the updates at 768 and 1024 steps move the actor too
-    resumed = prepare(longer, tmp_path / "warm", 0, "PPS-Insert-v0", resume=True)
+    longer = apply_overrides(cfg, ["n_timesteps=1024"])  # the updates at 768 and 1024 steps move the actor too
+    resumed = prepare(longer, tmp_path / "warm", 0, resume=True)
     learn(resumed, progress_bar=False)
     actor2, _ = _parameters(resumed.model)
     assert _changed(actor1, actor2)

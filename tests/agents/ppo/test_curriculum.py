@@ -99,7 +99,7 @@ def test_callback_raises_the_stage_on_success_and_resumes_from_its_log(tmp_path)
 
 def test_config_validates_the_curriculum():
     cfg = load_train_config(package_path("configs", "ppo_insert_scratch.yaml"))
-    assert cfg["curriculum"]["start"] == 0.0 and cfg["pretrain"] is None
+    assert cfg.curriculum.start == 0.0 and cfg.pretrain is None
     for bad, match in (
         ({"start": 0.0, "step": 0.1}, "exactly the keys"),
         ({"start": 2.0, "step": 0.1, "success_threshold": 0.5, "window": 10}, r"curriculum.start must be"),
@@ -107,4 +107,4 @@ def test_config_validates_the_curriculum():
         ({"start": 0.0, "step": 0.1, "success_threshold": 0.5, "window": 0}, r"curriculum.window must be"),
     ):
         with pytest.raises(ValueError, match=match):
-            validate_train_config({**cfg, "curriculum": bad}, "PPS-Insert-v0")
+            validate_train_config({**cfg.as_dict(), "curriculum": bad}, "PPS-Insert-v0")

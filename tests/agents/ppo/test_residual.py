@@ -67,16 +67,18 @@ def test_spec_names_the_parameter_and_its_range(policy, scale, match):
 
 def test_config_section_is_checked():
     cfg = load_train_config(RESIDUAL_CONFIG)
-    assert ResidualSpec.from_config(cfg["residual"]) == ResidualSpec("early_switch", 0.3)
-    assert cfg["pretrain"] is None
+    assert cfg.residual == ResidualSpec("early_switch", 0.3)
+    assert cfg.pretrain is None
     keys = r"residual must be null or a mapping with exactly the keys \['policy', 'scale'\]"
     with pytest.raises(ValueError, match=keys):
-        validate_train_config({**cfg, "residual": {"policy": "switch"}}, "PPS-Insert-v0")
+        validate_train_config({**cfg.as_dict(), "residual": {"policy": "switch"}}, "PPS-Insert-v0")
     names = r"residual.policy must be one of \['stiff', 'compliant', 'switch', 'early_switch'\], got 'nope'"
     with pytest.raises(ValueError, match=names):  # the task's scripted policies
-        validate_train_config({**cfg, "residual": {"policy": "nope", "scale": 0.3}}, "PPS-Insert-v0")
+        validate_train_config({**cfg.as_dict(), "residual": {"policy": "nope", "scale": 0.3}}, "PPS-Insert-v0")
     with pytest.raises(ValueError, match="residual and pretrain do not combine"):
-        validate_train_config({**cfg, "pretrain": load_train_config(DEFAULT_CONFIG)["pretrain"]}, "PPS-Insert-v0")
+        validate_train_config(
+            {**cfg.as_dict(), "pretrain": load_train_config(DEFAULT_CONFIG).as_dict()["pretrain"]}, "PPS-Insert-v0"
+        )
 
 
 def test_wrapper_spaces_pass_the_env_checker(env):
@@ -128,9 +130,9 @@ def test_a_correction_is_added_scaled_and_the_base_follows_the_robot(env):
 
 
 def test_a_residual_run_is_evaluated_as_it_was_trained(tmp_path):
-    cfg = apply_overrides(load_train_config(RESIDUAL_CONFIG), SMALL, "PPS-Insert-v0")
+    cfg = apply_overrides(load_train_config(RESIDUAL_CONFIG), SMALL)
     run = tmp_path / "residual"
-    train(cfg, run, 3, "PPS-Insert-v0", progress_bar=False)
+    train(cfg, run, 3, progress_bar=False)
     env = gym.make("PPS-Insert-v0")
     try:
         policy = load_policy(str(run), env)
@@ -173,7 +175,7 @@ def test_rl_zoo3_wraps_a_residual_run_from_its_hyperparameters(env):
     from pps_agents.zoo import zoo_hyperparameters
     from rl_zoo3.utils import get_wrapper_class
 
-    flat = zoo_hyperparameters(load_train_config(RESIDUAL_CONFIG), "PPS-Insert-v0")
+    flat = zoo_hyperparameters(load_train_config(RESIDUAL_CONFIG))
     assert flat["env_wrapper"] == [
         {"pps_agents.ppo.residual.ResidualWrapper": {"policy": "early_switch", "scale": 0.3}}
     ]
@@ -184,7 +186,7 @@ def test_rl_zoo3_wraps_a_residual_run_from_its_hyperparameters(env):
 def test_init_from_a_policy_trained_without_the_residual_is_refused(tmp_path):
     from pps_agents.ppo.train import prepare
 
-    cfg = apply_overrides(load_train_config(RESIDUAL_CONFIG), [*SMALL, "init_from=pretrained"], "PPS-Insert-v0")
+    cfg = apply_overrides(load_train_config(RESIDUAL_CONFIG), [*SMALL, "init_from=pretrained"])
     with pytest.raises(ValueError, match=r"init_from 'pretrained' was trained with residual=None, this config has"):
-        prepare(cfg, tmp_path / "run", 0, "PPS-Insert-v0")
+        prepare(cfg, tmp_path / "run", 0)
     assert not (tmp_path / "run").exists()  # refused before anything is written

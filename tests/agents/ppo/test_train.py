@@ -1,5 +1,7 @@
 """End-to-end smoke test of training, resuming and evaluation, and training determinism."""
 
+import dataclasses
+
 import numpy as np
 import pytest
 import yaml
@@ -33,9 +35,9 @@ SMALL = [
 
 
 def test_train_resume_evaluate_end_to_end(tmp_path):
-    cfg = apply_overrides(load_train_config(DEFAULT_CONFIG), SMALL, "PPS-Insert-v0")
+    cfg = apply_overrides(load_train_config(DEFAULT_CONFIG), SMALL)
     run = tmp_path / "run"
-    train(cfg, run, 1, "PPS-Insert-v0", progress_bar=False)
+    train(cfg, run, 1, progress_bar=False)
     for name in ("config.yaml", "model.zip", "vecnormalize.pkl", "eval_log.csv", "pretrain.yaml"):
         assert (run / name).exists(), name
     assert yaml.safe_load((run / "config.yaml").read_text())["seed"] == 1
@@ -46,8 +48,8 @@ def test_train_resume_evaluate_end_to_end(tmp_path):
     log = np.genfromtxt(run / "eval_log.csv", delimiter=",", names=True)
     assert log.size >= 1 and np.all(np.isfinite(np.atleast_1d(log["mean_peak_contact_force"])))
 
-    resumed = apply_overrides(cfg, ["n_timesteps=1536"], "PPS-Insert-v0")
-    train(resumed, run, 1, "PPS-Insert-v0", resume=True, progress_bar=False)
+    resumed = apply_overrides(cfg, ["n_timesteps=1536"])
+    train(resumed, run, 1, resume=True, progress_bar=False)
     assert latest_checkpoint(run)[0].name == "ppo_1536_steps.zip"
 
     rows = evaluate("PPS-Insert-v0", ["stiff", str(run)], episodes=2, seed=123, workers=1)
@@ -74,11 +76,10 @@ def test_same_seed_same_training(tmp_path):
     cfg = apply_overrides(
         load_train_config(DEFAULT_CONFIG),
         [*SMALL, "n_envs=1", "n_timesteps=256", "eval_freq=100000", "checkpoint_freq=100000"],
-        "PPS-Insert-v0",
     )
     models = []
     for k in range(2):
-        train(cfg, tmp_path / f"r{k}", 7, "PPS-Insert-v0", progress_bar=False)
+        train(cfg, tmp_path / f"r{k}", 7, progress_bar=False)
         models.append(PPO.load(str(tmp_path / f"r{k}" / "model.zip"), device="cpu"))
     obs = np.random.default_rng(0).uniform(-1, 1, (16, 33)).astype(np.float32)
     a0, _ = models[0].predict(obs, deterministic=True)
@@ -117,22 +118,22 @@ def test_same_seed_same_training(tmp_path):
 )
 def test_config_rejects_bad_keys_and_values(override, match):
     with pytest.raises(ValueError, match=match):
-        apply_overrides(load_train_config(DEFAULT_CONFIG), [override], "PPS-Insert-v0")
+        apply_overrides(load_train_config(DEFAULT_CONFIG), [override])
 
 
 def test_linear_schedules_decay_from_their_start_to_zero():
     from pps_agents.ppo.train import hyperparameters
 
     overrides = ["hyperparameters.learning_rate=lin_3e-4", "hyperparameters.clip_range=0.2"]
-    cfg = apply_overrides(load_train_config(DEFAULT_CONFIG), overrides, "PPS-Insert-v0")
-    hp = hyperparameters(cfg["hyperparameters"])
+    cfg = apply_overrides(load_train_config(DEFAULT_CONFIG), overrides)
+    hp = hyperparameters(cfg.hyperparameters)
     assert hp["learning_rate"](1.0) == pytest.approx(3e-4) and hp["learning_rate"](0.25) == pytest.approx(7.5e-5)
     assert hp["clip_range"] == 0.2
-    assert cfg["hyperparameters"]["learning_rate"] == "lin_3e-4"  # the saved config keeps the text
+    assert cfg.hyperparameters["learning_rate"] == "lin_3e-4"  # the saved config keeps the text
 
 
 def test_config_accepts_no_pretrain():
-    assert apply_overrides(load_train_config(DEFAULT_CONFIG), ["pretrain=null"], "PPS-Insert-v0")["pretrain"] is None
+    assert apply_overrides(load_train_config(DEFAULT_CONFIG), ["pretrain=null"]).pretrain is None
 
 
 def test_early_switch_config_loads():
@@ -140,8 +141,8 @@ def test_early_switch_config_loads():
     from pps_agents.resources import package_path
 
     cfg = load_train_config(package_path("configs", "ppo_insert_early.yaml"))
-    assert cfg["pretrain"]["policy"] == "early_switch"
-    assert cfg["env_kwargs"]["randomisation"]["friction"] == [0.2, 1.0]
+    assert cfg.pretrain.policy == "early_switch"
+    assert cfg.env_kwargs["randomisation"]["friction"] == [0.2, 1.0]
 
 
 def test_warm_start_fits_the_demonstrations():
@@ -200,11 +201,11 @@ def test_a_config_changes_its_base(tmp_path):
     )
     (tmp_path / "grandchild.yaml").write_text("base: child.yaml\nPPS-Insert-v0:\n  pretrain: null\n")
     child = load_train_config(tmp_path / "child.yaml")
-    assert child["n_timesteps"] == 4096 and child["env_kwargs"] == {"randomisation": {"friction": [0.2, 1.0]}}
-    assert child["pretrain"] == {**base["pretrain"], "policy": "early_switch"}  # a mapping is merged key by key
-    assert child["hyperparameters"] == base["hyperparameters"]
+    assert child.n_timesteps == 4096 and child.env_kwargs == {"randomisation": {"friction": [0.2, 1.0]}}
+    assert child.pretrain == dataclasses.replace(base.pretrain, policy="early_switch")  # merged key by key
+    assert child.hyperparameters == base.hyperparameters
     grandchild = load_train_config(tmp_path / "grandchild.yaml")
-    assert grandchild["pretrain"] is None and grandchild["n_timesteps"] == 4096  # null replaces
+    assert grandchild.pretrain is None and grandchild.n_timesteps == 4096  # null replaces
     assert config_env_id(tmp_path / "grandchild.yaml") == "PPS-Insert-v0"
 
 
@@ -243,25 +244,27 @@ def test_the_configs_that_change_a_base_say_which(name):
 
 def test_the_patient_fine_tune_discounts_alike_in_ppo_and_the_return_normalisation():
     cfg = load_train_config(DEFAULT_CONFIG.parent / "ppo_insert_robust_patient.yaml")
-    assert cfg["hyperparameters"]["gamma"] == cfg["normalize"]["gamma"] == 0.999
-    assert cfg["init_from"] == "runs/ppo_insert_robust" and cfg["critic_warmup"] == 50_000
-    assert cfg["env_kwargs"] == {"randomisation": {"friction": [0.2, 1.0]}, "reward_weights": {"peak": 8.0}}
+    assert cfg.hyperparameters["gamma"] == cfg.normalize["gamma"] == 0.999
+    assert cfg.init_from == "runs/ppo_insert_robust" and cfg.critic_warmup == 50_000
+    assert cfg.env_kwargs == {"randomisation": {"friction": [0.2, 1.0]}, "reward_weights": {"peak": 8.0}}
 
 
 def test_the_tight_patient_fine_tune_differs_from_the_patient_one_in_the_clearances_only():
     patient = load_train_config(DEFAULT_CONFIG.parent / "ppo_insert_robust_patient.yaml")
     tight = load_train_config(DEFAULT_CONFIG.parent / "ppo_insert_robust_patient_tight.yaml")
-    clearances = tight["env_kwargs"]["randomisation"].pop("clearances")
-    assert tight == patient
+    tight_dict, patient_dict = tight.as_dict(), patient.as_dict()
+    clearances = tight_dict["env_kwargs"]["randomisation"].pop("clearances")
+    assert tight_dict == patient_dict
     assert min(clearances) == 1.5e-4 and max(clearances) == 5e-4 and sum(c <= 3e-4 for c in clearances) == 4
 
 
 def test_the_critic_patient_fine_tune_differs_from_the_patient_one_in_the_critic_only():
     patient = load_train_config(DEFAULT_CONFIG.parent / "ppo_insert_robust_patient.yaml")
     critic = load_train_config(DEFAULT_CONFIG.parent / "ppo_insert_robust_patient_critic.yaml")
-    assert critic.pop("policy") == "AsymmetricMlpPolicy" and patient.pop("policy") == "MlpPolicy"
-    assert critic["env_kwargs"].pop("critic_observation") is True
-    assert critic == patient
+    critic_dict, patient_dict = critic.as_dict(), patient.as_dict()
+    assert critic_dict.pop("policy") == "AsymmetricMlpPolicy" and patient_dict.pop("policy") == "MlpPolicy"
+    assert critic_dict["env_kwargs"].pop("critic_observation") is True
+    assert critic_dict == patient_dict
 
 
 def test_wilson_interval():
@@ -275,8 +278,8 @@ def test_wilson_interval():
 def test_subprocess_workers_build_the_env(vec_env):
     from pps_agents.ppo.train import _vec_envs
 
-    cfg = apply_overrides(load_train_config(DEFAULT_CONFIG), ["n_envs=3", f"vec_env={vec_env}"], "PPS-Insert-v0")
-    venv, eval_env = _vec_envs(cfg, 0, "PPS-Insert-v0")
+    cfg = apply_overrides(load_train_config(DEFAULT_CONFIG), ["n_envs=3", f"vec_env={vec_env}"])
+    venv, eval_env = _vec_envs(cfg, 0)
     try:
         obs = venv.reset()
         assert obs.shape == (3, 33)
@@ -295,9 +298,7 @@ def test_training_evaluations_start_at_the_tasks_own_shape_not_a_random_start_sh
     from pps_agents.ppo.train import _vec_envs
 
     overrides = ["n_envs=2", "vec_env=dummy", "eval_episodes=1", "env_kwargs.start_shapes=[0.05, 0.3]"]
-    venv, eval_env = _vec_envs(
-        apply_overrides(load_train_config(DEFAULT_CONFIG), overrides, "PPS-Insert-v0"), 0, "PPS-Insert-v0"
-    )
+    venv, eval_env = _vec_envs(apply_overrides(load_train_config(DEFAULT_CONFIG), overrides), 0)
     try:
         assert venv.get_attr("start_shapes") == [(0.05, 0.3)] * 2
         assert eval_env.get_attr("start_shapes") == [None]
@@ -315,11 +316,10 @@ def test_same_seed_same_training_with_pinned_workers(tmp_path):
     cfg = apply_overrides(
         load_train_config(DEFAULT_CONFIG),
         [*SMALL, "n_envs=4", "vec_env=pinned", "n_timesteps=512", "hyperparameters.n_steps=64", "pretrain=null"],
-        "PPS-Insert-v0",
     )
     params = []
     for k in range(2):
-        train(cfg, tmp_path / f"r{k}", 3, "PPS-Insert-v0", progress_bar=False)
+        train(cfg, tmp_path / f"r{k}", 3, progress_bar=False)
         params.append(PPO.load(str(tmp_path / f"r{k}" / "model.zip"), device="cpu").policy.state_dict())
     assert all(np.array_equal(params[0][k].numpy(), v.numpy()) for k, v in params[1].items())
 
@@ -331,19 +331,11 @@ def test_init_from_starts_from_a_saved_policy_and_its_normalisation(tmp_path):
     from pps_agents.runs import INIT_RECORD
     from stable_baselines3 import PPO
 
-    base = apply_overrides(
-        load_train_config(DEFAULT_CONFIG), [*SMALL, "n_timesteps=512", "pretrain=null"], "PPS-Insert-v0"
-    )
+    base = apply_overrides(load_train_config(DEFAULT_CONFIG), [*SMALL, "n_timesteps=512", "pretrain=null"])
     source = tmp_path / "source"
-    train(
-        apply_overrides(base, ["env_kwargs.randomisation={friction: [0.5, 0.6]}"], "PPS-Insert-v0"),
-        source,
-        3,
-        "PPS-Insert-v0",
-        progress_bar=False,
-    )
-    tuned = apply_overrides(base, [f"init_from={source}", "hyperparameters.learning_rate=5e-5"], "PPS-Insert-v0")
-    prepared = prepare(tuned, tmp_path / "tuned", 4, "PPS-Insert-v0")
+    train(apply_overrides(base, ["env_kwargs.randomisation={friction: [0.5, 0.6]}"]), source, 3, progress_bar=False)
+    tuned = apply_overrides(base, [f"init_from={source}", "hyperparameters.learning_rate=5e-5"])
+    prepared = prepare(tuned, tmp_path / "tuned", 4)
     try:
         loaded = PPO.load(str(source / "model.zip"), device="cpu").policy.state_dict()
         mine = prepared.model.policy.state_dict()
@@ -366,20 +358,15 @@ def test_init_from_starts_from_a_saved_policy_and_its_normalisation(tmp_path):
     text, ok = _budget_check(str(tmp_path / "tuned"), 0, 1024)
     assert ok and text.endswith("0 demonstration + 1,024 PPO + 512 of the policy it was fine-tuned from")
 
-    pose = apply_overrides(tuned, ["env_kwargs.control_mode=pose"], "PPS-Insert-v0")
+    pose = apply_overrides(tuned, ["env_kwargs.control_mode=pose"])
     with pytest.raises(ValueError, match=r"env_kwargs.control_mode='actuator', this config has 'pose'"):
-        prepare(pose, tmp_path / "refused", 4, "PPS-Insert-v0")
+        prepare(pose, tmp_path / "refused", 4)
     assert not (tmp_path / "refused").exists()
-    bigger = apply_overrides(tuned, ["policy_kwargs.net_arch=[64, 64]"], "PPS-Insert-v0")
+    bigger = apply_overrides(tuned, ["policy_kwargs.net_arch=[64, 64]"])
     with pytest.raises(ValueError, match="does not fit this config's policy"):
-        prepare(bigger, tmp_path / "bigger", 4, "PPS-Insert-v0")
+        prepare(bigger, tmp_path / "bigger", 4)
     with pytest.raises(ValueError, match="is neither a scripted policy of the task"):
-        prepare(
-            apply_overrides(tuned, [f"init_from={tmp_path / 'nothing'}"], "PPS-Insert-v0"),
-            tmp_path / "r",
-            4,
-            "PPS-Insert-v0",
-        )
+        prepare(apply_overrides(tuned, [f"init_from={tmp_path / 'nothing'}"]), tmp_path / "r", 4)
 
 
 def test_a_trained_policy_is_evaluated_under_the_evaluation_conditions_not_its_training_randomisation(tmp_path):
@@ -387,16 +374,10 @@ def test_a_trained_policy_is_evaluated_under_the_evaluation_conditions_not_its_t
     from pps_agents.runs import trained_env_kwargs
 
     small = [*SMALL, "n_envs=1", "n_timesteps=256", "checkpoint_freq=256", "pretrain=null"]
-    cfg = apply_overrides(load_train_config(DEFAULT_CONFIG), small, "PPS-Insert-v0")
+    cfg = apply_overrides(load_train_config(DEFAULT_CONFIG), small)
     overrides = ["env_kwargs.randomisation={friction: [0.8, 1.0]}", "env_kwargs.reward_weights={force: 1.0}"]
     run = tmp_path / "dr"
-    train(
-        apply_overrides(cfg, [*overrides, "env_kwargs.control_mode=pose"], "PPS-Insert-v0"),
-        run,
-        0,
-        "PPS-Insert-v0",
-        progress_bar=False,
-    )
+    train(apply_overrides(cfg, [*overrides, "env_kwargs.control_mode=pose"]), run, 0, progress_bar=False)
     assert trained_env_kwargs(str(run)) == {"control_mode": "pose"}
     assert trained_env_kwargs(f"{run}@256") == {"control_mode": "pose"}  # a checkpoint acts as its run does
     env, _ = _env_and_policy(str(run), {}, "PPS-Insert-v0")

@@ -220,7 +220,7 @@ def test_the_sweeps_of_the_60_deg_config_still_start_at_60_deg():
 
     def start_shapes(name: str) -> list[object | None]:
         spec = load_sweep(REPO / "configs" / "sweeps" / f"{name}.yaml")
-        return [trial_config(spec, v, {})["env_kwargs"].get("start_shapes") for v in spec.variants.values()]
+        return [trial_config(spec, v, {}).env_kwargs.get("start_shapes") for v in spec.variants.values()]
 
     for name in ("scratch", "scratch_seeds", "scratch_target", "scratch_force"):
         assert start_shapes(name) == [None], name
