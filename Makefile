@@ -4,7 +4,7 @@ VENV   := .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
 
-.PHONY: demo test lint bench profile-train fuzz media sweep-seeds sweep-warm-start sweep-scratch sweep-scratch-seeds sweep-scratch-target sweep-scratch-force sweep-scratch-start-shape sweep-scratch-ablation sweep-scratch-ablation-fix sweep-scratch-pieces-fix sweep-scratch-pose-ablation sweep-scratch-pose-ablation-1m reproduce validate baselines suite-baselines robustness train train-early train-residual train-robust train-robust-clearance train-robust-force train-robust-peak train-robust-patient train-robust-patient-critic train-robust-patient-tight train-robust-tight ship install clean
+.PHONY: demo test lint bench profile-train fuzz media sweep-seeds sweep-warm-start sweep-scratch sweep-scratch-seeds sweep-scratch-target sweep-scratch-force sweep-scratch-start-shape sweep-scratch-ablation sweep-scratch-ablation-fix sweep-scratch-pieces-fix sweep-scratch-pose-ablation sweep-scratch-pose-ablation-1m reproduce validate baselines suite-baselines robustness train train-early train-residual train-robust train-robust-clearance train-robust-force train-robust-peak train-robust-patient train-robust-patient-critic train-robust-patient-tight train-robust-tight ship install clean datasets
 
 # torch first, pinned to the CPU build on disk: a bare `torch` requirement would fetch a CUDA build.
 # Xvfb (Debian's xvfb) is the virtual display of the GUI tests; it is installed when missing (as root).
@@ -12,7 +12,7 @@ $(STAMP): pyproject.toml
 	command -v Xvfb >/dev/null || (apt-get update -qq && apt-get install -y -qq xvfb >/dev/null)
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install --quiet torch==2.13.0
-	$(PY) -m pip install --quiet -e ".[sim,train,dev,zoo,sweep]"
+	$(PY) -m pip install --quiet -e ".[sim,train,dev,zoo,sweep,data]"
 	touch $(STAMP)
 
 install: $(STAMP)
@@ -98,6 +98,17 @@ sweep-scratch-pose-ablation-1m: $(STAMP)
 ## fuzz: 1 M physics steps of adversarial input in both control modes, every step checked (about 2 min)
 fuzz: $(STAMP)
 	$(PY) -m benchmarks.fuzz --physics-steps 1000000
+
+## datasets: Minari datasets of the reference policies, 200 episodes each on seeds 8000000-8000199 (about 5 min),
+## where Minari keeps datasets (MINARI_DATASETS_PATH); their sizes and collection rates go to docs/datasets/collection.txt
+DATASETS_LOG := docs/datasets/collection.txt
+COLLECT := $(VENV)/bin/pps-collect --episodes 200 --seed 8000000 --no-progress --log $(DATASETS_LOG) $(FORCE)
+datasets: $(STAMP)
+	mkdir -p docs/datasets && rm -f $(DATASETS_LOG)
+	$(COLLECT) early_switch --env-id PPS-Insert-v0 --dataset pps/insert-early_switch-v0
+	$(COLLECT) pretrained --env-id PPS-Insert-v0 --dataset pps/insert-pretrained-v0
+	$(COLLECT) stiff --env-id PPS-Track-v0 --dataset pps/track-stiff-v0
+	$(COLLECT) switch --env-id PPS-Flush-v0 --dataset pps/flush-switch-v0
 
 ## media: the README's frame and GIF of a shape switch (docs/media), from the shipped policy
 media: $(STAMP)

@@ -1,8 +1,9 @@
 """pps_agents: training, evaluation, sweeps and scripted shape policies for the pps_gym tasks.
 
-The package is layered, each layer importing only those below it: ``resources``, ``stats`` and ``runs``
-(the one module that knows a run folder's layout); ``tasks`` (what the agents know of each task);
-``scripted`` (one module per task); ``ppo`` (training); ``evaluation``; ``sweep``; ``zoo``. The user-facing
+The package is layered, each layer importing only those below it: ``resources``, ``stats``, ``runs`` (the
+one module that knows a run folder's layout) and ``datasets`` (Minari datasets read back); ``tasks`` (what
+the agents know of each task); ``scripted`` (one module per task); ``ppo`` (training); ``evaluation``;
+``collect`` (pps-collect), ``sweep`` and ``zoo``. The user-facing
 API is exported here, imported on first use so that ``import pps_agents`` stays light::
 
     import pps_agents

@@ -29,16 +29,20 @@ from pps_gym.envs import env_class
 from .resources import package_path
 
 __all__ = [
+    "CHECKPOINTS",
     "CHECKPOINT_PREFIX",
     "CHECKPOINT_SEPARATOR",
     "CONFIG",
     "CURRICULUM_LOG",
     "EVAL_LOG",
+    "FINAL_EVAL",
     "INIT_RECORD",
     "MODEL",
     "PRETRAINED",
     "PRETRAIN_RECORD",
     "STOCHASTIC_SUFFIX",
+    "TENSORBOARD",
+    "TRIAL_RECORD",
     "VECNORMALIZE",
     "PolicySpec",
     "SavedRun",
@@ -63,6 +67,11 @@ MODEL = "model.zip"
 VECNORMALIZE = "vecnormalize.pkl"
 EVAL_LOG = "eval_log.csv"
 CURRICULUM_LOG = "curriculum.csv"
+CHECKPOINTS = "checkpoints"  # folder of the checkpoints
+TENSORBOARD = "tb"  # folder of the TensorBoard logs
+#: in a sweep trial's run folder: the final evaluation on the held-out seeds, and the trial's label and seed
+FINAL_EVAL = "final_eval.csv"
+TRIAL_RECORD = "trial.yaml"
 PRETRAIN_RECORD = "pretrain.yaml"  # what the warm start did (demo_steps, losses, ...)
 INIT_RECORD = "init_from.yaml"  # in a run started from a saved policy: where its parameters came from
 #: the name prefix of a run's checkpoints (SB3's CheckpointCallback): ``checkpoints/ppo_<N>_steps.zip`` and
@@ -136,7 +145,7 @@ def find_run(spec: str | PolicySpec) -> SavedRun:
         if spec.steps not in found:
             raise ValueError(
                 f"policy {spec.text!r}: STEPS in RUN{CHECKPOINT_SEPARATOR}STEPS must be one of the checkpoints in "
-                f"{folder / 'checkpoints'}: {sorted(found) or 'none'}"
+                f"{folder / CHECKPOINTS}: {sorted(found) or 'none'}"
             )
         model, stats = found[spec.steps]
         return SavedRun(folder, model, stats)
@@ -156,9 +165,9 @@ def find_run(spec: str | PolicySpec) -> SavedRun:
 def checkpoints(run: Path) -> dict[int, tuple[Path, Path | None]]:
     """A run's checkpoints by env steps: ``checkpoints/ppo_<N>_steps.zip`` and its normalisation stats (or None)."""
     found: dict[int, tuple[Path, Path | None]] = {}
-    for p in (run / "checkpoints").glob(f"{CHECKPOINT_PREFIX}_*_steps.zip"):
+    for p in (run / CHECKPOINTS).glob(f"{CHECKPOINT_PREFIX}_*_steps.zip"):
         if m := CHECKPOINT_NAME.fullmatch(p.name):
-            stats = run / "checkpoints" / f"{CHECKPOINT_PREFIX}_vecnormalize_{m.group(1)}_steps.pkl"
+            stats = run / CHECKPOINTS / f"{CHECKPOINT_PREFIX}_vecnormalize_{m.group(1)}_steps.pkl"
             found[int(m.group(1))] = (p, stats if stats.exists() else None)
     return found
 
@@ -167,7 +176,7 @@ def latest_checkpoint(run: Path) -> tuple[Path, Path | None]:
     """Newest ``checkpoints/ppo_<N>_steps.zip`` of a run and its normalisation stats."""
     found = checkpoints(run)
     if not found:
-        raise FileNotFoundError(f"no checkpoint in {run / 'checkpoints'} to resume from")
+        raise FileNotFoundError(f"no checkpoint in {run / CHECKPOINTS} to resume from")
     return found[max(found)]
 
 

@@ -20,6 +20,7 @@ import yaml
 from pps_gym import task_ids
 from pps_gym.envs.config_io import parse_value
 
+from ..datasets import check_dataset_name
 from ..resources import package_path
 from ..tasks import task
 
@@ -135,13 +136,19 @@ _POLICY_KWARGS = {"net_arch", "log_std_init", "ortho_init", "activation_fn"}
 
 @dataclass(frozen=True)
 class PretrainSpec:
-    """The behaviour-cloning warm start (``pps_agents.ppo.pretrain``): ``episodes`` of the task's scripted
-    policy ``policy``, fitted for ``epochs`` at ``learning_rate``."""
+    """The behaviour-cloning warm start (``pps_agents.ppo.pretrain``), fitted for ``epochs`` at
+    ``learning_rate``: on ``episodes`` of the task's scripted policy ``policy``, collected, or on the
+    episodes of the Minari dataset ``dataset`` (``pps-collect``)."""
 
-    policy: str
-    episodes: int
     epochs: int
     learning_rate: float
+    policy: str | None = None
+    episodes: int | None = None
+    dataset: str | None = None
+
+    def as_dict(self) -> dict[str, Any]:
+        """The section as the config file has it (the keys of its form only)."""
+        return {k: v for k, v in asdict(self).items() if v is not None}
 
 
 @dataclass(frozen=True)
@@ -204,9 +211,11 @@ class TrainConfig:
     def as_dict(self) -> dict[str, Any]:
         """The config as the mapping of its YAML section (without the env id, which keys it)."""
         out = {f.name: getattr(self, f.name) for f in fields(self) if f.name != "env_id"}
-        for name in ("pretrain", "curriculum", "residual"):
+        for name in ("curriculum", "residual"):
             if out[name] is not None:
                 out[name] = asdict(out[name])
+        if self.pretrain is not None:
+            out["pretrain"] = self.pretrain.as_dict()
         return copy.deepcopy({k: dict(v) if isinstance(v, Mapping) else v for k, v in out.items()})
 
 
@@ -345,18 +354,25 @@ def _validate_residual(section: Any, pre: Any, policies: tuple[str, ...]) -> Non
         )
 
 
+#: the key sets of a ``pretrain`` section: demonstrations collected from a scripted policy, or read from a dataset
+_PRETRAIN_FORMS = ({"policy", "episodes", "epochs", "learning_rate"}, {"dataset", "epochs", "learning_rate"})
+
+
 def _validate_pretrain(pre: Any, policies: tuple[str, ...]) -> None:
-    """``pretrain``: null, or {policy, episodes, epochs, learning_rate} of the behaviour-cloning warm start."""
+    """``pretrain``: null, or the behaviour-cloning warm start: {policy, episodes, epochs, learning_rate} (the
+    task's scripted ``policy``, collected) or {dataset, epochs, learning_rate} (a Minari dataset's episodes)."""
     if pre is None:
         return
     if not isinstance(pre, dict):
         raise ValueError(f"pretrain must be null or a mapping, got {pre!r}")
-    allowed = {"policy", *_PRETRAIN, "learning_rate"}
-    if set(pre) != allowed:
-        raise ValueError(f"pretrain must have exactly the keys {sorted(allowed)}, got {sorted(pre)}")
-    if pre["policy"] not in policies:
+    if set(pre) not in _PRETRAIN_FORMS:
+        forms = " or ".join(str(sorted(form)) for form in _PRETRAIN_FORMS)
+        raise ValueError(f"pretrain must have exactly the keys {forms}, got {sorted(pre)}")
+    if "dataset" in pre:
+        check_dataset_name(pre["dataset"])
+    elif pre["policy"] not in policies:
         raise ValueError(f"pretrain.policy must be one of {list(policies)}, got {pre['policy']!r}")
-    for name in ("episodes", "epochs"):
+    for name in [n for n in ("episodes", "epochs") if n in pre]:
         lo, hi = _PRETRAIN[name]
         v = pre[name]
         if isinstance(v, bool) or not isinstance(v, int) or not lo <= v <= hi:

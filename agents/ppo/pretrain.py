@@ -11,38 +11,22 @@ value, so PPO still explores. Demonstration steps count towards the run's enviro
 from __future__ import annotations
 
 import multiprocessing as mp
-from dataclasses import dataclass, fields
-from itertools import pairwise
+from dataclasses import fields
 from typing import Any
 
 import gymnasium as gym
 import numpy as np
 import torch
-from numpy.typing import NDArray
 from stable_baselines3.common.vec_env import VecNormalize
 
 from pps_gym.envs.vector import available_cpus
 
+from ..datasets import Demonstrations
 from ..tasks import task
 
 __all__ = ["DEMO_SEED", "Demonstrations", "collect_demonstrations", "warm_start"]
 
 DEMO_SEED = 2_000_000  # demonstration episodes use seeds from here: disjoint from evaluation seeds
-
-
-@dataclass
-class Demonstrations:
-    """Observations (N, obs), actions (N, 4), rewards (N,), episode starts (N,) and per-episode success."""
-
-    obs: NDArray[np.float32]
-    actions: NDArray[np.float32]
-    rewards: NDArray[np.float64]
-    starts: NDArray[np.bool_]
-    successes: NDArray[np.bool_]
-
-    @property
-    def steps(self) -> int:
-        return len(self.actions)
 
 
 def collect_demonstrations(
@@ -106,11 +90,6 @@ def _run_block(job: tuple[str, str, int, int, dict[str, Any] | None]) -> Demonst
     )
 
 
-def _episode_slices(starts: NDArray[np.bool_]) -> list[slice]:
-    idx = [*np.flatnonzero(starts).tolist(), len(starts)]
-    return [slice(a, b) for a, b in pairwise(idx)]
-
-
 def warm_start(
     model: Any,
     venv: Any,
@@ -133,7 +112,7 @@ def warm_start(
             obs = venv.normalize_obs(obs)
         if venv.norm_reward:
             running = np.empty_like(rewards)  # the running discounted return VecNormalize tracks
-            for sl in _episode_slices(demos.starts):
+            for sl in demos.episode_slices():
                 acc = 0.0
                 for k, r in enumerate(rewards[sl]):
                     acc = acc * venv.gamma + r
@@ -141,7 +120,7 @@ def warm_start(
             venv.ret_rms.update(running)
             rewards = np.clip(rewards / np.sqrt(venv.ret_rms.var + venv.epsilon), -venv.clip_reward, venv.clip_reward)
     returns = np.empty_like(rewards)
-    for sl in _episode_slices(demos.starts):
+    for sl in demos.episode_slices():
         acc = 0.0
         for k in range(sl.stop - 1, sl.start - 1, -1):
             acc = rewards[k] + gamma * acc

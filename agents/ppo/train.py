@@ -40,14 +40,17 @@ from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv, VecNorm
 from pps_gym.envs import env_class
 from pps_gym.envs.vector import available_cpus
 
+from ..datasets import read_demonstrations
 from ..runs import (
     CHECKPOINT_PREFIX,
+    CHECKPOINTS,
     CONFIG,
     CURRICULUM_LOG,
     EVAL_LOG,
     INIT_RECORD,
     MODEL,
     PRETRAIN_RECORD,
+    TENSORBOARD,
     VECNORMALIZE,
     SavedRun,
     demo_steps,
@@ -108,7 +111,7 @@ def _callbacks(cfg: TrainConfig, run: Path, eval_env: Any, on_evaluation: Callab
         ),
         CheckpointCallback(
             save_freq=max(cfg.checkpoint_freq // n_envs, 1),
-            save_path=str(run / "checkpoints"),
+            save_path=str(run / CHECKPOINTS),
             name_prefix=CHECKPOINT_PREFIX,
             save_vecnormalize=True,
         ),
@@ -198,13 +201,20 @@ def _pretrain(model: Any, venv: Any, cfg: TrainConfig, pre: PretrainSpec, run: P
     t0 = time.perf_counter()
     # in as many processes as step the training envs (a sweep's trial gets only its own CPUs), at most one per CPU
     workers = max(1, min(_stepping_processes(cfg), len(available_cpus())))
-    demos = collect_demonstrations(
-        cfg.env_id, pre.policy, pre.episodes, DEMO_SEED + 100_000 * seed, dict(cfg.env_kwargs), workers
-    )
+    if pre.dataset is not None:
+        demos = read_demonstrations(pre.dataset)
+        if demos.obs.shape[1:] != venv.observation_space.shape:
+            raise ValueError(
+                f"pretrain.dataset {pre.dataset!r} holds observations of shape {demos.obs.shape[1:]}, this config's "
+                f"env {venv.observation_space.shape}"
+            )
+    else:
+        assert pre.policy is not None and pre.episodes is not None
+        first = DEMO_SEED + 100_000 * seed
+        demos = collect_demonstrations(cfg.env_id, pre.policy, pre.episodes, first, dict(cfg.env_kwargs), workers)
     losses = warm_start(model, venv, demos, pre.epochs, pre.learning_rate, seed=seed)
     record = {
-        "policy": pre.policy,
-        "episodes": pre.episodes,
+        **pre.as_dict(),
         "demo_steps": demos.steps,
         "demo_success_rate": float(demos.successes.mean()),
         **losses,
@@ -356,7 +366,11 @@ def prepare(
         if stats is not None and isinstance(venv, VecNormalize):
             venv = VecNormalize.load(str(stats), venv.venv)
         model = PPO.load(
-            str(ckpt), env=venv, tensorboard_log=str(run / "tb"), seed=seed, custom_objects=legacy_policy_class(ckpt)
+            str(ckpt),
+            env=venv,
+            tensorboard_log=str(run / TENSORBOARD),
+            seed=seed,
+            custom_objects=legacy_policy_class(ckpt),
         )
     else:
         write_run_config(run, env_id, cfg.as_dict(), seed)
@@ -366,7 +380,7 @@ def prepare(
             venv,
             seed=seed,
             policy_kwargs=policy_kwargs,
-            tensorboard_log=str(run / "tb"),
+            tensorboard_log=str(run / TENSORBOARD),
             verbose=0,
             device="cpu",
             **hyperparameters(cfg.hyperparameters),

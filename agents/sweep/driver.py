@@ -37,7 +37,7 @@ from ..ppo.config import TrainConfig, apply_overrides, config_env_id, load_train
 from ..ppo.pretrain import DEMO_SEED
 from ..ppo.train import learn, prepare
 from ..resources import package_path
-from ..runs import EVAL_LOG, latest_checkpoint
+from ..runs import EVAL_LOG, FINAL_EVAL, TRIAL_RECORD, latest_checkpoint
 from ..tasks import task
 from .report import write_summary
 
@@ -183,7 +183,7 @@ def check_seeds_disjoint(spec: SweepSpec) -> None:
     used = [("training evaluation", cfg.eval_seed, cfg.eval_episodes)]
     for seed in spec.seeds:
         used.append((f"training (seed {seed})", seed, cfg.n_envs))
-        episodes = cfg.pretrain.episodes if cfg.pretrain is not None else 300
+        episodes = (cfg.pretrain.episodes if cfg.pretrain is not None else None) or 300
         used.append((f"demonstrations (seed {seed})", DEMO_SEED + 100_000 * seed, episodes))
     for what, start, count in used:
         if start < first + n and first < start + count:
@@ -210,9 +210,9 @@ def run_trial(config: dict[str, Any], spec: dict[str, Any], out: str) -> None:
     name = label(config["variant"], searched)
     run = Path(out) / "runs" / f"{slug(name)}_s{config['seed']}"
     cfg = trial_config(sweep, sweep.variants[config["variant"]], searched)
-    final = run / "final_eval.csv"
+    final = run / FINAL_EVAL
     run.mkdir(parents=True, exist_ok=True)
-    (run / "trial.yaml").write_text(yaml.safe_dump({"configuration": name, "seed": config["seed"]}))
+    (run / TRIAL_RECORD).write_text(yaml.safe_dump({"configuration": name, "seed": config["seed"]}))
     if not final.exists():
         try:
             latest_checkpoint(run)

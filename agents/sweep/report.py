@@ -17,6 +17,7 @@ import numpy as np
 import yaml
 
 from ..evaluation.report import wilson_interval
+from ..runs import EVAL_LOG, FINAL_EVAL, TRIAL_RECORD
 from ..stats import Estimate, improvement_estimate, iqm_estimate
 
 __all__ = ["TrialResult", "collect", "learning_curves", "write_summary"]
@@ -42,13 +43,13 @@ def _read_csv(path: Path) -> list[dict[str, str]]:
 def collect(out: Path) -> list[TrialResult]:
     """Every trial of the sweep in ``out`` that finished its final evaluation."""
     results = []
-    for trial in sorted((out / "runs").glob("*/trial.yaml")):
+    for trial in sorted((out / "runs").glob(f"*/{TRIAL_RECORD}")):
         run = trial.parent
-        if not (run / "final_eval.csv").exists():
+        if not (run / FINAL_EVAL).exists():
             continue
         meta = yaml.safe_load(trial.read_text())
-        rows = _read_csv(run / "final_eval.csv")
-        log = _read_csv(run / "eval_log.csv") if (run / "eval_log.csv").exists() else []
+        rows = _read_csv(run / FINAL_EVAL)
+        log = _read_csv(run / EVAL_LOG) if (run / EVAL_LOG).exists() else []
         curve = np.array(
             [[float(r["timesteps"]), float(r["success_rate"]), float(r["mean_peak_contact_force"])] for r in log]
         ).reshape(-1, 3)

@@ -66,6 +66,9 @@ class PPSTaskEnv(RobotTaskEnv):
     #: the arguments that say what a trained policy's actions and observation mean: a trained policy is
     #: evaluated with its own (a subclass adds those of its task)
     POLICY_INTERFACE: ClassVar[tuple[str, ...]] = ("control_mode", "shape_action", "fixed_shape")
+    #: the arguments that add privileged entries to the observation (simulator state a critic reads, not
+    #: what a robot senses); a dataset of the task leaves them out
+    PRIVILEGED: ClassVar[tuple[str, ...]] = ()
     #: the arguments that only widen what training explores; every evaluation leaves them out
     EXPLORATION: ClassVar[tuple[str, ...]] = ("start_shapes",)
     #: the arguments that change how the scene is shown or built, not what happens in it

@@ -678,6 +678,7 @@ class PPSInsertEnv(PPSTaskEnv):
 
     task_class = InsertTask
     POLICY_INTERFACE = (*PPSTaskEnv.POLICY_INTERFACE, "critic_observation")
+    PRIVILEGED = ("critic_observation",)
     task: InsertTask
 
     def make_task(self, sim: CellSim) -> InsertTask:

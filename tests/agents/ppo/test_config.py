@@ -20,7 +20,7 @@ from pps_agents.resources import package_path
 def test_a_config_is_typed_and_frozen():
     cfg = load_train_config(DEFAULT_CONFIG)
     assert cfg.env_id == "PPS-Insert-v0" and isinstance(cfg.n_envs, int)
-    assert cfg.pretrain == PretrainSpec("switch", 300, 40, 1e-3)
+    assert cfg.pretrain == PretrainSpec(epochs=40, learning_rate=1e-3, policy="switch", episodes=300)
     with pytest.raises(dataclasses.FrozenInstanceError):
         cfg.n_envs = 3  # type: ignore[misc]
     scratch = load_train_config(package_path("configs", "ppo_insert_scratch.yaml"))
