@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import copy
 from collections.abc import Mapping
-from dataclasses import asdict, dataclass, fields
+from dataclasses import MISSING, asdict, dataclass, fields
 from pathlib import Path
 from typing import Any
 
@@ -55,6 +55,7 @@ VEC_ENVS = ("pinned", "subproc", "dummy")
 ASYMMETRIC_POLICY = "AsymmetricMlpPolicy"
 POLICY_NAMES = ("MlpPolicy", ASYMMETRIC_POLICY)
 
+#: the type and range of each key a config must have (the fields of :class:`TrainConfig` without a default)
 _SCHEMA: dict[str, Any] = {
     "n_envs": (int, 1, 64),
     "n_timesteps": (int, 1, 10**9),
@@ -83,8 +84,6 @@ _HYPER = {
     "target_kl",
     "normalize_advantage",
 }
-#: may be absent or null
-_OPTIONAL = {"pretrain", "init_from", "torch_threads", "vec_env_kwargs", "curriculum", "residual", "critic_warmup"}
 #: keyword arguments each vector env accepts in ``vec_env_kwargs``
 VEC_ENV_KWARGS = {
     "pinned": {"n_workers", "spin_wait", "pin_cpus", "start_method"},
@@ -222,9 +221,10 @@ class TrainConfig:
 def validate_train_config(cfg: dict[str, Any], env_id: str) -> dict[str, Any]:
     """Check every key and value of a training config of ``env_id``; raise ``ValueError`` naming the key and
     the allowed values."""
-    unknown = sorted(set(cfg) - set(_SCHEMA) - _OPTIONAL)
+    optional = {f.name for f in fields(TrainConfig) if f.default is not MISSING}  # may be absent or null
+    unknown = sorted(set(cfg) - set(_SCHEMA) - optional)
     if unknown:
-        raise ValueError(f"unknown config keys {unknown}; allowed: {sorted(set(_SCHEMA) | _OPTIONAL)}")
+        raise ValueError(f"unknown config keys {unknown}; allowed: {sorted(set(_SCHEMA) | optional)}")
     missing = sorted(set(_SCHEMA) - set(cfg))
     if missing:
         raise ValueError(f"missing config keys {missing}")

@@ -57,3 +57,10 @@ def test_a_config_built_or_changed_by_hand_is_checked_too():
     with pytest.raises(ValueError, match=r"n_timesteps must be an integer, got 'many'"):
         apply_overrides(cfg, ["n_timesteps=many"])
     assert apply_overrides(cfg, ["n_timesteps=4096"]).n_timesteps == 4096 and cfg.n_timesteps != 4096
+
+
+def test_the_schema_checks_every_field_a_config_must_have():
+    from pps_agents.ppo.config import _SCHEMA
+
+    required = {f.name for f in dataclasses.fields(TrainConfig) if f.default is dataclasses.MISSING}
+    assert set(_SCHEMA) == required - {"env_id"}
