@@ -2,35 +2,51 @@
 
 Scores are one number per run (a seed's final success rate or mean peak force). The interquartile mean
 (IQM) is the mean of the middle 50 % of the runs (``scipy.stats.trim_mean(x, 0.25)``, rliable's
-definition); its 95 % interval is a percentile bootstrap over runs (with one task, rliable's stratified
-bootstrap is this bootstrap). The probability of improvement of X over Y is P(X > Y) + P(X = Y) / 2 over
+definition); it trims whole runs, so below ``MIN_RUNS_TO_TRIM`` runs it trims none and is the plain
+mean, which an estimate then says. Its 95 % interval is a percentile bootstrap over runs; scores pooled
+over tasks are resampled within each task (:func:`stratified_iqm_estimate`, rliable's stratified
+bootstrap). The probability of improvement of X over Y is P(X > Y) + P(X = Y) / 2 over
 all pairs of runs, with a bootstrap that resamples each configuration's runs independently. rliable
 itself is not used: its dependency ``arch`` does not import with pandas 3 (checked 2026-12-15).
 """
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
 from scipy import stats
 
-__all__ = ["Estimate", "iqm", "iqm_estimate", "probability_of_improvement", "improvement_estimate"]
+__all__ = [
+    "MIN_RUNS_TO_TRIM",
+    "Estimate",
+    "improvement_estimate",
+    "iqm",
+    "iqm_estimate",
+    "probability_of_improvement",
+    "stratified_iqm_estimate",
+]
 
 REPS = 2000  # bootstrap resamples
 CONFIDENCE = 0.95
+#: trim_mean(x, 0.25) trims int(0.25 n) runs from each end: none below 4 runs
+MIN_RUNS_TO_TRIM = 4
 
 
 @dataclass(frozen=True)
 class Estimate:
-    """A point estimate and its 95 % bootstrap interval (NaN when there are too few runs)."""
+    """A point estimate and its 95 % bootstrap interval (NaN when there are too few runs), and a ``note`` on
+    what it is where that differs from its name (an IQM of fewer than ``MIN_RUNS_TO_TRIM`` runs is their mean)."""
 
     value: float
     low: float
     high: float
+    note: str = ""
 
     def __str__(self) -> str:
-        return f"{self.value:.3g} [{self.low:.3g}, {self.high:.3g}]"
+        text = f"{self.value:.3g} [{self.low:.3g}, {self.high:.3g}]"
+        return f"{text} ({self.note})" if self.note else text
 
 
 def iqm(scores: np.ndarray, axis: int = -1) -> np.ndarray | float:
@@ -59,7 +75,32 @@ def _bootstrap(samples: tuple[np.ndarray, ...], statistic, value: float, seed: i
 def iqm_estimate(scores: np.ndarray, seed: int = 0) -> Estimate:
     """IQM of the runs' scores with its 95 % percentile-bootstrap interval."""
     x = np.asarray(scores, dtype=float).ravel()
-    return _bootstrap((x,), lambda s, axis=-1: iqm(s, axis=axis), float(iqm(x)), seed)
+    estimate = _bootstrap((x,), lambda s, axis=-1: iqm(s, axis=axis), float(iqm(x)), seed)
+    return _noted(estimate, len(x))
+
+
+def _noted(estimate: Estimate, runs: int) -> Estimate:
+    """``estimate`` of an IQM over ``runs`` runs, saying so where the IQM is the plain mean."""
+    if runs >= MIN_RUNS_TO_TRIM:
+        return estimate
+    return Estimate(
+        estimate.value, estimate.low, estimate.high, f"the mean: {runs} < {MIN_RUNS_TO_TRIM} runs trim none"
+    )
+
+
+def stratified_iqm_estimate(scores_by_task: Sequence[np.ndarray], seed: int = 0) -> Estimate:
+    """IQM of runs pooled over tasks (one array of run scores per task) with a 95 % percentile interval of
+    a stratified bootstrap: each resample draws every task's runs from that task's own, so each task keeps
+    its number of runs (rliable's ``StratifiedBootstrap``)."""
+    tasks = [np.asarray(s, dtype=float).ravel() for s in scores_by_task]
+    pooled = np.concatenate(tasks)
+    value = float(iqm(pooled))
+    if any(len(t) < 2 for t in tasks):
+        return _noted(Estimate(value, float("nan"), float("nan")), len(pooled))
+    rng = np.random.default_rng(seed)
+    resampled = np.concatenate([t[rng.integers(0, len(t), (REPS, len(t)))] for t in tasks], axis=1)
+    low, high = np.quantile(iqm(resampled, axis=1), [(1 - CONFIDENCE) / 2, (1 + CONFIDENCE) / 2])
+    return _noted(Estimate(value, float(low), float(high)), len(pooled))
 
 
 def probability_of_improvement(x: np.ndarray, y: np.ndarray, axis: int = -1) -> np.ndarray | float:

@@ -198,7 +198,8 @@ def write_summary(spec: Any, out: Path, command: str) -> Path:
         f"held-out episodes, seeds {ev.seed}-{ev.seed + ev.episodes - 1} (disjoint from training, training-evaluation "
         "and demonstration seeds), the same for every trial and for the scripted policies.",
         "",
-        "Per configuration over seeds: IQM with 95 % percentile-bootstrap intervals (2000 resamples); probability "
+        "Per configuration over seeds: IQM with 95 % percentile-bootstrap intervals (2000 resamples; with fewer "
+        "than 4 seeds the IQM trims none and is the mean, which the cell says); probability "
         f"of improvement over the baseline ({base}): that a seed of this configuration beats a seed of the baseline "
         "(higher success; lower peak force).",
         "",

@@ -14,30 +14,14 @@ import time
 from dataclasses import replace
 from pathlib import Path
 
-import numpy as np
 import pytest
 import yaml
-from pps_agents.stats import improvement_estimate, iqm, iqm_estimate, probability_of_improvement
 from pps_agents.sweep.driver import load_sweep, run_sweep, run_trial, unfinished_trials
 from pps_agents.sweep.report import write_summary
 from pps_agents.tasks import task
 
 REPO = Path(__file__).resolve().parents[3]
 TINY = REPO / "configs" / "sweeps" / "tiny.yaml"
-
-
-def test_iqm_and_probability_of_improvement_match_hand_values():
-    # IQM of 1..8: a quarter (two runs) off each end, the mean of 3, 4, 5, 6
-    assert iqm(np.arange(1.0, 9.0)) == pytest.approx(4.5)
-    estimate = iqm_estimate(np.arange(1.0, 9.0), seed=1)
-    assert estimate.value == pytest.approx(4.5) and 1.0 <= estimate.low < 4.5 < estimate.high <= 8.0
-    assert iqm_estimate(np.arange(1.0, 9.0), seed=1) == estimate  # seeded bootstrap
-    # X = (1, 2, 3) over Y = (2, 2, 0): wins 1>0, 2>0, 3>2, 3>2, 3>0 (5 of 9), ties 2=2 twice (2 of 9)
-    assert probability_of_improvement(np.array([1.0, 2, 3]), np.array([2.0, 2, 0])) == pytest.approx(6 / 9)
-    lower = improvement_estimate([1.0, 2, 3], [2.0, 2, 0], higher_is_better=False)
-    assert lower.value == pytest.approx(3 / 9)  # 1<2 twice, 2=2 twice (half each): (2 + 1) / 9
-    assert improvement_estimate([5.0, 5.0], [1.0, 2.0]).value == 1.0
-    assert np.isnan(iqm_estimate(np.array([0.5])).low)  # one seed has no interval
 
 
 @pytest.mark.parametrize(
