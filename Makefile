@@ -4,7 +4,7 @@ VENV   := .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
 
-.PHONY: demo test lint bench profile-train fuzz media sweep-seeds sweep-warm-start sweep-scratch sweep-scratch-seeds sweep-scratch-target sweep-scratch-force sweep-scratch-start-shape sweep-scratch-ablation sweep-scratch-ablation-fix sweep-scratch-pieces-fix sweep-scratch-pose-ablation sweep-scratch-pose-ablation-1m reproduce validate baselines suite-baselines robustness train train-early train-residual train-robust train-robust-clearance train-robust-force train-robust-peak train-robust-patient train-robust-patient-critic train-robust-patient-tight train-robust-tight ship install clean datasets
+.PHONY: demo test lint bench profile-train fuzz media sweep-seeds sweep-warm-start sweep-scratch sweep-scratch-seeds sweep-scratch-target sweep-scratch-force sweep-scratch-start-shape sweep-scratch-ablation sweep-scratch-ablation-fix sweep-scratch-pieces-fix sweep-scratch-pose-ablation sweep-scratch-pose-ablation-1m reproduce validate baselines suite-baselines robustness train train-early train-residual train-robust train-robust-clearance train-robust-force train-robust-peak train-robust-patient train-robust-patient-critic train-robust-patient-tight train-robust-tight ship install clean datasets docs
 
 # torch first, pinned to the CPU build on disk: a bare `torch` requirement would fetch a CUDA build.
 # Xvfb (Debian's xvfb) is the virtual display of the GUI tests; it is installed when missing (as root).
@@ -12,7 +12,7 @@ $(STAMP): pyproject.toml
 	command -v Xvfb >/dev/null || (apt-get update -qq && apt-get install -y -qq xvfb >/dev/null)
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install --quiet torch==2.13.0
-	$(PY) -m pip install --quiet -e ".[sim,train,dev,zoo,sweep,data]"
+	$(PY) -m pip install --quiet -e ".[sim,train,dev,zoo,sweep,data,docs]"
 	touch $(STAMP)
 
 install: $(STAMP)
@@ -29,15 +29,20 @@ demo: $(STAMP)
 	$(PY) -m pps_gym.maps --out out/demo
 	$(PY) -m pps_agents.evaluation.cli pretrained stiff compliant switch early_switch --episodes 200 --out out/demo/eval
 
-## test: lint, type-check the core, run the test suite
+## test: lint, type-check pps_gym and pps_agents, build the docs with warnings as errors, run the test suite
 test: $(STAMP)
-	$(VENV)/bin/ruff check pps_gym agents tests benchmarks docs/examples
+	$(VENV)/bin/ruff check pps_gym agents tests benchmarks docs/examples docs/conf.py docs/envpages.py
 	$(VENV)/bin/mypy
+	$(VENV)/bin/sphinx-build -q -W --keep-going -b html docs out/docs
 	$(PY) -m pytest -q --durations=10
 
+## docs: the documentation site into out/docs (open out/docs/index.html)
+docs: $(STAMP)
+	$(VENV)/bin/sphinx-build -W --keep-going -b html docs out/docs
+
 lint: $(STAMP)
-	$(VENV)/bin/ruff check pps_gym agents tests benchmarks docs/examples
-	$(VENV)/bin/ruff format --check pps_gym agents tests benchmarks docs/examples
+	$(VENV)/bin/ruff check pps_gym agents tests benchmarks docs/examples docs/conf.py docs/envpages.py
+	$(VENV)/bin/ruff format --check pps_gym agents tests benchmarks docs/examples docs/conf.py docs/envpages.py
 
 ## bench: speed figures (ratios measured in the same run), with panda-gym as the peer env
 bench: $(BENCH_STAMP)
