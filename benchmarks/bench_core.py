@@ -1,6 +1,6 @@
 """Speed of the analytic index maps against a batched SVD measured in the same run.
 
-Target (issue: analytic core): the full 91 x 91 (delta, gamma) map on an 11 x 11 workspace grid,
+Target: the full 91 x 91 (delta, gamma) map on an 11 x 11 workspace grid,
 about one million Jacobians with all three indices, in at most 2x the time of
 ``numpy.linalg.svd`` on the same number of random 3x3 matrices.
 """

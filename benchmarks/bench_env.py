@@ -1,6 +1,6 @@
 """Throughput of PPS-Insert-v0, as ratios measured in the same run.
 
-Targets (issue: PPS-Insert-v0): env steps with random actions at most 1.5x the time of the bare
+Targets: env steps with random actions at most 1.5x the time of the bare
 physics of the same substeps; with 2 subprocess workers at least 1.6x the single-process throughput
 (measured with ``pps_gym.envs.vector.make_vec``; Gymnasium's default ``AsyncVectorEnv`` is shown beside it).
 The machine is shared and noisy, so each pair of figures is measured in short interleaved chunks

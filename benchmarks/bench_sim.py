@@ -1,6 +1,6 @@
 """Speed and memory of the PyBullet model, as ratios measured in the same run.
 
-Targets (issue: PyBullet model): the full mechanism with its control loop at most 1.5x the time of
+Targets: the full mechanism with its control loop at most 1.5x the time of
 bare ``stepSimulation`` of the same world; one million physics steps with periodic resets grow the
 resident memory by less than 20 MB.
 """

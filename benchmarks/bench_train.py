@@ -1,6 +1,6 @@
 """Training throughput and the cost of a simulated second, as ratios measured in the same run.
 
-Targets (issue: Training throughput):
+Targets:
 
 - (a) the env's real-time factor (simulated s per wall s, one process, random actions) for the default
   physics and for the earlier settings (``LEGACY_SIM_CONFIG``: 1 ms steps, 0.5 kg links), interleaved;
@@ -9,7 +9,7 @@ Targets (issue: Training throughput):
 - (d) the same short training (a warm start of 30 demonstrations, then PPO) with today's setup and with
   the earlier one (1 ms physics, 2 envs in SB3's ``SubprocVecEnv``, 1024 steps per env and rollout,
   torch's default threads):
-  the same-run ratio behind ``make train``'s speed-up (target of the issue: >= 3x);
+  the same-run ratio behind ``make train``'s speed-up (target: >= 3x);
 - (c) PPS-Insert-v0 against panda-gym's ``PandaPickAndPlace-v3`` (also PyBullet and 40 ms per env
   step), random actions, one process, interleaved: >= 1.0. panda-gym is optional (``.[bench]``).
 """
@@ -107,7 +107,7 @@ def _torch_default_threads() -> int:
 #: Torch's default thread count, read when this module is imported (before a profile sets it).
 TORCH_DEFAULT_THREADS = _torch_default_threads()
 
-#: The training setup before the issue "Training throughput": 1 ms physics, two SB3 SubprocVecEnv
+#: The training setup before the throughput work: 1 ms physics, two SB3 SubprocVecEnv
 #: workers, 1024 steps per env and rollout, torch's default threads.
 EARLIER_TRAINING = [
     "n_envs=2",
@@ -176,7 +176,7 @@ def run(n_steps: int = 300, rounds: int = 5) -> dict[str, float]:
         f"  (d) the same short training (30-episode warm start, then PPO): {d['now_train_steps_per_s']:,.0f} env "
         f"steps/s now against {d['earlier_train_steps_per_s']:,.0f} with the earlier setup (1 ms physics, 2 "
         f"SubprocVecEnv workers, {TORCH_DEFAULT_THREADS} torch threads): {d['training_speedup']:.2f}x "
-        "(the issue's target for make train: >= 3x)"
+        "(target for make train: >= 3x)"
     )
     if c is None:
         print("  (c) PandaPickAndPlace-v3: skipped (pip install '.[bench]' for panda-gym)")

@@ -7,7 +7,7 @@ One axis is shifted at a time, the others stay at the defaults; a first row eval
 
 Each cell is an ordinary :func:`pps_agents.evaluation.rollouts.evaluate` call. Cells are appended to
 ``cells.csv`` as they finish, and a rerun skips the cells already there, so a stopped grid resumes.
-``summary.md`` holds the table and, per policy, the two checks of the learning issue: success of at
+``summary.md`` holds the table and, per policy, the grid's two checks: success of at
 least ``min_success`` in every cell, and never below the reference by more than the interval (the
 policy's 95 % Wilson upper bound is at least the reference's success rate).
 

@@ -280,7 +280,7 @@ def _init_from(model: Any, venv: Any, source: str, saved: SavedRun, run: Path) -
             _grow_statistics(venv)
     record = {
         "init_from": source,
-        "model": str(saved.model.resolve()),
+        "model": saved.model.name,  # in the folder init_from names: no machine's absolute path
         "model_sha256": hashlib.sha256(saved.model.read_bytes()).hexdigest(),  # names the source once it is gone
         "source_env_steps": source_env_steps(source),
         "env_kwargs": trained_env_kwargs(source),

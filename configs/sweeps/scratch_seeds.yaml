@@ -1,5 +1,5 @@
 # PPO from scratch on PPS-Insert-v0 (configs/ppo_insert_scratch.yaml: pose control, success-driven
-# curriculum, linear learning-rate decay, no demonstrations) over three training seeds at the issue's budget
+# curriculum, linear learning-rate decay, no demonstrations) over three training seeds at the config's budget
 # of 1 M env steps, with the final evaluation of each final policy on held-out seeds.
 #   pps-sweep configs/sweeps/scratch_seeds.yaml --out out/sweep_scratch_seeds   (see the README for the run time)
 base_config: ppo_insert_scratch.yaml

@@ -1,7 +1,7 @@
 # The from-scratch config over three training seeds: PPO on PPS-Insert-v0 (configs/ppo_insert_scratch.yaml:
 # pose control, success-driven curriculum, linear learning-rate decay, no demonstrations, shape rates), every
 # training episode starting at one of nine shapes from 2 to 90 deg (env_kwargs.start_shapes); the training
-# evaluations and the final evaluation start at 60 deg, as the task does. Three training seeds at the issue's
+# evaluations and the final evaluation start at 60 deg, as the task does. Three training seeds at the config's
 # budget of 1 M env steps; the final policies are evaluated on a fresh held-out block. Also the ablation of
 # the start shapes: configs/sweeps/scratch_seeds.yaml is the same config with every episode starting at 60 deg
 # (run 2026-12-15 and 2026-12-17, see the README). Run on 2026-12-17 with the contact breaking threshold

@@ -1,6 +1,7 @@
 """Validation of the PyBullet model against the analytic core; ``python -m pps_gym.sim.validate``.
 
-Each ``check_*`` function runs one experiment of the issue's validation list and returns its raw
+Each ``check_*`` function runs one experiment of the validation (pose, compliance, shape sweep, guard,
+determinism) and returns its raw
 numbers; the tests assert on them and :func:`main` writes a Markdown report with plots.
 """
 

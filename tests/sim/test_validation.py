@@ -1,4 +1,4 @@
-"""The issue's validation experiments, at the issue's sizes (about 90 s in all)."""
+"""The validation experiments of ``pps_gym.sim.validate``, at the report's sizes (about 90 s in all)."""
 
 import math
 

@@ -376,8 +376,8 @@ class PPSFlushEnv(PPSTaskEnv):
 
     Version History
     ---------------
-    v0: initial release (before the issue that introduced it closed, the tool, the tilt estimate's error
-    model, the seating rule and the damage force were revised so that the task shows compliance winning).
+    v0: initial release (before the first release, the tool, the tilt estimate's error model, the seating
+    rule and the damage force were revised so that the task shows compliance winning).
     """
 
     task_class = FlushTask
