@@ -135,6 +135,7 @@ def collect(
                     bar.update(len(part))
     if force and dataset_exists(dataset):
         minari.delete_dataset(dataset)
+    version = _code_version()
     with warnings.catch_warnings():  # an author's e-mail: none
         warnings.filterwarnings("ignore", message="`author_email` is set to None")
         written = minari.create_dataset_from_buffers(
@@ -144,10 +145,10 @@ def collect(
             eval_env=env,  # a dataset's policy is measured on the task it ran in
             algorithm_name=spec,
             author="pps_gym",
-            code_permalink=_code_version(),
+            code_permalink=version,
             description=f"{episodes} episodes of {spec} on {env_id}, seeds {seed}-{seed + episodes - 1}",
         )
-    written.storage.update_metadata({"policy": spec, "first_seed": seed, "code_version": _code_version()})
+    written.storage.update_metadata({"policy": spec, "first_seed": seed, "code_version": version})
     env.close()
     return written
 
