@@ -3,12 +3,15 @@
 The package is layered, each layer importing only those below it: ``resources``, ``stats``, ``runs`` (the
 one module that knows a run folder's layout) and ``datasets`` (Minari datasets read back); ``tasks`` (what
 the agents know of each task); ``scripted`` (one module per task); ``ppo`` (training); ``evaluation``;
-``collect`` (pps-collect), ``sweep`` and ``zoo``. The user-facing
-API is exported here, imported on first use so that ``import pps_agents`` stays light::
+``collect`` (pps-collect), ``tuning`` (what the Ray Tune drivers share), ``sweep``, ``design``
+(pps-design) and ``zoo``. The user-facing API is exported here, imported on first use so that
+``import pps_agents`` stays light::
 
     import pps_agents
-    pps_agents.train(config, run_dir, seed, env_id)   # pps-train
+    recipe = pps_agents.load_recipe("configs/ppo_insert_recipe.yaml")
+    pps_agents.train_recipe(recipe, run_dir, seed)   # pps-train
     rows = pps_agents.evaluate(env_id, ["pretrained", "stiff"], episodes=50)   # pps-eval
+    print(pps_agents.summary(rows, env_id))
     policy = pps_agents.load_policy("pretrained", env)
 """
 
@@ -24,8 +27,11 @@ __all__ = [
     "TrackScriptedPolicy",
     "evaluate",
     "load_policy",
+    "load_recipe",
     "load_train_config",
+    "summary",
     "train",
+    "train_recipe",
 ]
 
 #: public name -> the module that defines it
@@ -36,8 +42,11 @@ _EXPORTS = {
     "PolicySpec": "pps_agents.runs",
     "evaluate": "pps_agents.evaluation.rollouts",
     "load_policy": "pps_agents.evaluation.policies",
+    "load_recipe": "pps_agents.ppo.config",
     "load_train_config": "pps_agents.ppo.config",
+    "summary": "pps_agents.evaluation.report",
     "train": "pps_agents.ppo.train",
+    "train_recipe": "pps_agents.ppo.train",
 }
 
 

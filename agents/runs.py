@@ -40,6 +40,8 @@ __all__ = [
     "MODEL",
     "PRETRAINED",
     "PRETRAIN_RECORD",
+    "RECIPE_RECORD",
+    "STAGES",
     "STOCHASTIC_SUFFIX",
     "TENSORBOARD",
     "TRIAL_RECORD",
@@ -74,6 +76,9 @@ FINAL_EVAL = "final_eval.csv"
 TRIAL_RECORD = "trial.yaml"
 PRETRAIN_RECORD = "pretrain.yaml"  # what the warm start did (demo_steps, losses, ...)
 INIT_RECORD = "init_from.yaml"  # in a run started from a saved policy: where its parameters came from
+#: in a staged recipe's run folder: its stages' resolved configs, env steps and wall times, and its seed
+RECIPE_RECORD = "recipe.yaml"
+STAGES = "stages"  # folder of a staged recipe's stage runs, ``stages/<index>_<name>``
 #: the name prefix of a run's checkpoints (SB3's CheckpointCallback): ``checkpoints/ppo_<N>_steps.zip`` and
 #: ``ppo_vecnormalize_<N>_steps.pkl``
 CHECKPOINT_PREFIX = "ppo"

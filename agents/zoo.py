@@ -11,7 +11,7 @@ the zoo's folder layout so that ``rl_zoo3.enjoy`` plays it with its normalisatio
 A residual run (``residual``) becomes the zoo's ``env_wrapper``. What the zoo's format cannot express:
 the behaviour-cloning warm start (``pretrain``), the critic's warm-up (``critic_warmup``), the pinned
 vector env (``vec_env``, ``vec_env_kwargs``, ``torch_threads``) and the held-out evaluation seeds
-(``eval_*``); see the README.
+(``eval_*``); see the docs' training page.
 """
 
 from __future__ import annotations

@@ -1,6 +1,6 @@
 # PPO on PPS-Flush-v0 from scratch, rl-zoo3 style (keyed by env id): pps-train --config configs/ppo_flush.yaml
 # Not tuned: these are SB3's usual PPO settings on this project's vector env; no run to convergence has
-# been made with them (the README says what was measured).
+# been made with them (the docs' tasks page says what was measured).
 PPS-Flush-v0:
   n_envs: 16
   n_timesteps: 500000

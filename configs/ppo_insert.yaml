@@ -1,10 +1,10 @@
 # PPO on PPS-Insert-v0, rl-zoo3 style: one file per algorithm, keyed by env id.
 # Override from the command line: pps-train --set hyperparameters.learning_rate=1e-4 --n-timesteps 500000
-# The shipped policy (agents/pretrained/) is `make train` with this file: a behaviour-cloning warm start
-# from the scripted `switch` policy, then PPO fine-tuning with conservative steps (small learning rate,
-# clip range and exploration noise, so that the first updates do not undo the warm start).
+# A behaviour-cloning warm start from the scripted `switch` policy, then PPO with conservative steps (small
+# learning rate, clip range and exploration noise, so that the first updates do not undo the warm start).
+# It is the first stage of the shipped policy's recipe (configs/ppo_insert_recipe.yaml, `make train`).
 # Collection: 16 envs in 2 worker processes (pps_agents.ppo.vec_env.PinnedSubprocVecEnv: 8 envs each, pinned one
-# per CPU), 128 steps each per rollout (2048 per update, as 2 x 1024 before).
+# per CPU), 128 steps each per rollout (2048 per update).
 PPS-Insert-v0:
   n_envs: 16
   n_timesteps: 1000000       # environment steps in all, demonstrations included

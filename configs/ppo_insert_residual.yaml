@@ -6,8 +6,8 @@
 # is paid for pressing less than its scripted policy. For its first 50 000 steps only the critic learns
 # (critic_warmup), as residual RL does: in a first run without it (and with log_std_init -1.0) the training
 # rollouts' success fell from 100 % to 90 % in 230 000 steps. Friction drawn from [0.2, 1.0], as the shipped
-# policy's fine-tune. `make train-residual`. Tried, not shipped: on development seeds it pressed about 1 N
-# harder than early_switch on average (README, "Tried, not shipped: a residual policy").
+# policy's fine-tune. `pps-train --config configs/ppo_insert_residual.yaml`. Tried, not shipped: on development seeds it pressed about 1 N
+# harder than early_switch on average (experiments/README.md, "A residual policy on `early_switch`").
 base: ppo_insert.yaml
 PPS-Insert-v0:
   n_timesteps: 400000

@@ -7,10 +7,8 @@
 # shapes from 2 to 90 deg, drawn uniformly (env_kwargs.start_shapes, rad: 2, 5, 10, 20, 30, 45, 60, 75,
 # 90 deg), so that every seed meets contact at compliant shapes early; the training evaluations start at
 # 60 deg, as the task does. The learning rate decays linearly to 0 (rl-zoo3's lin_3e-4); the training
-# evaluations (50 episodes) pick nothing. Not the shipped policy (see the README).
-# History: the first from-scratch results (2026-12-15) used a constant 3e-4 and 20 evaluation episodes;
-# until 2026-12-17 every episode started at 60 deg (the sweeps of that config set env_kwargs.start_shapes
-# to null).
+# evaluations (50 episodes) pick nothing. How it does over training seeds: experiments/scratch/ and
+# experiments/scratch_over_seeds/.
 PPS-Insert-v0:
   n_envs: 16
   n_timesteps: 1000000

@@ -1,7 +1,8 @@
 """Sphinx configuration of the pps_gym docs: MyST Markdown pages, the furo theme, autodoc for the API.
 
 The environment pages are generated at every build from the registered envs (``docs/envpages.py``): their
-docstrings, observation layouts and info keys, so that a page cannot drift from the code.
+docstrings, observation layouts and info keys; so is the training config-key reference, from the config's
+fields, schema and key docs (``docs/configpage.py``), so that the pages cannot drift from the code.
 """
 
 import sys
@@ -9,6 +10,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
+import configpage
 import envpages
 
 project = "pps_gym"
@@ -18,7 +20,7 @@ extensions = ["myst_parser", "sphinx.ext.autodoc", "sphinx.ext.napoleon"]
 source_suffix = {".md": "markdown", ".rst": "restructuredtext"}
 html_theme = "furo"
 html_title = "pps_gym"
-exclude_patterns = ["_build", "results/**", "data/**", "examples/*.py", "datasets/**"]
+exclude_patterns = ["_build", "results/**", "data/**", "examples/*.py", "datasets/**", "baselines/**", "benchmarks/**"]
 myst_heading_anchors = 3
 autodoc_member_order = "bysource"
 autodoc_typehints = "description"
@@ -27,5 +29,10 @@ napoleon_google_docstring = False
 suppress_warnings = ["myst.xref_missing"]  # links to files of the repository (scripts, CSVs) are not pages
 
 
+def _generate(app):
+    envpages.write_pages(Path(app.srcdir) / "environments")
+    configpage.write_page(Path(app.srcdir) / "training")
+
+
 def setup(app):
-    app.connect("builder-inited", lambda app: envpages.write_pages(Path(app.srcdir) / "environments"))
+    app.connect("builder-inited", _generate)

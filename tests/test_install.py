@@ -77,6 +77,7 @@ def test_wheel_holds_the_packages_configs_and_policy_and_no_generic_names(wheel)
     assert tops == {"pps_gym", "pps_agents"}
     for path in (
         "pps_agents/configs/ppo_insert.yaml",
+        "pps_agents/configs/ppo_insert_recipe.yaml",
         "pps_agents/configs/task_insert.yaml",
         "pps_agents/configs/rl_zoo3/ppo.yml",
         "pps_agents/configs/sweeps/seeds.yaml",
@@ -84,6 +85,7 @@ def test_wheel_holds_the_packages_configs_and_policy_and_no_generic_names(wheel)
         "pps_agents/pretrained/vecnormalize.pkl",
     ):
         assert path in names, path
+    assert not [n for n in names if "experiments" in n or "robust_patient" in n]  # studies are not installed
 
 
 def test_installed_package_makes_envs_and_finds_its_data_outside_the_repo(installed, tmp_path):
@@ -105,7 +107,10 @@ def test_installed_console_scripts_run(installed, tmp_path):
     assert "pretrained" in out and (tmp_path / "out" / "eval" / "summary.md").exists()
     tiny = ["--n-timesteps", "300", "--n-envs", "2", "--set", "hyperparameters.n_steps=64"]
     tiny += ["--set", "hyperparameters.batch_size=64", "--set", "pretrain.episodes=2", "--set", "pretrain.epochs=1"]
-    _run(installed, ["pps-train", "--run-dir", "run", "--no-progress", *tiny], tmp_path)
+    config = _run(
+        installed, ["python", "-c", "from pps_agents.ppo.config import DEFAULT_CONFIG; print(DEFAULT_CONFIG)"], tmp_path
+    )
+    _run(installed, ["pps-train", "--config", config.strip(), "--run-dir", "run", "--no-progress", *tiny], tmp_path)
     assert (tmp_path / "run" / "model.zip").exists() and (tmp_path / "run" / "config.yaml").exists()
     _run(installed, ["pps-maps", "--out", "maps", "--n-workspace", "3"], tmp_path)
     assert (tmp_path / "maps" / "reproduction.md").exists()

@@ -24,7 +24,7 @@ from ..ppo.trained import start_episode
 from ..tasks import task
 from .policies import load_policy, policy_env_kwargs
 
-__all__ = ["CHUNK", "OUTCOMES", "check_env_kwargs", "evaluate", "write_episodes"]
+__all__ = ["CHUNK", "OUTCOMES", "check_env_kwargs", "evaluate", "run_episode", "write_episodes"]
 
 CHUNK = 10  # episodes per job: the progress bar advances by one job
 
@@ -110,6 +110,7 @@ def _contact_episode(env: Any, policy: Any, spec: str, seed: int, keep_trace: bo
         "outcome": _outcome(info, bool(t.any()), env.unwrapped.damage_force),
         "peak_force": float(f.max()),
         "mean_contact_force": float(f[f >= CONTACT_FORCE].mean()) if (f >= CONTACT_FORCE).any() else 0.0,
+        "rms_contact_force": float(np.sqrt(np.mean(f[f >= CONTACT_FORCE] ** 2))) if (f >= CONTACT_FORCE).any() else 0.0,
         **{m.key: float(info[m.key]) for m in task(env_id).metrics if m.key != "peak_contact_force"},
         "time_to_insertion": len(f) * env.unwrapped.dt if info["is_success"] else float("nan"),
         "delta_free": float(np.degrees(d[~t].mean())) if (~t).any() else float("nan"),
@@ -138,12 +139,18 @@ def _metric_episode(env: Any, policy: Any, spec: str, seed: int, env_id: str) ->
     return row
 
 
+def run_episode(env: Any, policy: Any, label: str, seed: int, env_id: str, keep_trace: bool = False) -> dict[str, Any]:
+    """One seeded episode of ``policy`` in ``env`` (task ``env_id``) as an episodes.csv row labelled ``label``:
+    a contact task's row describes its contact phase too."""
+    if task(env_id).contact_report is None:
+        return _metric_episode(env, policy, label, seed, env_id)
+    return _contact_episode(env, policy, label, seed, keep_trace, env_id)
+
+
 def _run_job(job: Job) -> list[dict[str, Any]]:
     env, policy = _env_and_policy(job.spec, job.env_kwargs, job.env_id)
-    if task(job.env_id).contact_report is None:
-        return [_metric_episode(env, policy, job.spec, seed, job.env_id) for seed in job.seeds]
     seeds = enumerate(job.seeds)
-    return [_contact_episode(env, policy, job.spec, seed, i < job.keep_traces, job.env_id) for i, seed in seeds]
+    return [run_episode(env, policy, job.spec, seed, job.env_id, i < job.keep_traces) for i, seed in seeds]
 
 
 def _jobs(specs: list[str], seeds: list[int], env_kwargs: dict[str, Any], keep_traces: int, env_id: str) -> list[Job]:

@@ -10,6 +10,7 @@ sections are typed: ``pretrain`` (:class:`PretrainSpec`), ``curriculum`` (:class
 from __future__ import annotations
 
 import copy
+import re
 from collections.abc import Mapping
 from dataclasses import MISSING, asdict, dataclass, fields
 from pathlib import Path
@@ -18,6 +19,7 @@ from typing import Any
 import yaml
 
 from pps_gym import task_ids
+from pps_gym.envs import env_class
 from pps_gym.envs.config_io import parse_value
 
 from ..datasets import check_dataset_name
@@ -29,21 +31,32 @@ __all__ = [
     "RESIDUAL_KEYS",
     "SCALE_RANGE",
     "Curriculum",
+    "GROWABLE_INTERFACE",
     "PretrainSpec",
+    "Recipe",
+    "Stage",
     "ResidualSpec",
     "TrainConfig",
     "POLICY_NAMES",
     "DEFAULT_CONFIG",
+    "SHIPPED_RECIPE",
+    "KEY_DOCS",
+    "STAGES_DOC",
     "VEC_ENVS",
     "config_env_id",
     "linear_schedule_start",
+    "interface_env_kwargs",
+    "load_recipe",
     "load_train_config",
     "merge_config",
     "apply_overrides",
     "validate_train_config",
 ]
 
+#: the PPS-Insert-v0 training config a user starts from (one stage: the warm start and PPO)
 DEFAULT_CONFIG = package_path("configs", "ppo_insert.yaml")
+#: the staged recipe of the shipped policy (``make train``, pps-train's default)
+SHIPPED_RECIPE = package_path("configs", "ppo_insert_recipe.yaml")
 
 #: Training vector envs: ``pinned`` (``pps_agents.ppo.vec_env.PinnedSubprocVecEnv``: pinned, polling workers that
 #: each step a group of envs), ``subproc`` (SB3's SubprocVecEnv) and ``dummy`` (all envs in the main process).
@@ -160,6 +173,49 @@ class Curriculum:
     step: float
     success_threshold: float
     window: int
+
+
+#: what each key of a training config means (the docs' config-key reference is generated from this and the
+#: schema; a test checks that every field of :class:`TrainConfig` has an entry)
+KEY_DOCS: dict[str, str] = {
+    "n_envs": "training envs stepped together (PPO's rollout is ``n_envs * hyperparameters.n_steps`` steps)",
+    "n_timesteps": "the run's budget of env steps, a warm start's demonstrations included; in a staged recipe, "
+    "each stage's own",
+    "policy": "``MlpPolicy`` (SB3's), or ``AsymmetricMlpPolicy``: a critic that also reads the simulator state "
+    "``env_kwargs.critic_observation`` appends, an actor that does not",
+    "policy_kwargs": "SB3's policy keyword arguments: ``net_arch``, ``log_std_init``, ``ortho_init``, "
+    "``activation_fn``",
+    "normalize": "``VecNormalize``'s keyword arguments (``norm_obs``, ``norm_reward``, ``clip_obs``, ``clip_reward``, "
+    "``gamma``); empty: no normalisation",
+    "hyperparameters": "PPO's keyword arguments; ``learning_rate`` and ``clip_range`` also take rl-zoo3's ``lin_<x>``, "
+    "a linear decay from x to 0 over the run",
+    "env_kwargs": "keyword arguments of the task's env (see its page); exploration-only ones such as "
+    "``start_shapes`` are left out of the evaluations",
+    "vec_env": "``pinned`` (pinned polling workers, each stepping a group of envs), ``subproc`` (SB3's "
+    "SubprocVecEnv) or ``dummy`` (all envs in the main process)",
+    "eval_freq": "env steps between the training evaluations (deterministic, on held-out seeds from ``eval_seed``)",
+    "eval_episodes": "episodes per training evaluation",
+    "eval_seed": "the first seed of the training evaluations' episodes",
+    "checkpoint_freq": "env steps between checkpoints (``checkpoints/ppo_<N>_steps.zip`` and the normalisation)",
+    "pretrain": "a behaviour-cloning warm start: ``{policy, episodes, epochs, learning_rate}`` (a scripted policy's "
+    "episodes, collected) or ``{dataset, epochs, learning_rate}`` (a Minari dataset's); null: none",
+    "init_from": "a saved policy to start from (``pretrained``, a run folder, ``RUN@STEPS``): its parameters and "
+    "normalisation; this config's hyperparameters, envs and budget",
+    "torch_threads": "torch's threads in the learner; null: the CPUs the env workers leave free, at least 1",
+    "vec_env_kwargs": "the vector env's keyword arguments (``pinned``: ``n_workers``, ``spin_wait``, ``pin_cpus``, "
+    "``start_method``; ``subproc``: ``start_method``)",
+    "curriculum": "a success-driven curriculum ``{start, step, success_threshold, window}``: the task's difficulty "
+    "rises by ``step`` whenever the success rate of the last ``window`` training episodes reaches the threshold",
+    "residual": "a residual policy ``{policy, scale}``: the action is ``clip(base + scale * correction)`` of a "
+    "scripted ``policy``; null: the policy acts alone",
+    "critic_warmup": "env steps at the start in which only the critic learns (the actor stays as it started)",
+}
+#: the key of a config section that makes it a staged recipe (documented beside the keys)
+STAGES_DOC = (
+    "a staged recipe: a list of stages, each ``{name, <keys it changes>}``, run in order by one pps-train call; each "
+    "stage's keys are merged over the config of the stage before it, and each later stage starts from the policy "
+    "of the one before (so ``pretrain`` and ``init_from`` belong to the first)"
+)
 
 
 @dataclass(frozen=True)
@@ -434,13 +490,23 @@ def _config_section(path: Path, env_id: str, seen: tuple[Path, ...] = ()) -> dic
     return merge_config(_config_section(base_path, env_id, (*seen, path.resolve())), section)
 
 
-def load_train_config(path: str | Path, env_id: str | None = None) -> TrainConfig:
+def load_train_config(path: str | Path, env_id: str | None = None, stage: str | None = None) -> TrainConfig:
     """The training config of a YAML file: its section ``env_id`` (default: the file's one env id). A
     top-level ``base: <file>`` (relative to the config's folder) names a config this one changes: its
     section is merged over the base's (:func:`merge_config`), bases of bases too; a run's saved
-    ``config.yaml`` is the merged result."""
+    ``config.yaml`` is the merged result. A staged recipe (a section with ``stages``) gives the config of
+    its stage ``stage``; :func:`load_recipe` gives all of them."""
     env_id = env_id or config_env_id(path)
-    return TrainConfig.parse(_config_section(Path(path), env_id), env_id, path)
+    section = _config_section(Path(path), env_id)
+    if STAGES_KEY not in section and stage is None:
+        return TrainConfig.parse(section, env_id, path)
+    recipe = _recipe(section, env_id, path)
+    if stage is None:
+        raise ValueError(
+            f"{path} is a staged recipe ({', '.join(recipe.names)}): name one of its stages, or load it with "
+            "load_recipe"
+        )
+    return recipe.stage(stage).config
 
 
 def apply_overrides(cfg: TrainConfig, overrides: list[str]) -> TrainConfig:
@@ -458,3 +524,164 @@ def apply_overrides(cfg: TrainConfig, overrides: list[str]) -> TrainConfig:
             node = node[k]
         node[keys[-1]] = parse_value(raw)
     return TrainConfig.parse(out, cfg.env_id)
+
+
+#: a training config section's key that makes it a staged recipe: a list of stages run in order
+STAGES_KEY = "stages"
+#: what names a stage (its run folder is ``stages/<index>_<name>``)
+STAGE_NAME = re.compile(r"[a-z][a-z0-9_]{0,39}")
+#: config keys of the first stage only: every later stage starts from the policy of the stage before it
+FIRST_STAGE_ONLY = ("pretrain", "init_from")
+
+#: interface env kwargs a fine-tune may change from its source's: a symmetric policy's critic may grow the
+#: critic's inputs (``pps_agents.ppo.asymmetric``); its actor reads the same observation entries
+GROWABLE_INTERFACE = {"critic_observation": (False, True)}
+
+
+def interface_env_kwargs(env_kwargs: Mapping[str, Any], env_id: str) -> dict[str, Any]:
+    """The policy interface env kwargs of task ``env_id`` (``POLICY_INTERFACE``), its defaults filled in."""
+    cls = env_class(env_id)
+    defaults = cls.kwarg_defaults()
+    return {key: env_kwargs.get(key, defaults[key]) for key in cls.POLICY_INTERFACE}
+
+
+@dataclass(frozen=True)
+class Stage:
+    """One stage of a :class:`Recipe`: its name and its training config. A later stage's config has no
+    ``init_from``: the recipe's runner (``pps_agents.ppo.recipe``) starts it from the stage before."""
+
+    name: str
+    config: TrainConfig
+
+
+@dataclass(frozen=True)
+class Recipe:
+    """What one ``pps-train`` call trains: a single config (``staged`` False: one stage, run in the run
+    folder itself), or the ``stages`` of a staged recipe, run in order, each fine-tuning the policy of the
+    one before, each in its own folder ``stages/<index>_<name>`` of the run."""
+
+    env_id: str
+    stages: tuple[Stage, ...]
+    staged: bool
+
+    def __post_init__(self) -> None:
+        if not self.stages:
+            raise ValueError("a recipe needs at least one stage")
+        for before, after in zip(self.stages, self.stages[1:], strict=False):
+            _check_stage_follows(before, after, self.env_id)
+
+    @property
+    def names(self) -> list[str]:
+        """The stages' names, in order."""
+        return [s.name for s in self.stages]
+
+    @property
+    def n_timesteps(self) -> int:
+        """The env steps of every stage together (the first's demonstrations included)."""
+        return sum(s.config.n_timesteps for s in self.stages)
+
+    def stage(self, name: str) -> Stage:
+        """The stage called ``name``."""
+        for s in self.stages:
+            if s.name == name:
+                return s
+        raise ValueError(f"stage must be one of {self.names}, got {name!r}")
+
+    @classmethod
+    def single(cls, cfg: TrainConfig) -> Recipe:
+        """The recipe of one config, run in the run folder itself."""
+        return cls(cfg.env_id, (Stage("train", cfg),), staged=False)
+
+    def with_overrides(self, overrides: list[str]) -> Recipe:
+        """The recipe with ``key.sub=value`` overrides (:func:`apply_overrides`) applied to every stage, those of
+        :data:`FIRST_STAGE_ONLY` to the first only; a staged recipe's ``n_timesteps`` is each stage's own
+        and cannot be overridden."""
+        if not self.staged:
+            return Recipe.single(apply_overrides(self.stages[0].config, overrides))
+        keys = [item.split("=", 1)[0].split(".")[0] for item in overrides]
+        if "n_timesteps" in keys:
+            raise ValueError(
+                f"n_timesteps cannot be overridden in a staged recipe: each of its stages ({', '.join(self.names)}) "
+                "has its own budget in the file"
+            )
+        first = [item for item, key in zip(overrides, keys, strict=True) if key in FIRST_STAGE_ONLY]
+        every = [item for item, key in zip(overrides, keys, strict=True) if key not in FIRST_STAGE_ONLY]
+        stages = [
+            Stage(s.name, apply_overrides(s.config, every + (first if i == 0 else [])))
+            for i, s in enumerate(self.stages)
+        ]
+        return Recipe(self.env_id, tuple(stages), staged=True)
+
+    def as_dict(self) -> dict[str, Any]:
+        """The recipe as resolved configs, stage by stage (what a staged run records)."""
+        return {"stages": [{"name": s.name, "config": s.config.as_dict()} for s in self.stages]}
+
+    @classmethod
+    def from_dict(cls, data: Mapping[str, Any], env_id: str) -> Recipe:
+        """The staged recipe :meth:`as_dict` wrote."""
+        stages = tuple(Stage(s["name"], TrainConfig.parse(s["config"], env_id)) for s in data["stages"])
+        return cls(env_id, stages, staged=True)
+
+
+def _check_stage_follows(before: Stage, after: Stage, env_id: str) -> None:
+    """A stage's policy must act as the one it starts from does: the same residual and policy interface."""
+    first, then = before.config, after.config
+    if first.residual != then.residual:
+        raise ValueError(
+            f"stage {after.name!r} has residual {then.residual!r}, the stage before it {first.residual!r}: a "
+            "policy's actions mean what they meant in training"
+        )
+    theirs, mine = interface_env_kwargs(first.env_kwargs, env_id), interface_env_kwargs(then.env_kwargs, env_id)
+    for key in theirs:
+        if theirs[key] != mine[key] and GROWABLE_INTERFACE.get(key) != (theirs[key], mine[key]):
+            raise ValueError(
+                f"stage {after.name!r} has env_kwargs.{key}={mine[key]!r}, the stage before it {theirs[key]!r}: a "
+                "policy's actions mean what they meant in training"
+            )
+
+
+def _stage_name(entry: Any, index: int, source: str | Path, seen: list[str]) -> str:
+    name = entry.get("name") if isinstance(entry, dict) else None
+    if not isinstance(name, str) or not STAGE_NAME.fullmatch(name):
+        raise ValueError(
+            f"{source}: stages[{index}] must be a mapping with a name of lower-case letters, digits and _ (at most "
+            f"40, a letter first) and the config keys it changes, got {entry!r}"
+        )
+    if name in seen:
+        raise ValueError(f"{source}: stage names must be distinct, {name!r} is there twice")
+    return name
+
+
+def _recipe(section: dict[str, Any], env_id: str, source: str | Path) -> Recipe:
+    """The staged recipe of a config section with ``stages``: each stage's keys merged over the config of the
+    stage before it (the first's over the section's other keys)."""
+    entries = section.get(STAGES_KEY)
+    if not isinstance(entries, list) or not entries:
+        raise ValueError(f"{source}: {STAGES_KEY} must be a non-empty list of stages, got {entries!r}")
+    current = {k: v for k, v in section.items() if k != STAGES_KEY}
+    stages: list[Stage] = []
+    for index, entry in enumerate(entries):
+        name = _stage_name(entry, index, source, [s.name for s in stages])
+        changes = {k: v for k, v in entry.items() if k != "name"}
+        if STAGES_KEY in changes:
+            raise ValueError(f"{source}: stage {name!r} cannot have stages of its own")
+        if index and set(changes) & set(FIRST_STAGE_ONLY):
+            raise ValueError(
+                f"{source}: stage {name!r} sets {sorted(set(changes) & set(FIRST_STAGE_ONLY))}: a later stage starts "
+                f"from the policy of the stage before it, so {' and '.join(FIRST_STAGE_ONLY)} belong to the first stage"
+            )
+        current = merge_config(current, changes)
+        if index:
+            current = {**current, "pretrain": None, "init_from": None}
+        stages.append(Stage(name, TrainConfig.parse(current, env_id, f"{source}, stage {name!r}")))
+    return Recipe(env_id, tuple(stages), staged=True)
+
+
+def load_recipe(path: str | Path, env_id: str | None = None) -> Recipe:
+    """What ``pps-train --config path`` trains: the file's staged recipe, or its one config as a recipe of
+    one stage (:meth:`Recipe.single`). Errors name the file, the stage and the key."""
+    env_id = env_id or config_env_id(path)
+    section = _config_section(Path(path), env_id)
+    if STAGES_KEY not in section:
+        return Recipe.single(TrainConfig.parse(section, env_id, path))
+    return _recipe(section, env_id, path)

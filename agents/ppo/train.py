@@ -21,10 +21,11 @@ import argparse
 import functools
 import hashlib
 import pickle
+import shutil
 import sys
 import time
 from collections.abc import Callable, Mapping
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, replace
 from pathlib import Path
 from typing import Any
 
@@ -50,9 +51,12 @@ from ..runs import (
     INIT_RECORD,
     MODEL,
     PRETRAIN_RECORD,
+    RECIPE_RECORD,
+    STAGES,
     TENSORBOARD,
     VECNORMALIZE,
     SavedRun,
+    checkpoints,
     demo_steps,
     find_run,
     latest_checkpoint,
@@ -67,21 +71,23 @@ from .asymmetric import AsymmetricActorCriticPolicy, actor_inputs, grow_critic_i
 from .callbacks import CriticWarmup, CurriculumCallback, TaskEvalCallback
 from .config import (
     ASYMMETRIC_POLICY,
-    DEFAULT_CONFIG,
+    GROWABLE_INTERFACE,
     SCHEDULABLE,
+    SHIPPED_RECIPE,
     VEC_ENVS,
     PretrainSpec,
+    Recipe,
     TrainConfig,
-    apply_overrides,
+    interface_env_kwargs,
     linear_schedule_start,
-    load_train_config,
+    load_recipe,
 )
 from .pretrain import DEMO_SEED, collect_demonstrations, warm_start
 from .residual import ResidualWrapper
 from .trained import legacy_policy_class
 from .vec_env import PinnedSubprocVecEnv, default_workers, learner_threads
 
-__all__ = ["TrainingRun", "prepare", "learn", "train", "main"]
+__all__ = ["TrainingRun", "check_init_from", "prepare", "learn", "train", "train_recipe", "stage_folder", "main"]
 
 
 def make_id(env_id: str) -> str:
@@ -223,18 +229,6 @@ def _pretrain(model: Any, venv: Any, cfg: TrainConfig, pre: PretrainSpec, run: P
     (run / PRETRAIN_RECORD).write_text(yaml.safe_dump(record, sort_keys=False))
 
 
-def _interface(env_kwargs: Mapping[str, Any], env_id: str) -> dict[str, Any]:
-    """The policy interface env kwargs of task ``env_id`` (``POLICY_INTERFACE``), its defaults filled in."""
-    cls = env_class(env_id)
-    defaults = cls.kwarg_defaults()
-    return {key: env_kwargs.get(key, defaults[key]) for key in cls.POLICY_INTERFACE}
-
-
-#: interface env kwargs a fine-tune may change from its source's: a symmetric policy's critic may grow the
-#: critic's inputs (``pps_agents.ppo.asymmetric``); its actor reads the same observation entries
-GROWABLE_INTERFACE = {"critic_observation": (False, True)}
-
-
 def check_init_from(cfg: TrainConfig, source: str) -> SavedRun:
     """The :class:`~pps_agents.runs.SavedRun` of the saved policy ``source`` a run of ``cfg`` starts from;
     ``ValueError`` when there is none, or when it was trained with another residual or other policy
@@ -248,7 +242,8 @@ def check_init_from(cfg: TrainConfig, source: str) -> SavedRun:
             f"{mine_residual!r}: a policy's actions mean what they meant in training"
         )
     env_id = cfg.env_id
-    theirs, mine = _interface(trained_env_kwargs(source), env_id), _interface(cfg.env_kwargs, env_id)
+    theirs = interface_env_kwargs(trained_env_kwargs(source), env_id)
+    mine = interface_env_kwargs(cfg.env_kwargs, env_id)
     for key in theirs:
         if theirs[key] != mine[key] and GROWABLE_INTERFACE.get(key) != (theirs[key], mine[key]):
             raise ValueError(
@@ -333,6 +328,7 @@ class TrainingRun:
     callbacks: list[Any]
     remaining: int
     resume: bool
+    interrupted: bool = False
 
     @property
     def eval_callback(self) -> TaskEvalCallback:
@@ -408,7 +404,7 @@ def learn(prepared: TrainingRun, progress_bar: bool = True, extra_callbacks: lis
             tb_log_name="ppo",
         )
     except KeyboardInterrupt:
-        interrupted = True
+        interrupted = prepared.interrupted = True
     finally:
         model.save(str(run / MODEL))
         if isinstance(venv, VecNormalize):
@@ -426,11 +422,116 @@ def train(cfg: TrainConfig, run: Path, seed: int, resume: bool = False, progress
     return learn(prepare(cfg, run, seed, resume), progress_bar)
 
 
+def stage_folder(run: Path, index: int, name: str) -> Path:
+    """The run folder of a staged recipe's stage ``index`` (from 1) called ``name``."""
+    return run / STAGES / f"{index}_{name}"
+
+
+def _read_recipe_record(run: Path) -> dict[str, Any]:
+    return yaml.safe_load((run / RECIPE_RECORD).read_text())
+
+
+def _write_recipe_record(run: Path, record: dict[str, Any]) -> None:
+    (run / RECIPE_RECORD).write_text(yaml.safe_dump(record, sort_keys=False))
+
+
+def _new_recipe_record(recipe: Recipe, run: Path, seed: int) -> dict[str, Any]:
+    if (run / RECIPE_RECORD).exists():
+        raise ValueError(
+            f"{run} holds a staged run already: continue it with --resume {run}, or choose another --run-dir"
+        )
+    stages = [
+        {"name": s.name, "folder": str(stage_folder(Path(), i, s.name)), "config": s.config.as_dict()}
+        for i, s in enumerate(recipe.stages, 1)
+    ]
+    return {"env_id": recipe.env_id, "seed": seed, "stages": stages}
+
+
+def _publish(run: Path, last: Path) -> None:
+    """Copy the last stage's policy and records to the run folder, which then names the recipe's policy
+    (pps-eval, ``make ship``); its ``init_from.yaml`` names the stage before relative to the run folder."""
+    for name in (MODEL, VECNORMALIZE, EVAL_LOG):
+        if (last / name).exists():
+            shutil.copyfile(last / name, run / name)
+    env_id, config, seed = read_run_config(last / CONFIG)
+    if config.get("init_from"):  # the stage before, named relative to the run: no machine's path
+        config["init_from"] = str(Path(config["init_from"]).relative_to(run))
+    write_run_config(run, env_id, config, int(seed or 0))
+    if (last / INIT_RECORD).exists():
+        record = yaml.safe_load((last / INIT_RECORD).read_text())
+        record["init_from"] = str(Path(record["init_from"]).relative_to(run))
+        (run / INIT_RECORD).write_text(yaml.safe_dump(record, sort_keys=False))
+
+
+def _train_stage(
+    cfg: TrainConfig, folder: Path, seed: int, progress_bar: bool, on_evaluation: Callable[[Any], None] | None
+) -> bool:
+    """Train (or resume, from its newest checkpoint) one stage in ``folder``; True when it ran to its end."""
+    resume = bool(checkpoints(folder))
+    if not resume:
+        (folder / EVAL_LOG).unlink(missing_ok=True)  # a restart from nothing starts a fresh log
+    prepared = prepare(cfg, folder, seed, resume=resume, on_evaluation=on_evaluation)
+    learn(prepared, progress_bar)
+    return not prepared.interrupted
+
+
+def train_recipe(
+    recipe: Recipe,
+    run: Path,
+    seed: int,
+    resume: bool = False,
+    progress_bar: bool = True,
+    on_evaluation: Callable[[Any], None] | None = None,
+) -> Path:
+    """Train ``recipe`` into ``run`` with training seed ``seed`` (every stage's); returns the saved model.
+
+    A single config trains in ``run`` itself (:func:`train`). A staged recipe trains each stage in
+    :func:`stage_folder`, each later one from the policy of the one before (its ``init_from``), records the
+    stages, their env steps and wall times in ``recipe.yaml`` and copies the last stage's policy to ``run``.
+    ``resume`` continues: finished stages are kept, the unfinished one resumes from its newest checkpoint.
+    """
+    if not recipe.staged:
+        cfg = recipe.stages[0].config
+        prepared = prepare(cfg, run, seed, resume=resume, on_evaluation=on_evaluation)
+        return learn(prepared, progress_bar)
+    run.mkdir(parents=True, exist_ok=True)
+    record = _read_recipe_record(run) if resume else _new_recipe_record(recipe, run, seed)
+    _write_recipe_record(run, record)
+    previous: Path | None = None
+    for entry, stage in zip(record["stages"], recipe.stages, strict=True):
+        folder = run / entry["folder"]
+        cfg = stage.config if previous is None else replace(stage.config, init_from=str(previous))
+        if not entry.get("finished"):
+            t0 = time.perf_counter()
+            finished = _train_stage(cfg, folder, seed, progress_bar, on_evaluation)
+            entry["seconds"] = round(entry.get("seconds", 0.0) + time.perf_counter() - t0, 1)
+            entry["finished"] = finished
+            entry["env_steps"] = source_env_steps(str(folder))
+            _write_recipe_record(run, record)
+            if not finished:
+                return folder / MODEL
+        previous = folder
+    assert previous is not None
+    _publish(run, previous)
+    return run / MODEL
+
+
+def _recipe_of_run(run: Path) -> tuple[Recipe, int]:
+    """The recipe and seed of a run folder, from its ``recipe.yaml`` (staged) or ``config.yaml``."""
+    if (run / RECIPE_RECORD).exists():
+        record = _read_recipe_record(run)
+        return Recipe.from_dict(record, record["env_id"]), int(record["seed"])
+    env_id, saved, saved_seed = read_run_config(run / CONFIG)
+    return Recipe.single(TrainConfig.parse(saved, env_id, run / CONFIG)), 0 if saved_seed is None else saved_seed
+
+
 def main(argv: list[str] | None = None) -> int:
     """Console entry point ``pps-train``."""
     parser = argparse.ArgumentParser(prog="pps-train", description="PPO on a PPS task (the config's env id)")
-    parser.add_argument("--config", type=Path, default=DEFAULT_CONFIG, help="rl-zoo3 style YAML")
-    parser.add_argument("--run-dir", type=Path, help="output folder (default runs/ppo_insert_<time>_s<seed>)")
+    parser.add_argument(
+        "--config", type=Path, default=SHIPPED_RECIPE, help="rl-zoo3 style YAML (default: the shipped policy's recipe)"
+    )
+    parser.add_argument("--run-dir", type=Path, help="output folder (default runs/ppo_<task>_<time>_s<seed>)")
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--n-timesteps", type=int)
     parser.add_argument("--n-envs", type=int)
@@ -441,25 +542,24 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     try:
         if args.resume:
-            env_id, saved, saved_seed = read_run_config(args.resume / CONFIG)
-            cfg = TrainConfig.parse(saved, env_id, args.resume / CONFIG)
-            seed, run = args.seed if saved_seed is None else saved_seed, args.resume
+            recipe, seed = _recipe_of_run(args.resume)
+            run = args.resume
         else:
-            cfg, seed = load_train_config(args.config), args.seed
-            name = cfg.env_id.split("-")[1].lower()
+            recipe, seed = load_recipe(args.config), args.seed
+            name = recipe.env_id.split("-")[1].lower()
             run = args.run_dir or Path("runs") / f"ppo_{name}_{time.strftime('%Y%m%d-%H%M%S')}_s{seed}"
         overrides = list(args.set)
         for key, value in (("n_timesteps", args.n_timesteps), ("n_envs", args.n_envs), ("vec_env", args.vec_env)):
             if value is not None:
                 overrides.append(f"{key}={value}")
-        cfg = apply_overrides(cfg, overrides)
+        recipe = recipe.with_overrides(overrides)
     except (ValueError, FileNotFoundError) as exc:
         parser.error(str(exc))
-    if args.resume:
-        write_run_config(run, cfg.env_id, cfg.as_dict(), seed)
+    if args.resume and not recipe.staged:
+        write_run_config(run, recipe.env_id, recipe.stages[0].config.as_dict(), seed)
     t0 = time.perf_counter()
     try:
-        path = train(cfg, run, seed, resume=bool(args.resume), progress_bar=not args.no_progress)
+        path = train_recipe(recipe, run, seed, resume=bool(args.resume), progress_bar=not args.no_progress)
     except ValueError as exc:
         parser.error(str(exc))
     print(f"saved {path} ({time.perf_counter() - t0:.0f} s)")

@@ -11,17 +11,15 @@ target moves along the measured lateral contact force), and differ only in the b
 - ``early_switch``: 60 deg in free space, 3 deg from the approach height on (4 mm above the hole top):
   it descends from there only once the shape has arrived, so the peg touches in the compliant shape, and
   its lateral admittance yields 3.3 times as readily. Both were tuned on development seeds 2400-2439
-  (``docs/results/admittance_dev/``) to lower the peak contact force, which is the peg pressing sideways
-  against the chamfer and the wall (the admittance relieves it) and a shape still turning when the peg
+  (``experiments/contact_model/results/admittance_dev/``) to lower the peak contact force, which is the peg
+  pressing sideways against the chamfer and the wall (the admittance relieves it) and a shape still turning when the peg
   touches. The three reference policies keep the gain of every figure before it.
 """
 
 from __future__ import annotations
 
-import argparse
 from typing import Any
 
-import gymnasium as gym
 import numpy as np
 from numpy.typing import NDArray
 
@@ -29,8 +27,8 @@ from pps_gym.core import InfeasiblePoseError, inverse_position, tool_inverse
 from pps_gym.core.checks import check_range
 from pps_gym.core.rotations import euler_zyx
 from pps_gym.envs import OBS_LAYOUT
+from pps_gym.envs.robot import SHAPE_RANGE
 from pps_gym.envs.thresholds import COMPLIANT_TARGET, STAR_SHAPE
-from pps_gym.sim import LEGACY_SIM_CONFIG
 
 from .base import Observation, ScriptedBase
 
@@ -74,14 +72,22 @@ class InsertScriptedPolicy(ScriptedBase):
 
     kinds = POLICIES
 
-    def __init__(self, kind: str, env: Any, *, admittance: float | None = None) -> None:
+    def __init__(
+        self, kind: str, env: Any, *, admittance: float | None = None, shapes: tuple[float, float] | None = None
+    ) -> None:
         """``admittance``: lateral admittance gain (m per N per control step, in ``ADMITTANCE_RANGE``);
-        None for the kind's own (``EARLY_ADMITTANCE`` for ``early_switch``, else ``ADMITTANCE``)."""
+        None for the kind's own (``EARLY_ADMITTANCE`` for ``early_switch``, else ``ADMITTANCE``).
+        ``shapes``: (positioning, contact) shapes (rad, in ``SHAPE_RANGE``): what ``stiff`` holds, what
+        ``compliant`` holds, and what ``switch`` and ``early_switch`` switch between; None for the star
+        shape and the compliant target (60 and 3 deg)."""
         super().__init__(kind, env)
         self.tool = env.unwrapped.robot.tool_offset.copy()
         if admittance is None:
             admittance = EARLY_ADMITTANCE if kind == "early_switch" else ADMITTANCE
         self.admittance = check_range("admittance", admittance, *ADMITTANCE_RANGE)
+        positioning, contact = (STIFF, COMPLIANT) if shapes is None else shapes
+        self.positioning_shape = check_range("shapes[0] (positioning)", positioning, *SHAPE_RANGE)
+        self.contact_shape = check_range("shapes[1] (contact)", contact, *SHAPE_RANGE)
 
     def reset(self, obs: Observation) -> None:
         self.start(float(_get(obs, "delta")[0]))
@@ -93,12 +99,13 @@ class InsertScriptedPolicy(ScriptedBase):
 
     def shape_target(self) -> float:
         if self.kind == "stiff":
-            return STIFF
+            return self.positioning_shape
         if self.kind == "compliant":
-            return COMPLIANT
+            return self.contact_shape
         if self.kind == "early_switch":
-            return COMPLIANT if self.contact or (self.h is not None and self.h <= APPROACH_HEIGHT) else STIFF
-        return COMPLIANT if self.contact else STIFF
+            near = self.contact or (self.h is not None and self.h <= APPROACH_HEIGHT)
+            return self.contact_shape if near else self.positioning_shape
+        return self.contact_shape if self.contact else self.positioning_shape
 
     def __call__(self, obs: Observation) -> NDArray[np.float32]:
         f_ext, axis = sensed_contact(obs)
@@ -139,78 +146,3 @@ class InsertScriptedPolicy(ScriptedBase):
             self.h = max(-FINAL_DEPTH, self.h - DESCENT_SPEED * self.dt)
         else:
             self.waited += 1
-
-
-def run_episodes(
-    kind: str, episodes: int, seed: int = 10_000, env_kwargs: dict[str, Any] | None = None
-) -> list[dict[str, float]]:
-    """Run ``episodes`` seeded episodes (seeds seed, seed + 1, ...) of a scripted policy."""
-    env = gym.make("PPS-Insert-v0", **(env_kwargs or {}))
-    policy = InsertScriptedPolicy(kind, env)
-    rows = []
-    try:
-        for ep in range(episodes):
-            obs, info = env.reset(seed=seed + ep)
-            policy.reset(obs)
-            steps = 0
-            while True:
-                obs, _, terminated, truncated, info = env.step(policy(obs))
-                steps += 1
-                if terminated or truncated:
-                    break
-            rows.append(
-                {
-                    "success": float(info["is_success"]),
-                    "peak_force": info["peak_contact_force"],
-                    "positioning_error": info["positioning_error"],
-                    "steps": float(steps),
-                    "damaged": float(info["contact_force"] > env.get_wrapper_attr("damage_force")),
-                }
-            )
-    finally:
-        env.close()
-    return rows
-
-
-def summary_table(results: dict[str, list[dict[str, float]]]) -> str:
-    """Markdown table of success rate, forces and free-space positioning error per policy."""
-    lines = [
-        "| policy | episodes | success | mean peak force (N) | max peak force (N) | free-space positioning error (mm) "
-        "| damaged |",
-        "|---|---|---|---|---|---|---|",
-    ]
-    for kind, rows in results.items():
-        col = {k: np.array([r[k] for r in rows]) for k in rows[0]}
-        lines.append(
-            f"| {kind} | {len(rows)} | {col['success'].mean():.1%} | {col['peak_force'].mean():.1f} | "
-            f"{col['peak_force'].max():.1f} | {col['positioning_error'].mean() * 1e3:.2f} | "
-            f"{col['damaged'].mean():.1%} |"
-        )
-    return "\n".join(lines)
-
-
-def main(argv: list[str] | None = None) -> int:
-    """``python -m pps_agents.scripted.insert --episodes 200``: evaluate the scripted policies."""
-    parser = argparse.ArgumentParser(prog="python -m pps_agents.scripted.insert", description="scripted shape policies")
-    parser.add_argument("--episodes", type=int, default=200)
-    parser.add_argument("--seed", type=int, default=10_000)
-    parser.add_argument("--policies", nargs="+", default=list(POLICIES), choices=POLICIES)
-    parser.add_argument(
-        "--physics",
-        choices=["default", "legacy"],
-        default="default",
-        help="the env's physics: the default SimConfig or pps_gym.sim.LEGACY_SIM_CONFIG (1 ms steps, 0.5 kg links)",
-    )
-    args = parser.parse_args(argv)
-    if args.episodes < 1:
-        parser.error(f"--episodes must be >= 1, got {args.episodes}")
-    env_kwargs = {}
-    if args.physics == "legacy":
-        env_kwargs["sim_config"] = LEGACY_SIM_CONFIG
-    results = {kind: run_episodes(kind, args.episodes, args.seed, env_kwargs) for kind in args.policies}
-    print(summary_table(results))
-    return 0
-
-
-if __name__ == "__main__":
-    raise SystemExit(main())

@@ -2,13 +2,19 @@
 
 A sweep file (``configs/sweeps/*.yaml``) names a base training config, named ``variants`` (each a set of
 ``pps-train --set`` overrides), a ``grid`` and a ``random`` search over any training-config key, the
-``seeds``, the per-trial budget ``n_timesteps``, ``cpus_per_trial``, ``max_failures`` and the final
+``seeds``, the per-trial budget ``n_timesteps`` (null or absent: the config's own; a staged recipe, run
+stage by stage in each trial, keeps its stages' budgets), ``cpus_per_trial``, ``max_failures`` and the final
 ``evaluation`` (episodes, first held-out seed). Every (configuration, seed) is one Tune trial, and every
 trial is an ordinary pps-train run in ``DIR/runs/<configuration>_s<seed>`` (resolved config, model,
 normalisation, eval log, TensorBoard) that reports to Tune at each evaluation and, at the end, the
 final evaluation of its policy on the held-out seeds (``final_eval.csv``). The driver only schedules
 (Tune, state in ``DIR/tune``), evaluates the scripted policies once on the same seeds (as a Ray task)
 and aggregates (:mod:`pps_agents.sweep.report`: ``DIR/summary.md``, ``summary.csv``, plots).
+
+``--records KEPT`` lets a sweep span machines: the finished trials' records kept in ``KEPT`` (a few small files
+each, :mod:`pps_agents.sweep.records`) go into ``DIR`` first, where those trials report their kept final
+evaluation and train nothing, and every finished trial's records and the summary are copied to ``KEPT``
+after.
 
 Without ``--address`` (or ``RAY_ADDRESS``) Ray starts embedded on this machine; with it, the trials go
 to that cluster (``ray start --head``; ``DIR`` must be on storage that every node sees). A failed trial
@@ -21,7 +27,6 @@ from __future__ import annotations
 import argparse
 import csv
 import itertools
-import os
 import re
 import sys
 from dataclasses import asdict, dataclass, field
@@ -33,12 +38,14 @@ import yaml
 from pps_gym.envs.config_io import load_mapping
 
 from ..evaluation.rollouts import evaluate, write_episodes
-from ..ppo.config import TrainConfig, apply_overrides, config_env_id, load_train_config
+from ..ppo.config import Recipe, config_env_id, load_recipe
 from ..ppo.pretrain import DEMO_SEED
-from ..ppo.train import learn, prepare
+from ..ppo.train import train_recipe
 from ..resources import package_path
-from ..runs import EVAL_LOG, FINAL_EVAL, TRIAL_RECORD, latest_checkpoint
+from ..runs import EVAL_LOG, FINAL_EVAL, RECIPE_RECORD, TRIAL_RECORD, checkpoints
 from ..tasks import task
+from ..tuning import add_tune_arguments, new_or_restored, ray_session, run_config
+from .records import restore_records, save_records
 from .report import write_summary
 
 __all__ = ["SweepSpec", "FinalEvaluation", "load_sweep", "run_trial", "run_sweep", "main"]
@@ -72,7 +79,7 @@ class SweepSpec:
     """A validated sweep file (see the module docstring); ``base_config`` is resolved to a path."""
 
     base_config: str
-    n_timesteps: int
+    n_timesteps: int | None
     seeds: tuple[int, ...]
     variants: dict[str, dict[str, Any]] = field(default_factory=lambda: {"default": {}})
     grid: dict[str, list[Any]] = field(default_factory=dict)
@@ -111,7 +118,7 @@ def _int(name: str, value: Any, low: int, high: int) -> int:
 
 def load_sweep(path: str | Path) -> SweepSpec:
     """Read and validate a sweep file; errors name the key and what is allowed."""
-    data = load_mapping(path, _KEYS, required=("base_config", "n_timesteps", "seeds"))
+    data = load_mapping(path, _KEYS, required=("base_config", "seeds"))
     base = Path(data["base_config"])
     if not base.is_absolute() and not base.exists():
         base = package_path("configs", str(base))
@@ -135,7 +142,7 @@ def load_sweep(path: str | Path) -> SweepSpec:
         raise ValueError(f"evaluation must be a mapping with keys episodes and seed, got {evaluation!r}")
     spec = SweepSpec(
         base_config=str(base),
-        n_timesteps=_int("n_timesteps", data["n_timesteps"], 1, 10**9),
+        n_timesteps=None if data.get("n_timesteps") is None else _int("n_timesteps", data["n_timesteps"], 1, 10**9),
         seeds=tuple(_int("seeds[]", s, 0, 10_000) for s in seeds),
         variants={str(k): dict(v or {}) for k, v in variants.items()},
         grid={str(k): list(v) for k, v in grid.items()},
@@ -161,29 +168,33 @@ def load_sweep(path: str | Path) -> SweepSpec:
     return spec
 
 
-def trial_config(spec: SweepSpec, overrides: dict[str, Any], searched: dict[str, Any]) -> TrainConfig:
-    """The validated pps-train config of one trial: the base config, the variant's and the searched
-    overrides, the sweep's budget, and a vector env that stays inside ``cpus_per_trial`` CPUs (in the
-    trial's own process with one CPU; unpinned workers with more, since trials share the machine)."""
+def trial_config(spec: SweepSpec, overrides: dict[str, Any], searched: dict[str, Any]) -> Recipe:
+    """The validated pps-train recipe of one trial: the base config (one config or a staged recipe), the
+    variant's and the searched overrides, the sweep's budget (``n_timesteps``; null keeps the config's own,
+    as a staged recipe must), and a vector env that stays inside ``cpus_per_trial`` CPUs (in the trial's
+    own process with one CPU; unpinned workers with more, since trials share the machine)."""
     items = [f"{k}={yaml.safe_dump(v, default_flow_style=True).strip()}" for k, v in {**overrides, **searched}.items()]
     items = [i.removesuffix("\n...") for i in items]
     cpus = spec.cpus_per_trial
-    items += [f"n_timesteps={spec.n_timesteps}", "torch_threads=1"]
+    if spec.n_timesteps is not None:
+        items.append(f"n_timesteps={spec.n_timesteps}")
+    items.append("torch_threads=1")
     if cpus == 1:
         items += ["vec_env=dummy", "vec_env_kwargs=null"]
     else:
         items += ["vec_env=pinned", f"vec_env_kwargs={{n_workers: {cpus}, pin_cpus: false}}"]
-    return apply_overrides(load_train_config(spec.base_config), items)
+    return load_recipe(spec.base_config).with_overrides(items)
 
 
 def check_seeds_disjoint(spec: SweepSpec) -> None:
     """The held-out evaluation seeds must not be training, training-evaluation or demonstration seeds."""
     first, n = spec.evaluation.seed, spec.evaluation.episodes
-    cfg = load_train_config(spec.base_config)
-    used = [("training evaluation", cfg.eval_seed, cfg.eval_episodes)]
+    stages = [stage.config for stage in load_recipe(spec.base_config).stages]
+    used = [("training evaluation", cfg.eval_seed, cfg.eval_episodes) for cfg in stages]
+    pretrain = stages[0].pretrain
     for seed in spec.seeds:
-        used.append((f"training (seed {seed})", seed, cfg.n_envs))
-        episodes = (cfg.pretrain.episodes if cfg.pretrain is not None else None) or 300
+        used.append((f"training (seed {seed})", seed, max(cfg.n_envs for cfg in stages)))
+        episodes = (pretrain.episodes if pretrain is not None else None) or 300
         used.append((f"demonstrations (seed {seed})", DEMO_SEED + 100_000 * seed, episodes))
     for what, start, count in used:
         if start < first + n and first < start + count:
@@ -209,21 +220,17 @@ def run_trial(config: dict[str, Any], spec: dict[str, Any], out: str) -> None:
     searched = dict(config.get("grid", {}), **config.get("random", {}))
     name = label(config["variant"], searched)
     run = Path(out) / "runs" / f"{slug(name)}_s{config['seed']}"
-    cfg = trial_config(sweep, sweep.variants[config["variant"]], searched)
+    recipe = trial_config(sweep, sweep.variants[config["variant"]], searched)
     final = run / FINAL_EVAL
     run.mkdir(parents=True, exist_ok=True)
     (run / TRIAL_RECORD).write_text(yaml.safe_dump({"configuration": name, "seed": config["seed"]}))
     if not final.exists():
-        try:
-            latest_checkpoint(run)
-            resume = True
-        except FileNotFoundError:
-            resume = False
+        resume = (run / RECIPE_RECORD).exists() if recipe.staged else bool(checkpoints(run))
+        if not resume:
             (run / EVAL_LOG).unlink(missing_ok=True)  # a restart from scratch starts a fresh log
-        prepared = prepare(cfg, run, config["seed"], resume=resume, on_evaluation=_report_evaluation)
-        learn(prepared, progress_bar=False)
+        train_recipe(recipe, run, config["seed"], resume=resume, progress_bar=False, on_evaluation=_report_evaluation)
         evaluation = sweep.evaluation
-        rows = evaluate(cfg.env_id, [str(run)], evaluation.episodes, evaluation.seed, workers=sweep.cpus_per_trial)
+        rows = evaluate(recipe.env_id, [str(run)], evaluation.episodes, evaluation.seed, workers=sweep.cpus_per_trial)
         write_episodes(rows, final)
     with open(final) as fh:
         rows = list(csv.DictReader(fh))
@@ -269,23 +276,14 @@ def _tuner(spec: SweepSpec, out: Path, resume: bool, trainable: Any) -> Any:
         tune.with_parameters(trainable, spec=asdict(spec), out=str(out)), {"cpu": spec.cpus_per_trial}
     )
     state = out / "tune"
-    if resume:
-        if not tune.Tuner.can_restore(str(state)):
-            raise ValueError(f"nothing to resume in {state}: run the sweep without --resume first")
-        return tune.Tuner.restore(str(state), trainable=fn, resume_unfinished=True, resume_errored=True)
-    if state.exists():
-        raise ValueError(f"{state} holds a sweep already: continue it with --resume, or choose another --out")
-    return tune.Tuner(
-        fn,
-        param_space=_param_space(spec),
-        tune_config=tune.TuneConfig(num_samples=spec.samples),
-        run_config=tune.RunConfig(
-            name="tune",
-            storage_path=str(out),
-            failure_config=tune.FailureConfig(max_failures=spec.max_failures),
-            verbose=1,
-        ),
-    )
+
+    def new() -> Any:
+        config = tune.TuneConfig(num_samples=spec.samples)
+        return tune.Tuner(
+            fn, param_space=_param_space(spec), tune_config=config, run_config=run_config(state, spec.max_failures)
+        )
+
+    return new_or_restored(state, fn, resume, "sweep", new)
 
 
 def _scripted(spec: SweepSpec, out: Path) -> Path:
@@ -315,20 +313,14 @@ def run_sweep(
     """Run (or ``resume``) the sweep into ``out`` on embedded Ray or the cluster at ``address``; returns
     Tune's ``ResultGrid``. ``trainable`` is the trial function (``run_trial``). The scripted policies are
     evaluated only once every trial has finished, so an interrupted sweep stops at once."""
-    import ray
-
     out = out.resolve()
     out.mkdir(parents=True, exist_ok=True)
-    address = address or os.environ.get("RAY_ADDRESS")
-    ray.init(address=address, include_dashboard=False, log_to_driver=False, ignore_reinit_error=True)
-    try:
+    with ray_session(address):
         tuner = _tuner(spec, out, resume, trainable)
         (out / "sweep.yaml").write_text(yaml.safe_dump(asdict(spec), sort_keys=False))
         results = tuner.fit()
         if not unfinished_trials(results):  # fit() also returns normally after Ctrl-C
             _scripted(spec, out)
-    finally:
-        ray.shutdown()
     return results
 
 
@@ -336,14 +328,22 @@ def main(argv: list[str] | None = None) -> int:
     """Console entry point ``pps-sweep``."""
     parser = argparse.ArgumentParser(prog="pps-sweep", description="seed and configuration sweeps on Ray Tune")
     parser.add_argument("sweep", type=Path, help="sweep file, e.g. configs/sweeps/seeds.yaml")
-    parser.add_argument("--out", type=Path, required=True, help="sweep folder (runs/, tune/, summary.md)")
-    parser.add_argument("--address", help="Ray cluster address (default: RAY_ADDRESS, else embedded Ray)")
-    parser.add_argument("--resume", action="store_true", help="continue an interrupted sweep in --out")
+    add_tune_arguments(parser, "sweep", "runs/, tune/, summary.md")
+    parser.add_argument(
+        "--records",
+        type=Path,
+        metavar="KEPT",
+        help="kept records of finished trials (pps_agents.sweep.records): restored into --out first, so those "
+        "trials train nothing; every finished trial's records and the summary are copied there after",
+    )
     args = parser.parse_args(argv)
     try:
         spec = load_sweep(args.sweep)
     except (ValueError, FileNotFoundError) as exc:
         parser.error(str(exc))
+    if args.records is not None:
+        restored = restore_records(args.records, args.out.resolve())
+        print(f"restored {len(restored)} finished trial(s) from {args.records}: {', '.join(restored) or 'none'}")
     try:
         results = run_sweep(spec, args.out, args.address, args.resume)
     except ValueError as exc:
@@ -352,6 +352,8 @@ def main(argv: list[str] | None = None) -> int:
     summary = write_summary(spec, args.out.resolve(), command)
     unfinished = unfinished_trials(results)
     print(f"wrote {summary}")
+    if args.records is not None:
+        print(f"kept the records of {len(save_records(args.out.resolve(), args.records))} trial(s) in {args.records}")
     if unfinished:
         print(f"{len(unfinished)} trial(s) did not finish; continue: pps-sweep {args.sweep} --out {args.out} --resume")
         return 1

@@ -16,7 +16,8 @@ from typing import Any
 import numpy as np
 import yaml
 
-from ..evaluation.report import wilson_interval
+from ..evaluation.report import TARGET_DELTA_CONTACT, wilson_interval
+from ..ppo.config import load_recipe
 from ..runs import EVAL_LOG, FINAL_EVAL, TRIAL_RECORD
 from ..stats import Estimate, improvement_estimate, iqm_estimate
 
@@ -26,13 +27,30 @@ __all__ = ["TrialResult", "collect", "learning_curves", "write_summary"]
 @dataclass(frozen=True)
 class TrialResult:
     """One finished trial: its configuration, seed, final success rate and mean peak force (N) on the
-    held-out episodes, and its eval log (env steps, success rate, mean peak force)."""
+    ``episodes`` held-out episodes, the mean shape delta (deg) in free space and in contact (NaN for a task
+    that does not record it), and its eval log (env steps, success rate, mean peak force)."""
 
     configuration: str
     seed: int
     success: float
     peak_force: float
     curve: np.ndarray  # (evaluations, 3)
+    episodes: int = 0
+    delta_free: float = float("nan")
+    delta_contact: float = float("nan")
+
+    @property
+    def switches(self) -> bool:
+        """Whether the policy turns compliant in contact: its mean contact delta is at most the benchmark's
+        ``TARGET_DELTA_CONTACT`` (deg)."""
+        return bool(self.delta_contact <= TARGET_DELTA_CONTACT)
+
+
+def _mean_column(rows: list[dict[str, str]], name: str) -> float:
+    """The mean of a column over the episodes that have a value in it (NaN when none has)."""
+    values = np.array([float(r[name]) for r in rows if r.get(name) not in (None, "", "nan")], dtype=float)
+    values = values[np.isfinite(values)]
+    return float(values.mean()) if len(values) else float("nan")
 
 
 def _read_csv(path: Path) -> list[dict[str, str]]:
@@ -60,9 +78,72 @@ def collect(out: Path) -> list[TrialResult]:
                 float(np.mean([r["success"] == "True" for r in rows])),
                 float(np.mean([float(r["peak_force"]) for r in rows])),
                 curve,
+                len(rows),
+                _mean_column(rows, "delta_free"),
+                _mean_column(rows, "delta_contact"),
             )
         )
     return results
+
+
+def _budget(spec: Any) -> int:
+    """A trial's env steps: the sweep's ``n_timesteps``, or its base config's (a staged recipe's in all)."""
+    return spec.n_timesteps if spec.n_timesteps is not None else load_recipe(spec.base_config).n_timesteps
+
+
+TRIAL_FIELDS = (
+    "configuration",
+    "seed",
+    "episodes",
+    "success",
+    "success_low",
+    "success_high",
+    "peak_force",
+    "delta_free",
+    "delta_contact",
+    "switches",
+)
+
+
+def _trial_values(t: TrialResult) -> list[Any]:
+    low, high = wilson_interval(round(t.success * t.episodes), t.episodes)
+    return [
+        t.configuration,
+        t.seed,
+        t.episodes,
+        t.success,
+        low,
+        high,
+        t.peak_force,
+        t.delta_free,
+        t.delta_contact,
+        t.switches if np.isfinite(t.delta_contact) else "",
+    ]
+
+
+def _trial_lines(trials: list[TrialResult]) -> list[str]:
+    """The per-trial table of the summary: each seed's held-out success (Wilson 95 % interval), mean peak
+    force, mean delta in free space and in contact, and whether it switches."""
+    lines = [
+        "",
+        "Per trial, on the held-out episodes (success with its Wilson 95 % interval; a policy switches when its mean "
+        f"contact delta is at most {TARGET_DELTA_CONTACT:g} deg):",
+        "",
+        "| configuration | seed | success [95 % CI] | mean peak force (N) | delta free / contact (deg) | switches |",
+        "|---|---|---|---|---|---|",
+    ]
+    for t in trials:
+        _, _, _, success, low, high, peak, free, contact, switches = _trial_values(t)
+        switch = "-" if switches == "" else ("yes" if switches else "no")
+        lines.append(
+            f"| {t.configuration} | {t.seed} | {success:.3f} [{low:.3f}, {high:.3f}] | {peak:.1f} | "
+            f"{free:.1f} / {contact:.1f} | {switch} |"
+        )
+    for name in dict.fromkeys(t.configuration for t in trials):
+        sel = [t for t in trials if t.configuration == name and np.isfinite(t.delta_contact)]
+        if sel:
+            lines.append(f"\n{name}: {sum(t.switches for t in sel)} of {len(sel)} seeds switch.")
+    return lines
 
 
 def learning_curves(trials: list[TrialResult]) -> dict[str, np.ndarray]:
@@ -149,7 +230,8 @@ def _plot(curves: dict[str, np.ndarray], out: Path) -> None:
 
 
 def write_summary(spec: Any, out: Path, command: str) -> Path:
-    """Write ``summary.md``, ``summary.csv``, ``curves.csv`` and ``learning_curves.png`` into ``out``."""
+    """Write ``summary.md``, ``summary.csv`` (per configuration), ``trials.csv`` (per trial), ``curves.csv`` and
+    ``learning_curves.png`` into ``out``."""
     trials = collect(out)
     rows = _configuration_rows(trials, spec.baseline)
     fields = ["configuration", "seeds", "success", "peak_force", "improvement_success", "improvement_force"]
@@ -168,6 +250,10 @@ def write_summary(spec: Any, out: Path, command: str) -> Path:
                 e = r.get(f)
                 line += [e.value, e.low, e.high] if e is not None else ["", "", ""]
             writer.writerow(line)
+    with open(out / "trials.csv", "w", newline="") as fh:
+        writer = csv.writer(fh)
+        writer.writerow(TRIAL_FIELDS)
+        writer.writerows(_trial_values(t) for t in trials)
     curves = learning_curves(trials)
     with open(out / "curves.csv", "w", newline="") as fh:
         writer = csv.writer(fh)
@@ -194,7 +280,7 @@ def write_summary(spec: Any, out: Path, command: str) -> Path:
         "",
         f"`{command}`",
         "",
-        f"{len(trials)} finished trials of {spec.n_timesteps:,} env steps each; final evaluation on {ev.episodes} "
+        f"{len(trials)} finished trials of {_budget(spec):,} env steps each; final evaluation on {ev.episodes} "
         f"held-out episodes, seeds {ev.seed}-{ev.seed + ev.episodes - 1} (disjoint from training, training-evaluation "
         "and demonstration seeds), the same for every trial and for the scripted policies.",
         "",
@@ -213,6 +299,7 @@ def write_summary(spec: Any, out: Path, command: str) -> Path:
             f"{_cell(r.get('improvement_success'))} | {_cell(r.get('improvement_force'))} |"
         )
     lines += _scripted_rows(out)
+    lines += _trial_lines(trials)
     if curves:
         lines += ["", "![learning curves](learning_curves.png)", "", "Curves: `curves.csv`; per trial: `runs/*/`."]
     path = out / "summary.md"

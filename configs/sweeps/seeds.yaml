@@ -1,11 +1,9 @@
-# The default config (configs/ppo_insert.yaml: warm start + PPO, 1 M env steps) over 5 training seeds.
-#   pps-sweep configs/sweeps/seeds.yaml --out out/sweep_seeds      (see the README for the run time)
-# One CPU per trial: two trials at a time on a 2-core machine, each stepping its 16 envs in its own
-# process (more throughput than one trial on both cores: benchmarks/bench_sweep.py).
-base_config: ppo_insert.yaml
-n_timesteps: 1000000
-seeds: [0, 1, 2, 3, 4]
-cpus_per_trial: 1
+# The shipped policy's recipe (configs/ppo_insert_recipe.yaml, three stages, 1 950 000 env steps) over training
+# seeds 0-2, one trial at a time on both CPUs (about 45 min each here), each final policy and the scripted policies
+# evaluated on the 200 held-out episodes 5800000-5800199. The shipped policy is seed 0's (`make ship`).
+#   pps-sweep configs/sweeps/seeds.yaml --out out/sweep_seeds        (make sweep-seeds)
+base_config: ppo_insert_recipe.yaml
+seeds: [0, 1, 2]
+cpus_per_trial: 2
 max_failures: 2
-evaluation: {episodes: 200, seed: 3000000}   # held-out seeds, used by no other sweep or figure
-baseline: default
+evaluation: {episodes: 200, seed: 5800000}

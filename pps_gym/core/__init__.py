@@ -20,7 +20,13 @@ from .kinematics import (
 )
 from .screws import ScrewAxis, free_twists, screw_axis, wrench_matrix, wrench_rank
 from .singular_shape import inverse_position_delta0, jacobian_delta0, pose_delta0
-from .stiffness import SingularStiffnessError, cartesian_compliance, stiffness_matrix, wrench_transform
+from .stiffness import (
+    SingularStiffnessError,
+    cartesian_compliance,
+    compliance_centre,
+    stiffness_matrix,
+    wrench_transform,
+)
 
 __all__ = [
     "Design",
@@ -33,6 +39,7 @@ __all__ = [
     "Workspace",
     "actuator_axes",
     "cartesian_compliance",
+    "compliance_centre",
     "complete_pose",
     "constraint_normals",
     "forward_position",

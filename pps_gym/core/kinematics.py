@@ -154,7 +154,7 @@ def complete_pose(
 ) -> Array | tuple[Array, Array]:
     """Full pose [x, y, z, psi, theta, phi] (..., 6) from the independent coordinates.
 
-    ``z`` in metres, ``psi`` and ``theta`` in radians (|.| < pi/2), broadcast together.
+    ``z`` in metres, ``psi`` and ``theta`` in radians (absolute value below pi/2), broadcast together.
     Scalar calls raise :class:`InfeasiblePoseError` for an infeasible pose; batch calls put NaN
     there and, with ``return_mask=True``, also return the boolean mask of feasible entries.
     """

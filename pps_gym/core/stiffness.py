@@ -16,10 +16,16 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .design import Design, InfeasiblePoseError
-from .rotations import skew
+from .rotations import euler_zyx, skew
 from .screws import wrench_matrix
 
-__all__ = ["stiffness_matrix", "cartesian_compliance", "wrench_transform", "SingularStiffnessError"]
+__all__ = [
+    "stiffness_matrix",
+    "cartesian_compliance",
+    "compliance_centre",
+    "wrench_transform",
+    "SingularStiffnessError",
+]
 
 Array = NDArray[np.float64]
 
@@ -83,3 +89,31 @@ def cartesian_compliance(
     c_origin = np.linalg.inv(k)
     x = wrench_transform(p)
     return np.swapaxes(x, -1, -2) @ c_origin @ x
+
+
+def compliance_centre(
+    design: Design, pose: ArrayLike, k_actuator: ArrayLike, k_constraint: ArrayLike, direction: int = 0
+) -> float:
+    """The remote centre of compliance on the MP's axis: how far below the MP centre (m, along the MP's
+    -z axis) lies the point whose translational compliance along world axis ``direction`` (0: x, 1: y) is
+    least, at ``pose`` (x, y, z, psi, theta, phi). Near a shape singularity the MP turns about it under a
+    lateral force, so a tool tip placed there is pushed sideways with the least motion of its axis; at
+    a = b and delta -> 0 it tends to G, sqrt(3)/4 a tan(gamma) below the MP centre.
+
+    The compliance at a point d below the centre is a quadratic in d, so three points give its minimum
+    exactly; a negative result lies above the MP centre.
+    """
+    if direction not in (0, 1):
+        raise ValueError(f"direction must be 0 (x) or 1 (y), got {direction!r}")
+    pose = np.asarray(pose, dtype=float)
+    if pose.shape != (6,):
+        raise ValueError(f"pose must be one pose (x, y, z, psi, theta, phi), got shape {pose.shape}")
+    axis = euler_zyx(pose[3], pose[4], pose[5])[:, 2]
+    depths = np.array([0.0, 0.1, 0.2])
+    points = pose[:3] - depths[:, None] * axis
+    c = cartesian_compliance(design, np.broadcast_to(pose, (3, 6)), k_actuator, k_constraint, points)
+    values = c[:, direction, direction]
+    curvature = values[0] - 2 * values[1] + values[2]  # (0.1 m)^2 * 2 * the quadratic's leading coefficient
+    if not curvature > 0:
+        raise ValueError("the lateral compliance does not vary with the point along the MP axis: no centre")
+    return float(0.1 * (values[0] - values[2]) / (2 * curvature) + 0.1)

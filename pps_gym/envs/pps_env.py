@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import inspect
 import math
+from dataclasses import replace
 from typing import Any, ClassVar
 
 from ..core import Design
@@ -18,7 +19,7 @@ from .config import from_mapping, values_in_range
 from .core import RobotTaskEnv, Task
 from .robot import SHAPE_ACTIONS, SHAPE_RANGE, PPSRobot
 
-__all__ = ["DEFAULT_DESIGN", "MAX_START_SHAPES", "PPSTaskEnv"]
+__all__ = ["DEFAULT_DESIGN", "MAX_START_SHAPES", "TOOL_LENGTH_RANGE", "PPSTaskEnv"]
 
 
 #: a = b = 125 mm, star shape, gamma = 60 deg: G = sqrt(3)/4 a tan(gamma) = 93.75 mm below the MP
@@ -37,6 +38,9 @@ def _camera(
     given: dict[str, Any] = {"target": target, "distance": distance, "yaw": yaw, "pitch": pitch, "roll": roll}
     return Camera(**{k: v for k, v in given.items() if v is not None})
 
+
+#: the tool lengths an env takes (m, from the MP centre to the tip; ``tool_length``)
+TOOL_LENGTH_RANGE = (0.03, 0.3)
 
 #: most start shapes an env takes: each is a settled state saved when the env is built (2 s of physics)
 MAX_START_SHAPES = 32
@@ -101,6 +105,7 @@ class PPSTaskEnv(RobotTaskEnv):
         scenery: bool = True,
         shape_action: str = "rate",
         start_shapes: tuple[float, ...] | None = None,
+        tool_length: float | None = None,
     ) -> None:
         if design is not None and not isinstance(design, Design):
             raise ValueError(f"design must be a pps_gym.core.Design, got {type(design).__name__}")
@@ -123,6 +128,8 @@ class PPSTaskEnv(RobotTaskEnv):
             raise ValueError(f"scenery must be True or False, got {scenery!r}")
         physics = from_mapping(SimConfig, sim_config, "sim_config")
         self.tool: ToolSpec = self.task_class.tool
+        if tool_length is not None:  # the tool's tip elsewhere, e.g. at another design's centre of compliance
+            self.tool = replace(self.tool, length=check_range("tool_length", tool_length, *TOOL_LENGTH_RANGE))
         robot = PPSRobot(
             self.design,
             control_mode,

@@ -60,7 +60,8 @@ class SimConfig:
         suits metre-sized bodies; against 0.1-1 mm clearances it keeps points that the peg slid past: at 0.2 mm
         clearance the peg's corner, already below the rim, was still pushed by a funnel plate it had left up to
         0.8 mm behind, and that stale contact wedged it against the opposite wall (the shipped policy on development
-        seeds 3300-3399 at 0.2 mm: 79 % inserted with 0.02 m, 100 % with 2e-4 m; docs/results/contacts_dev/).
+        seeds 3300-3399 at 0.2 mm: 79 % inserted with 0.02 m, 100 % with 2e-4 m;
+        experiments/contact_model/results/contacts_dev/).
         2e-4 m is 5 times the farthest a contact moves in one 2 ms step at the fastest command (0.04 mm).
     max_closure_error, max_constraint_force, max_spring_force, max_joint_speed : guard thresholds
         (m, N, N, m/s or rad/s) above which :meth:`PPSSim.health` reports a failure.

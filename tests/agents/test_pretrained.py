@@ -1,5 +1,8 @@
 """The shipped policy: present, small, reproducible from its config, and runnable."""
 
+import re
+from pathlib import Path
+
 import numpy as np
 import pytest
 import yaml
@@ -11,6 +14,8 @@ from pps_agents.runs import PRETRAINED, find_run, trained_env_kwargs, training_s
 
 from pps_gym.envs.tasks.insert import OBS_LAYOUT
 
+REPO = Path(__file__).resolve().parents[2]
+
 
 def test_shipped_run_is_complete_and_small():
     for name in ("model.zip", "vecnormalize.pkl", "config.yaml", "init_from.yaml", "eval_log.csv"):
@@ -21,17 +26,16 @@ def test_shipped_run_is_complete_and_small():
     assert run.vecnormalize == PRETRAINED / "vecnormalize.pkl"
 
 
-#: sha256 of agents/pretrained/model.zip at commit 93ed6f6: the friction fine-tune (configs/ppo_insert_robust.yaml,
-#: `make train-robust`) shipped until 2026-12-18, which the patient fine-tunes start from (``runs/ppo_insert_robust``)
+#: sha256 of agents/pretrained/model.zip at commit 93ed6f6: the friction fine-tune
+#: (experiments/fine_tunes/configs/ppo_insert_robust.yaml) shipped until 2026-12-18, which the patient
+#: fine-tunes start from (``runs/ppo_insert_robust``)
 PREVIOUS_SHIPPED_SHA256 = "693a277a0f28da26699b8074bd11489125902d2d9a1a8324ef47513a61bee6e3"
 PREVIOUS_SHIPPED_STEPS = 21_313 + 978_944 + 501_760  # its base's demonstrations and PPO, and its own PPO
 
 
 def test_shipped_policy_is_the_asymmetric_critic_patient_fine_tune_of_the_friction_fine_tune():
-    from pps_agents.resources import package_path
-
     saved = yaml.safe_load((PRETRAINED / "config.yaml").read_text())
-    config = load_train_config(package_path("configs", "ppo_insert_robust_patient_critic.yaml"))
+    config = load_train_config(REPO / "experiments/fine_tunes/configs/ppo_insert_robust_patient_critic.yaml")
     assert TrainConfig.parse(saved["PPS-Insert-v0"], "PPS-Insert-v0") == config and saved["seed"] == 2
     record = yaml.safe_load((PRETRAINED / "init_from.yaml").read_text())
     assert record["model_sha256"] == PREVIOUS_SHIPPED_SHA256 and record["env_kwargs"] == {}
@@ -101,3 +105,10 @@ def test_the_shipped_policy_acts_alike_with_and_without_the_critics_entries(stoc
         env.close()
     assert policy.actor_only is False and actions[0].shape[0] > 10
     np.testing.assert_array_equal(actions[0], actions[1])
+
+
+def test_no_shipped_file_names_a_machines_path():
+    for path in PRETRAINED.iterdir():
+        if path.suffix in (".yaml", ".csv", ".md"):
+            text = path.read_text()
+            assert not re.search(r"(^|[\s'\"])/(work|home|root|tmp|Users)/", text, re.MULTILINE), path.name

@@ -10,9 +10,8 @@ from pathlib import Path
 import numpy as np
 import yaml
 from pps_agents.ppo.asymmetric import AsymmetricActorCriticPolicy
-from pps_agents.ppo.config import DEFAULT_CONFIG, load_train_config
+from pps_agents.ppo.config import DEFAULT_CONFIG, SHIPPED_RECIPE, load_train_config
 from pps_agents.ppo.trained import TrainedPolicy
-from pps_agents.resources import package_path
 from pps_agents.runs import find_run
 from pps_agents.zoo import ZOO_CONFIG, config_text, export_run, main, zoo_hyperparameters
 
@@ -41,7 +40,7 @@ def test_zoo_file_is_the_default_config_in_the_zoos_format():
 def test_the_asymmetric_policy_goes_to_the_zoo_by_its_class_path():
     from rl_zoo3.utils import get_class_by_name
 
-    cfg = load_train_config(package_path("configs", "ppo_insert_robust_patient_critic.yaml"))
+    cfg = load_train_config(SHIPPED_RECIPE, stage="patient_critic")
     entry = zoo_hyperparameters(cfg)
     assert get_class_by_name(entry["policy"]) is AsymmetricActorCriticPolicy  # as the zoo imports it
     assert entry["policy_kwargs"] == {"net_arch": [128, 128], "actor_inputs": 33}

@@ -6,11 +6,13 @@ from pps_gym.core import (
     SingularStiffnessError,
     cartesian_compliance,
     complete_pose,
+    compliance_centre,
     jacobian,
     pose_delta0,
     stiffness_matrix,
     twist_jacobian,
 )
+from pps_gym.core.rotations import euler_zyx
 
 
 def test_rigid_constraints_reduce_to_jt_kp_j(rng):
@@ -89,3 +91,23 @@ def test_batched_compliance_equals_loop(rng):
     batch = cartesian_compliance(design, poses, 2e4, 1e5)
     for i in range(4):
         np.testing.assert_allclose(batch[i], cartesian_compliance(design, poses[i], 2e4, 1e5), rtol=1e-12)
+
+
+@pytest.mark.parametrize(("gamma", "delta", "psi"), [(60.0, 3.0, 0.0), (45.0, 10.0, 0.01), (30.0, 60.0, -0.02)])
+def test_the_compliance_centre_is_the_least_compliant_point_of_the_mp_axis(gamma, delta, psi):
+    design = Design.from_degrees(0.125, 0.125, delta, gamma)
+    pose = complete_pose(design, 0.3, psi, 0.0)
+    centre = compliance_centre(design, pose, 2e4, 1e5)
+    axis = euler_zyx(*pose[3:])[:, 2]
+    depths = np.linspace(centre - 0.05, centre + 0.05, 201)
+    c = cartesian_compliance(design, np.broadcast_to(pose, (201, 6)), 2e4, 1e5, pose[:3] - depths[:, None] * axis)
+    assert depths[np.argmin(c[:, 0, 0])] == pytest.approx(centre, abs=6e-4)  # the grid's step is 0.5 mm
+
+
+def test_the_compliance_centre_tends_to_g_near_the_singular_shape():
+    for gamma in (30.0, 60.0):
+        design = Design.from_degrees(0.125, 0.125, 0.2, gamma)
+        g = np.sqrt(3) / 4 * 0.125 * np.tan(np.radians(gamma))
+        assert compliance_centre(design, complete_pose(design, 0.3, 0.0, 0.0), 2e4, 1e5) == pytest.approx(g, rel=2e-3)
+    with pytest.raises(ValueError, match="direction must be 0"):
+        compliance_centre(design, complete_pose(design, 0.3, 0.0, 0.0), 2e4, 1e5, direction=2)

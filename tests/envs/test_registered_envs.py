@@ -139,3 +139,18 @@ def test_task_config_files_hold_the_defaults(name):
             np.testing.assert_allclose(got[key], want[key], rtol=1e-4, err_msg=f"{name}: {section}.{key}")
     env.close()
     default.close()
+
+
+@pytest.mark.parametrize("env_id", ENV_IDS)
+def test_the_tool_length_moves_the_tip_and_a_bad_one_is_refused(env_id):
+    env = gym.make(env_id, tool_length=0.12)
+    try:
+        assert env.unwrapped.robot.tool.length == 0.12
+        env.reset(seed=0)
+        tip = env.unwrapped.robot.sim.tool_tip()[0]
+        mp = env.unwrapped.robot.sim.platform_pose()[:3]
+        assert np.linalg.norm(np.asarray(mp) - tip) == pytest.approx(0.12, abs=2e-3)
+    finally:
+        env.close()
+    with pytest.raises(ValueError, match=r"tool_length must be in \[0.03, 0.3\]"):
+        gym.make(env_id, tool_length=0.5)

@@ -372,7 +372,8 @@ class PPSFlushEnv(PPSTaskEnv):
     damage_force (N, > 0), and the arguments every task shares
     (:class:`~pps_gym.envs.pps_env.PPSTaskEnv`): design, control_mode, shape_action, fixed_shape, start_shapes,
     render_mode, render_width, render_height, sim_config, render_target_position, render_distance, render_yaw,
-    render_pitch, render_roll, scenery.
+    render_pitch, render_roll, scenery, tool_length (m in [0.03, 0.3], or None: the task's tool; e.g. the
+    end face at another design's centre of compliance).
 
     Version History
     ---------------

@@ -626,7 +626,8 @@ class PPSInsertEnv(PPSTaskEnv):
     reward_weights (RewardWeights or mapping), control_mode ("actuator" | "pose"), shape_action ("rate" |
     "target"), fixed_shape (rad in [2, 90] deg, or None), start_shapes (1 to 32 shapes, rad in [2, 90]
     deg, or None: the shapes an episode may start at; needs ``fixed_shape`` None), damage_force (N, > 0),
-    critic_observation (bool, default False: append ``CRITIC_ENTRIES``),
+    critic_observation (bool, default False: append ``CRITIC_ENTRIES``), tool_length (m in [0.03, 0.3], or
+    None: the 94 mm peg; e.g. the tip at another design's centre of compliance),
     render_mode (None | "rgb_array" | "human"),
     render_width, render_height (pixels, 16-2048), sim_config (:class:`~pps_gym.sim.SimConfig` or a
     mapping of its fields: the physics, default 2 ms steps; its ``substeps`` and shape speed limit are

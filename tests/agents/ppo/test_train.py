@@ -136,15 +136,6 @@ def test_config_accepts_no_pretrain():
     assert apply_overrides(load_train_config(DEFAULT_CONFIG), ["pretrain=null"]).pretrain is None
 
 
-def test_early_switch_config_loads():
-    """make train-early's config demonstrates early_switch (the other names are checked above)."""
-    from pps_agents.resources import package_path
-
-    cfg = load_train_config(package_path("configs", "ppo_insert_early.yaml"))
-    assert cfg.pretrain.policy == "early_switch"
-    assert cfg.env_kwargs["randomisation"]["friction"] == [0.2, 1.0]
-
-
 def test_warm_start_fits_the_demonstrations():
     from pps_agents.ppo.pretrain import collect_demonstrations, warm_start
     from stable_baselines3 import PPO
@@ -223,48 +214,6 @@ def test_a_bad_base_is_named(tmp_path, text, match):
     path.write_text(text)
     with pytest.raises(ValueError, match=match):
         load_train_config(path)
-
-
-@pytest.mark.parametrize(
-    "name",
-    [
-        "ppo_insert_early",
-        "ppo_insert_residual",
-        "ppo_insert_robust_peak",
-        "ppo_insert_robust_patient",
-        "ppo_insert_robust_patient_tight",
-        "ppo_insert_robust_patient_critic",
-    ],
-)
-def test_the_configs_that_change_a_base_say_which(name):
-    text = (DEFAULT_CONFIG.parent / f"{name}.yaml").read_text()
-    assert "\nbase: " in text
-    load_train_config(DEFAULT_CONFIG.parent / f"{name}.yaml")
-
-
-def test_the_patient_fine_tune_discounts_alike_in_ppo_and_the_return_normalisation():
-    cfg = load_train_config(DEFAULT_CONFIG.parent / "ppo_insert_robust_patient.yaml")
-    assert cfg.hyperparameters["gamma"] == cfg.normalize["gamma"] == 0.999
-    assert cfg.init_from == "runs/ppo_insert_robust" and cfg.critic_warmup == 50_000
-    assert cfg.env_kwargs == {"randomisation": {"friction": [0.2, 1.0]}, "reward_weights": {"peak": 8.0}}
-
-
-def test_the_tight_patient_fine_tune_differs_from_the_patient_one_in_the_clearances_only():
-    patient = load_train_config(DEFAULT_CONFIG.parent / "ppo_insert_robust_patient.yaml")
-    tight = load_train_config(DEFAULT_CONFIG.parent / "ppo_insert_robust_patient_tight.yaml")
-    tight_dict, patient_dict = tight.as_dict(), patient.as_dict()
-    clearances = tight_dict["env_kwargs"]["randomisation"].pop("clearances")
-    assert tight_dict == patient_dict
-    assert min(clearances) == 1.5e-4 and max(clearances) == 5e-4 and sum(c <= 3e-4 for c in clearances) == 4
-
-
-def test_the_critic_patient_fine_tune_differs_from_the_patient_one_in_the_critic_only():
-    patient = load_train_config(DEFAULT_CONFIG.parent / "ppo_insert_robust_patient.yaml")
-    critic = load_train_config(DEFAULT_CONFIG.parent / "ppo_insert_robust_patient_critic.yaml")
-    critic_dict, patient_dict = critic.as_dict(), patient.as_dict()
-    assert critic_dict.pop("policy") == "AsymmetricMlpPolicy" and patient_dict.pop("policy") == "MlpPolicy"
-    assert critic_dict["env_kwargs"].pop("critic_observation") is True
-    assert critic_dict == patient_dict
 
 
 def test_wilson_interval():

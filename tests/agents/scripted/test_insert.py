@@ -7,8 +7,6 @@ from pps_agents.scripted.insert import (
     POLICIES,
     InsertScriptedPolicy,
     height_above_hole_estimate,
-    run_episodes,
-    summary_table,
 )
 
 import pps_gym  # noqa: F401
@@ -63,13 +61,6 @@ def test_scripted_policies_insert_with_their_shape(kind):
         assert deltas[0] > math.radians(59) and contact.max() < math.radians(3.1)
 
 
-def test_run_episodes_and_table():
-    results = {kind: run_episodes(kind, 1, seed=5) for kind in ("stiff", "switch")}
-    table = summary_table(results)
-    assert "| stiff | 1 |" in table and "| switch | 1 |" in table
-    assert set(results["stiff"][0]) == {"success", "peak_force", "positioning_error", "steps", "damaged"}
-
-
 def test_policy_rejects_bad_arguments():
     env = gym.make("PPS-Insert-v0", control_mode="pose")
     with pytest.raises(ValueError, match="kind must be one of"):
@@ -84,17 +75,13 @@ def test_policy_rejects_bad_arguments():
     assert InsertScriptedPolicy("early_switch", env).admittance == 2e-4
     assert InsertScriptedPolicy("switch", env).admittance == 6e-5
     assert InsertScriptedPolicy("switch", env, admittance=1e-4).admittance == 1e-4
+    with pytest.raises(ValueError, match=r"shapes\[1\] \(contact\) must be in \[0.0349066, 1.5708\]"):
+        InsertScriptedPolicy("switch", env, shapes=(1.0, 0.0))
+    custom = InsertScriptedPolicy("switch", env, shapes=(0.5, 0.1))
+    assert (custom.positioning_shape, custom.contact_shape) == (0.5, 0.1)
     env.close()
     env = gym.make("PPS-Insert-v0", shape_action="target")
     with pytest.raises(ValueError, match="shape_action='rate'"):
         InsertScriptedPolicy("switch", env)
     env.close()
     assert OBS_LAYOUT["delta"].slice == slice(6, 7)
-
-
-def test_cli_runs_on_either_physics(capsys):
-    from pps_agents.scripted.insert import main
-
-    for physics in ("default", "legacy"):
-        assert main(["--episodes", "1", "--policies", "stiff", "--physics", physics]) == 0
-        assert "| stiff | 1 |" in capsys.readouterr().out

@@ -17,6 +17,7 @@ from pathlib import Path
 import pytest
 import yaml
 from pps_agents.sweep.driver import load_sweep, run_sweep, run_trial, unfinished_trials
+from pps_agents.sweep.records import restore_records, save_records
 from pps_agents.sweep.report import write_summary
 from pps_agents.tasks import task
 
@@ -87,6 +88,15 @@ def test_embedded_sweep_retries_a_failed_trial_reports_resumes_and_summarises(tm
         run_sweep(spec, out)
     again = run_sweep(spec, out, resume=True, trainable=fail_once)  # finished trials are kept, not rerun
     assert len(again) == 2 and not again.errors
+
+    kept, elsewhere = tmp_path / "kept", tmp_path / "elsewhere"  # a sweep carried to another machine
+    assert save_records(out, kept) == ["default_s0", "default_s1"]
+    assert not list(kept.rglob("*.zip")) and (kept / "summary.md").exists()
+    assert restore_records(kept, elsewhere) == ["default_s0", "default_s1"]
+    moved = run_sweep(spec, elsewhere)
+    assert not moved.errors and all(r.metrics["phase"] == "final" for r in moved)
+    assert not list((elsewhere / "runs").rglob("model.zip"))  # the kept trials trained nothing
+    assert sorted(r.metrics["final_success"] for r in moved) == sorted(r.metrics["final_success"] for r in results)
 
 
 def always_fails(config, spec, out):
@@ -193,21 +203,3 @@ def test_every_shipped_sweep_file_loads(name):
 
     spec = load_sweep(REPO / "configs" / "sweeps" / name)
     check_seeds_disjoint(spec)
-
-
-def test_the_sweeps_of_the_60_deg_config_still_start_at_60_deg():
-    """The from-scratch config gained start shapes on 2026-12-17; the sweeps run before must still make the
-    trials they reported, and those after train with the config's start shapes."""
-    from pps_agents.sweep.driver import trial_config
-
-    from pps_gym.envs.robot import SHAPE_RANGE
-
-    def start_shapes(name: str) -> list[object | None]:
-        spec = load_sweep(REPO / "configs" / "sweeps" / f"{name}.yaml")
-        return [trial_config(spec, v, {}).env_kwargs.get("start_shapes") for v in spec.variants.values()]
-
-    for name in ("scratch", "scratch_seeds", "scratch_target", "scratch_force"):
-        assert start_shapes(name) == [None], name
-    for name in ("scratch_start_shape", "scratch_ablation"):
-        (shapes,) = start_shapes(name)
-        assert len(shapes) == 9 and (min(shapes), max(shapes)) == pytest.approx(SHAPE_RANGE, abs=1e-6), name

@@ -1,0 +1,1 @@
+"""Design studies: kinematic indices set against simulated task performance (``pps-design``)."""

@@ -1,0 +1,60 @@
+"""The studies under experiments/ (not installed): every training config and sweep file there still loads and
+validates against today's library, and every analysis script runs on its committed data."""
+
+from pathlib import Path
+
+import pytest
+import yaml
+from pps_agents.ppo.config import load_recipe
+from pps_agents.sweep.driver import load_sweep
+
+EXPERIMENTS = Path(__file__).resolve().parents[1] / "experiments"
+YAMLS = sorted(p for p in EXPERIMENTS.rglob("*.yaml") if "results" not in p.relative_to(EXPERIMENTS).parts)
+
+
+def test_there_are_studies():
+    assert (EXPERIMENTS / "README.md").exists() and YAMLS
+
+
+@pytest.mark.parametrize("path", YAMLS, ids=lambda p: str(p.relative_to(EXPERIMENTS)))
+def test_every_config_and_sweep_of_a_study_loads(path):
+    data = yaml.safe_load(path.read_text())
+    if "base_config" in data:
+        spec = load_sweep(path)
+        assert spec.seeds
+    else:
+        assert load_recipe(path).stages
+
+
+def test_the_pooled_judgement_runs_on_its_committed_episodes(capsys):
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("pooled", EXPERIMENTS / "shipped_evaluations" / "pooled.py")
+    pooled = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(pooled)
+    pooled.main(["--results", "critic", "--blocks", "5300000", "5400000", "5500000"])
+    out = capsys.readouterr().out
+    committed = (EXPERIMENTS / "shipped_evaluations/results/critic_5300000/pooled.txt").read_text()
+    assert "pooled, 600 episodes:" in out and "| stiff | 600 |" in out
+    # the stiff-relative peak of the candidate judged then is in the committed record; the script's table agrees
+    assert "13.5" in out.split("| stiff | 600 |")[1].split("\n")[0] and "44.1%" in committed
+
+
+def test_the_sweeps_of_the_60_deg_config_still_start_at_60_deg():
+    """The from-scratch config gained start shapes on 2026-12-17; the sweeps run before must still make the
+    trials they reported, and those after train with the config's start shapes."""
+    from pps_agents.sweep.driver import trial_config
+
+    from pps_gym.envs.robot import SHAPE_RANGE
+
+    def start_shapes(name: str) -> list[object | None]:
+        spec = load_sweep(EXPERIMENTS / "scratch" / "sweeps" / f"{name}.yaml")
+        return [
+            trial_config(spec, v, {}).stages[0].config.env_kwargs.get("start_shapes") for v in spec.variants.values()
+        ]
+
+    for name in ("scratch", "scratch_seeds", "scratch_target", "scratch_force"):
+        assert start_shapes(name) == [None], name
+    for name in ("scratch_start_shape", "scratch_ablation"):
+        (shapes,) = start_shapes(name)
+        assert len(shapes) == 9 and (min(shapes), max(shapes)) == pytest.approx(SHAPE_RANGE, abs=1e-6), name
