@@ -1,18 +1,23 @@
-"""Build the 3-PPS multibody from a core Design, so the simulated geometry cannot drift from the model.
+"""Build the 3-PPS multibodies from a core Design, so the simulated geometry cannot drift from the model.
 
-Tree (one multibody, fixed base at the base centroid):
-  limb 1: base -P(f_1)-> driver_1 -P(f_1)-> carriage_1 -P(n_1)-> constraint_1 -P(g_1)-> slider_1 -S-> platform
+Three multibodies, each on a fixed base at the base centroid:
+  the main body, limb 1 and the MP: base -P(f_1)-> driver_1 -P(f_1)-> carriage_1 -P(n_1)-> constraint_1
+                    -P(g_1)-> slider_1 -S-> platform (-fixed-> peg)
   limb k in {2, 3}: base -R(z at B_k)-> arm_k -P(f)-> driver_k -P(f)-> carriage_k -P(n)-> constraint_k
                     -P(g)-> slider_k
 Each actuator is a stiff position servo (driver) in series with the actuator spring k_a (driver to
 carriage): a series-elastic actuator whose input is l_i = driver + spring joint positions.
-and the loops of limbs 2 and 3 are closed by point-to-point constraints slider_k <-> platform at A_k
-(spherical joints). The shape actuator R turns arm_2 to -delta and arm_3 to +delta; the axes of limbs
-2 and 3 are those of delta = 0 in the arm frame, which R rotates into f_k, n_k, g_k of the current delta.
+The loops of limbs 2 and 3 are closed by point-to-point constraints slider_k <-> platform at A_k
+(spherical joints). Limbs 2 and 3 are multibodies of their own rather than branches of one tree: each row
+of a constraint then involves only the two bodies it joins, which made a physics step at rest about a
+quarter cheaper (``benchmarks/bench_physics.py``) with the same motion.
+The shape actuator R turns arm_2 to -delta and arm_3 to +delta; the axes of limbs 2 and 3 are those of
+delta = 0 in the arm frame, which R rotates into f_k, n_k, g_k of the current delta.
 """
 
 from __future__ import annotations
 
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -23,24 +28,71 @@ from ..core import Design, limb_axes, triangle_points
 from .config import SimConfig, ToolSpec
 from .scenery import mechanism_visuals
 
-__all__ = ["Link", "Mechanism", "build_mechanism", "link_table"]
+__all__ = ["Joints", "Link", "Mechanism", "body_parts", "build_mechanism", "create_bodies", "link_table"]
 
 LIMBS = (1, 2, 3)
+#: the links of limbs 2 and 3, each its own multibody
+LIMB_LINKS = ("arm", "driver", "carriage", "constraint", "slider")
+
+
+class Joints:
+    """Joints of several multibodies, given as (body, joint index) in a fixed order: read and commanded
+    with one PyBullet call per body."""
+
+    def __init__(self, refs: Sequence[tuple[int, int]]) -> None:
+        self.refs = list(refs)
+        by_body: dict[int, list[int]] = {}
+        for position, (body, _) in enumerate(self.refs):
+            by_body.setdefault(body, []).append(position)
+        self._groups = [(body, [self.refs[p][1] for p in ps], ps) for body, ps in by_body.items()]
+
+    def __len__(self) -> int:
+        return len(self.refs)
+
+    def __add__(self, other: Joints) -> Joints:
+        return Joints(self.refs + other.refs)
+
+    def states(self, client: Any) -> list[Any]:
+        """PyBullet's joint states (position, velocity, reaction, applied force), in this order."""
+        out: list[Any] = [None] * len(self.refs)
+        for body, indices, positions in self._groups:
+            for p, state in zip(positions, client.getJointStates(body, indices), strict=True):
+                out[p] = state
+        return out
+
+    def positions(self, client: Any) -> np.ndarray:
+        return np.array([s[0] for s in self.states(client)])
+
+    def control(self, client: Any, mode: int, **values: Sequence[float]) -> None:
+        """``setJointMotorControlArray`` with ``mode`` and per-joint ``values`` (in this order)."""
+        for body, indices, positions in self._groups:
+            client.setJointMotorControlArray(
+                body, indices, mode, **{key: [v[p] for p in positions] for key, v in values.items()}
+            )
 
 
 @dataclass
 class Mechanism:
-    """Handles of the built multibody: link indices by name and the loop-closure constraint ids."""
+    """Handles of the built multibodies: the main body (base, limb 1, MP, peg), each link's body and
+    index by name, the joint groups and the loop-closure constraint ids."""
 
     body: int
-    links: dict[str, int]
+    links: dict[str, int]  # link index in its own body
+    bodies: dict[str, int]  # body id of each link
     loop_constraints: dict[int, int]
     platform_points: np.ndarray  # a'_i (3, 3), MP frame (m)
-    driver: list[int] = field(default_factory=list)
-    active: list[int] = field(default_factory=list)
-    constraint: list[int] = field(default_factory=list)
-    passive: list[int] = field(default_factory=list)
-    shape: list[int] = field(default_factory=list)
+    driver: Joints = field(default_factory=lambda: Joints([]))
+    active: Joints = field(default_factory=lambda: Joints([]))
+    constraint: Joints = field(default_factory=lambda: Joints([]))
+    passive: Joints = field(default_factory=lambda: Joints([]))
+    shape: Joints = field(default_factory=lambda: Joints([]))
+
+    def ref(self, name: str) -> tuple[int, int]:
+        """(body id, joint index) of the link ``name``."""
+        return self.bodies[name], self.links[name]
+
+    def joints(self, *names: str) -> Joints:
+        return Joints([self.ref(name) for name in names])
 
 
 @dataclass(frozen=True)
@@ -175,15 +227,13 @@ def _configure_dynamics(c: Any, body: int, names: list[str], peg: ToolSpec | Non
         c.changeDynamics(body, names.index("peg"), lateralFriction=peg.friction)
 
 
-def _close_loops(c: Any, body: int, links: dict[str, int], a_pts: np.ndarray) -> dict[int, int]:
+def _close_loops(c: Any, ref: Callable[[str], tuple[int, int]], a_pts: np.ndarray) -> dict[int, int]:
     """Point-to-point constraints slider_k <-> platform at A_k for limbs 2 and 3 (spherical joints)."""
     loops = {}
     for k in (2, 3):
         cid = c.createConstraint(
-            body,
-            links[f"slider_{k}"],
-            body,
-            links["platform"],
+            *ref(f"slider_{k}"),
+            *ref("platform"),
             pybullet.JOINT_POINT2POINT,
             [0.0, 0.0, 0.0],
             [0.0, 0.0, 0.0],
@@ -193,10 +243,34 @@ def _close_loops(c: Any, body: int, links: dict[str, int], a_pts: np.ndarray) ->
     return loops
 
 
+def body_parts(table: list[Link]) -> list[list[Link]]:
+    """``table`` split into the multibodies: the main body (limb 1, MP, peg), then limbs 2 and 3."""
+    limbs = [{f"{part}_{k}" for part in LIMB_LINKS} for k in (2, 3)]
+    main = [link for link in table if not any(link.name in names for names in limbs)]
+    return [main, *([link for link in table if link.name in names] for names in limbs)]
+
+
+def create_bodies(
+    c: Any, parts: list[list[Link]], base_visual: int, peg: ToolSpec | None, a_pts: np.ndarray
+) -> Mechanism:
+    """One multibody per part (the first carries the base's visual and the peg), the loops closed."""
+    links: dict[str, int] = {}
+    bodies: dict[str, int] = {}
+    for i, part in enumerate(parts):
+        body = _create_body(c, part, base_visual if i == 0 else -1)
+        names = [link.name for link in part]
+        _configure_dynamics(c, body, names, peg if i == 0 else None)
+        links.update({name: j for j, name in enumerate(names)})
+        bodies.update(dict.fromkeys(names, body))
+    mech = Mechanism(body=bodies["platform"], links=links, bodies=bodies, loop_constraints={}, platform_points=a_pts)
+    mech.loop_constraints = _close_loops(c, mech.ref, a_pts)
+    return mech
+
+
 def build_mechanism(
     client: Any, design: Design, config: SimConfig, peg: ToolSpec | None = None, scenery: bool = True
 ) -> Mechanism:
-    """Create the multibody in ``client`` (a BulletClient) and return its handles.
+    """Create the multibodies in ``client`` (a BulletClient) and return their handles.
 
     ``scenery`` adds the visual-only rails, rods and shape motors (:mod:`~pps_gym.sim.scenery`).
 
@@ -207,25 +281,17 @@ def build_mechanism(
     a_pts = triangle_points(design.a)
     vis = mechanism_visuals(c, design, peg, scenery)
     table = link_table(design, config, peg, vis, _collision_shapes(c, design, peg))
-    body = _create_body(c, table, vis["base"])
-    names = [link.name for link in table]
-    links = {name: i for i, name in enumerate(names)}
-    _configure_dynamics(c, body, names, peg)
-    mech = Mechanism(
-        body=body,
-        links=links,
-        loop_constraints=_close_loops(c, body, links, a_pts),
-        platform_points=a_pts,
-        driver=[links[f"driver_{k}"] for k in LIMBS],
-        active=[links[f"carriage_{k}"] for k in LIMBS],
-        constraint=[links[f"constraint_{k}"] for k in LIMBS],
-        passive=[links[f"slider_{k}"] for k in LIMBS],
-        shape=[links["arm_2"], links["arm_3"]],
-    )
+    mech = create_bodies(c, body_parts(table), vis["base"], peg, a_pts)
+    mech.driver = mech.joints(*(f"driver_{k}" for k in LIMBS))
+    mech.active = mech.joints(*(f"carriage_{k}" for k in LIMBS))
+    mech.constraint = mech.joints(*(f"constraint_{k}" for k in LIMBS))
+    mech.passive = mech.joints(*(f"slider_{k}" for k in LIMBS))
+    mech.shape = mech.joints("arm_2", "arm_3")
     lo, hi = config.actuator_range
-    for j in mech.driver:
+    for body, j in mech.driver.refs:
         c.changeDynamics(body, j, jointLowerLimit=lo, jointUpperLimit=hi)
     if np.isfinite(design.passive_stroke):
-        for j in mech.passive:
-            c.changeDynamics(body, j, jointLowerLimit=-design.passive_stroke, jointUpperLimit=design.passive_stroke)
+        stroke = design.passive_stroke
+        for body, j in mech.passive.refs:
+            c.changeDynamics(body, j, jointLowerLimit=-stroke, jointUpperLimit=stroke)
     return mech

@@ -15,7 +15,7 @@ from ..core.checks import check_finite, check_range
 from ..core.rotations import euler_from_matrix
 from .client import PyBullet
 from .config import SimConfig, ToolSpec
-from .mechanism import Mechanism, build_mechanism
+from .mechanism import Joints, Mechanism, build_mechanism
 
 __all__ = ["PPSSim"]
 
@@ -84,7 +84,8 @@ class PPSSim:
         c = self._pb.client
         c.setGravity(0.0, 0.0, self.config.gravity)
         self.mech: Mechanism = build_mechanism(c, design, self.config, tool, scenery)
-        self._pb.bodies["pps"] = self.mech.body
+        for k, body in ((1, self.mech.body), (2, self.mech.bodies["arm_2"]), (3, self.mech.bodies["arm_3"])):
+            self._pb.bodies[f"pps_limb_{k}"] = body
         if design.delta == 0.0:
             self.home_pose = np.asarray(pose_delta0(design, *home), dtype=float)
         else:
@@ -110,12 +111,12 @@ class PPSSim:
         off = limb_points(self.design, pose) - triangle_points(self.design.b)
         l, d = np.einsum("ij,ij->i", off, f), np.einsum("ij,ij->i", off, g)
         for i in range(3):
-            c.resetJointState(m.body, m.driver[i], float(l[i]))
-            c.resetJointState(m.body, m.active[i], 0.0)
-            c.resetJointState(m.body, m.constraint[i], 0.0)
-            c.resetJointState(m.body, m.passive[i], float(d[i]))
-        c.resetJointState(m.body, m.shape[0], -delta)
-        c.resetJointState(m.body, m.shape[1], delta)
+            c.resetJointState(*m.driver.refs[i], float(l[i]))
+            c.resetJointState(*m.active.refs[i], 0.0)
+            c.resetJointState(*m.constraint.refs[i], 0.0)
+            c.resetJointState(*m.passive.refs[i], float(d[i]))
+        c.resetJointState(*m.shape.refs[0], -delta)
+        c.resetJointState(*m.shape.refs[1], delta)
         quat = c.getQuaternionFromEuler([float(pose[3]), float(pose[4]), float(pose[5])])
         c.resetJointStateMultiDof(m.body, m.links["platform"], targetValue=list(quat))
         return l
@@ -123,10 +124,9 @@ class PPSSim:
     def _send_commands(self) -> None:
         """(Re)send every motor command: they are not part of a saved state."""
         c, m, cfg = self._pb.client, self.mech, self.config
-        body = m.body
-        c.setJointMotorControlArray(body, self._joints, pybullet.VELOCITY_CONTROL, forces=[0.0] * len(self._joints))
+        self._joints.control(c, pybullet.VELOCITY_CONTROL, forces=[0.0] * len(self._joints))
         c.setJointMotorControlMultiDof(
-            body,
+            m.body,
             m.links["platform"],
             pybullet.POSITION_CONTROL,
             targetPosition=[0, 0, 0, 1],
@@ -136,9 +136,8 @@ class PPSSim:
         )
         big = 1e7
         springs = m.active + m.constraint + m.passive
-        c.setJointMotorControlArray(
-            body,
-            springs,
+        springs.control(
+            c,
             pybullet.PD_CONTROL,
             targetPositions=[0.0] * 9,
             targetVelocities=[0.0] * 9,
@@ -149,10 +148,10 @@ class PPSSim:
         self._send_actuators()
         self._send_shape()
 
-    def _servo(self, joints: list[int], targets: list[float], speed: float, force: float, kp: float, kd: float) -> None:
+    def _servo(self, joints: Joints, targets: list[float], speed: float, force: float, kp: float, kd: float) -> None:
         """Position-controlled joints (PyBullet motor constraints) with a speed and force limit."""
-        c, body = self._pb.client, self.mech.body
-        for joint, target in zip(joints, targets, strict=True):
+        c = self._pb.client
+        for (body, joint), target in zip(joints.refs, targets, strict=True):
             c.setJointMotorControl2(
                 body,
                 joint,
@@ -308,11 +307,11 @@ class PPSSim:
 
     def servo_positions(self) -> Array:
         """Positions of the three position servos (3,), m: the actuator inputs with unloaded springs."""
-        return np.array([s[0] for s in self._pb.client.getJointStates(self.mech.body, self.mech.driver)])
+        return self.mech.driver.positions(self._pb.client)
 
     def actuator_state(self) -> tuple[Array, Array]:
         """Measured actuator inputs (3,), m, and speeds (3,), m/s, from one joint-state query."""
-        states = self._pb.client.getJointStates(self.mech.body, self.mech.driver + self.mech.active)
+        states = (self.mech.driver + self.mech.active).states(self._pb.client)
         return (
             np.array([states[i][0] + states[i + 3][0] for i in range(3)]),
             np.array([states[i][1] + states[i + 3][1] for i in range(3)]),
@@ -320,7 +319,7 @@ class PPSSim:
 
     def shape_angle(self) -> float:
         """Current base shape delta (rad): the mean of the two mirrored R joint angles."""
-        s2, s3 = self._pb.client.getJointStates(self.mech.body, self.mech.shape)
+        s2, s3 = self.mech.shape.states(self._pb.client)
         return 0.5 * (s3[0] - s2[0])
 
     def health(self) -> dict[str, Any]:
@@ -332,13 +331,13 @@ class PPSSim:
         tilt against the spherical joints' range).
         """
         c, m, cfg = self._pb.client, self.mech, self.config
-        states = c.getJointStates(m.body, self._joints)
+        states = self._joints.states(c)
         q = np.array([s[0] for s in states])
         qd = np.array([s[1] for s in states])
         centre, rot = self._platform_frame()
         closure = 0.0
         for k in (2, 3):
-            slider = np.array(c.getLinkState(m.body, m.passive[k - 1], computeForwardKinematics=1)[0])
+            slider = np.array(c.getLinkState(*m.passive.refs[k - 1], computeForwardKinematics=1)[0])
             closure = max(closure, float(np.linalg.norm(slider - (centre + rot @ m.platform_points[k - 1]))))
         loop_force = max(float(np.linalg.norm(c.getConstraintState(cid))) for cid in m.loop_constraints.values())
         spring_a, spring_c, servo = q[:3], q[3:6], q[11:14]
