@@ -1,6 +1,6 @@
 """Throughput of PPS-Insert-v0, as ratios measured in the same run.
 
-Targets: env steps with random actions at most 1.5x the time of the bare
+Targets: env steps with random actions at most 1.25x the time of the bare
 physics of the same substeps; with 2 subprocess workers at least 1.6x the single-process throughput
 (measured with ``pps_gym.envs.vector.make_vec``; Gymnasium's default ``AsyncVectorEnv`` is shown beside it).
 The machine is shared and noisy, so each pair of figures is measured in short interleaved chunks
@@ -189,7 +189,7 @@ def run(n_steps: int = 300, rounds: int = 9) -> dict[str, float]:
     print(f"  single process          : {figures['env_steps_per_s']:,.0f} env steps/s")
     print(f"  bare physics, same steps: {figures['bare_equivalent_per_s']:,.0f} env-step equivalents/s")
     spread = f"rounds {min(ratios):.2f}-{max(ratios):.2f}"
-    print(f"  ratio env / bare time   : {figures['ratio']:.2f}  (target <= 1.5; {spread})")
+    print(f"  ratio env / bare time   : {figures['ratio']:.2f}  (target <= 1.25; {spread})")
     print(f"  single process (again)  : {figures['single_steps_per_s']:,.0f} env steps/s")
     vector_rows = (("default", "AsyncVectorEnv, default", ""), ("pps_gym", "pps_gym make_vec", "  (target >= 1.6)"))
     for name, label, target in vector_rows:

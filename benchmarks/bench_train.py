@@ -11,7 +11,7 @@ Targets:
   torch's default threads):
   the same-run ratio behind ``make train``'s speed-up (target: >= 3x);
 - (c) PPS-Insert-v0 against panda-gym's ``PandaPickAndPlace-v3`` (also PyBullet and 40 ms per env
-  step), random actions, one process, interleaved: >= 1.0. panda-gym is optional (``.[bench]``).
+  step), random actions, one process, interleaved: >= 1.0 (stretch goal 2.0). panda-gym is optional (``.[bench]``).
 """
 
 from __future__ import annotations
@@ -184,7 +184,7 @@ def run(n_steps: int = 300, rounds: int = 5) -> dict[str, float]:
         print(
             f"  (c) {ENV_ID} {c['pps_steps_per_s']:,.0f} env steps/s against {PANDA_ID} "
             f"{c['panda_steps_per_s']:,.0f} ({c['panda_period'] * 1e3:g} ms per step, as ours): "
-            f"{c['pps_over_panda']:.2f}x (target >= 1.0; rounds {c['pps_over_panda_min']:.2f}-"
+            f"{c['pps_over_panda']:.2f}x (target >= 1.0, stretch 2.0; rounds {c['pps_over_panda_min']:.2f}-"
             f"{c['pps_over_panda_max']:.2f})"
         )
     return {**a, **b, **d, **(c or {})}

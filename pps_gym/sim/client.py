@@ -63,6 +63,18 @@ def display_problem() -> str | None:
     return None
 
 
+class _Client(bullet_client.BulletClient):
+    """PyBullet's ``BulletClient`` that builds each bound function once: the base class makes a new
+    ``functools.partial`` on every attribute access, a few microseconds that the env paid some 40 times a
+    step."""
+
+    def __getattr__(self, name: str) -> Any:
+        attribute = super().__getattr__(name)
+        if name != "disconnect" and callable(attribute):  # disconnect also marks the client closed
+            self.__dict__[name] = attribute
+        return attribute
+
+
 class PyBullet:
     """A private PyBullet client (DIRECT by default, GUI on request), never the global one.
 
@@ -90,7 +102,7 @@ class PyBullet:
         with _quiet_stdout():
             # a 640x480 window: software OpenGL (Xvfb, llvmpipe) renders it in a fraction of the default 1024x768
             options = "--width=640 --height=480" if gui else ""
-            self.client: Any = bullet_client.BulletClient(connection_mode=mode, options=options)
+            self.client: Any = _Client(connection_mode=mode, options=options)
         self.dt = dt
         self.substeps = substeps
         self.gui = gui
