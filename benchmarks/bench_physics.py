@@ -289,10 +289,21 @@ def run(steps: int = 2000, rounds: int = 7, episodes: int = 2) -> dict[str, dict
     return {"structure": s, "task": t}
 
 
+def workload(episodes: int, seed: int = 9400100) -> None:
+    """Only ``episodes`` scripted ``switch`` episodes of PPS-Insert-v0: the run to profile, e.g.
+    ``valgrind --tool=callgrind --toggle-collect=pybullet_stepSimulation python -m benchmarks.bench_physics
+    --workload 2`` counts the instructions of the physics steps alone, whatever else the machine runs."""
+    task_physics(None, True, episodes, seed)()
+
+
 if __name__ == "__main__":
     parser = argparse.ArgumentParser(prog="python -m benchmarks.bench_physics", description=__doc__.splitlines()[0])
     parser.add_argument("--steps", type=int, default=2000)
     parser.add_argument("--rounds", type=int, default=7)
     parser.add_argument("--episodes", type=int, default=2)
+    parser.add_argument("--workload", type=int, default=0, help="only run this many scripted episodes (to profile)")
     a = parser.parse_args()
-    run(a.steps, a.rounds, a.episodes)
+    if a.workload:
+        workload(a.workload)
+    else:
+        run(a.steps, a.rounds, a.episodes)
