@@ -4,6 +4,7 @@ tracks them, so the action reaches the inputs at the actuators' speed limit)."""
 
 from __future__ import annotations
 
+import math
 from typing import Any
 
 import numpy as np
@@ -12,11 +13,17 @@ from numpy.typing import NDArray
 from pps_gym.core import InfeasiblePoseError, inverse_position
 from pps_gym.envs.robot import ACTUATOR_SPEED, SHAPE_SPEED
 
-__all__ = ["Observation", "ScriptedBase"]
+__all__ = ["Observation", "ScriptedBase", "model_shape"]
 
 Array = NDArray[np.float64]
 #: an observation as a policy gets it (float32 from the env, float64 in analyses)
 Observation = NDArray[np.floating]
+
+
+def model_shape(delta: float) -> float:
+    """A sensed shape angle (rad) as the core's models take it: at least 1e-3 rad, and at most pi/2 (the
+    float32 observation rounds pi/2 up, past the core's range)."""
+    return min(max(delta, 1e-3), math.pi / 2)
 
 
 class ScriptedBase:
@@ -61,7 +68,7 @@ class ScriptedBase:
         """Actuator inputs of the pose q = (z, psi, theta) at the shape ``delta`` (the commanded ones when
         the pose is out of reach)."""
         try:
-            return np.asarray(inverse_position(self.design.with_shape(delta=max(delta, 1e-3)), *q))
+            return np.asarray(inverse_position(self.design.with_shape(delta=model_shape(delta)), *q))
         except InfeasiblePoseError:
             return self.l_cmd
 

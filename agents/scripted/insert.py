@@ -30,7 +30,7 @@ from pps_gym.envs import OBS_LAYOUT
 from pps_gym.envs.robot import SHAPE_RANGE
 from pps_gym.envs.thresholds import COMPLIANT_TARGET, STAR_SHAPE
 
-from .base import Observation, ScriptedBase
+from .base import Observation, ScriptedBase, model_shape
 
 __all__ = ["POLICIES", "InsertScriptedPolicy", "height_above_hole_estimate", "sensed_contact"]
 
@@ -123,7 +123,7 @@ class InsertScriptedPolicy(ScriptedBase):
         delta = float(_get(obs, "delta")[0])
         self.descend(force, lateral, delta)
         target = hole + self.shift + self.h * axis
-        design = self.design.with_shape(delta=max(delta, 1e-3))
+        design = self.design.with_shape(delta=model_shape(delta))
         try:
             self.q = tool_inverse(design, self.tool, target, guess=self.q)
             l_des = np.asarray(inverse_position(design, *self.q))
