@@ -148,7 +148,8 @@ def evaluate_design(study: DesignStudy, part: TaskPart, point: DesignPoint) -> D
         length = tool_length(design, physics) if part.tool == "rcc" else None
     except (InfeasiblePoseError, ValueError) as exc:
         return _infeasible(row, f"no remote centre of compliance: {exc}")
-    tool = length if length is not None else env_class(part.env_id).task_class.tool.length
+    spec = env_class(part.env_id).task_class.tool
+    tool = length if length is not None else spec.length
     row["tool_length_mm"] = tool * 1e3
     if not TOOL_LENGTH_RANGE[0] <= tool <= TOOL_LENGTH_RANGE[1]:
         low, high = (x * 1e3 for x in TOOL_LENGTH_RANGE)
@@ -156,6 +157,12 @@ def evaluate_design(study: DesignStudy, part: TaskPart, point: DesignPoint) -> D
             row,
             f"the remote centre of compliance is {tool * 1e3:.0f} mm below the MP centre, outside the "
             f"{low:g}-{high:g} mm a tool reaches",
+        )
+    if tool <= spec.width:  # a tool is longer than it is wide (ToolSpec)
+        return _infeasible(
+            row,
+            f"the remote centre of compliance is {tool * 1e3:.0f} mm below the MP centre, within the task's "
+            f"{spec.width * 1e3:g} mm tool width",
         )
     try:
         shapes = (

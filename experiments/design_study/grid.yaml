@@ -6,7 +6,8 @@
 # controller. Positioning under load (track) keeps the task's 94 mm tool: it does not turn about the remote centre
 # of compliance. The contact tasks (flush, insert) put the tool tip at each design's centre of compliance
 # (pps_agents.design.evaluate.tool_length: G, sqrt(3)/4 a tan(gamma) at a = b), infeasible where it lies beyond the
-# env's 30-300 mm tools (gamma above 79.8 deg at a = 125 mm).
+# env's 30-300 mm tools (gamma above 79.8 deg at a = 125 mm) or, for flush's 80 mm pad, within the tool's width
+# (gamma below 55.9 deg).
 episodes: 30
 seed: 9100000
 a: 0.125
@@ -54,7 +55,9 @@ parts:
       b_over_a: [1.0]
 search:                         # the same trade-off searched: a quarter of the grid's 96 evaluations
   parts: [track, flush]
-  variables: {gamma_deg: [15, 90], delta_deg: [5, 90]}
+  # where flush's tool can sit at the centre of compliance (G between the pad's 80 mm width and 300 mm):
+  # the box 15-90 deg spent 9 of its 12 trials outside it (hypervolume 55.6 % of the grid's)
+  variables: {gamma_deg: [56, 79.5], delta_deg: [5, 90]}
   fixed: {b_over_a: 1.0}
   objectives: {track.rms_error_mm: minimize, flush.peak_force: minimize}
   trials: 12

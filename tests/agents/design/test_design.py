@@ -102,6 +102,7 @@ def test_a_design_out_of_reach_is_recorded_as_infeasible_with_its_reason():
         return row["reason"]
 
     assert "outside the 30-300 mm a tool reaches" in reason(85.0)  # G about 540 mm below the MP
+    assert "within the task's 80 mm tool width" in reason(45.0)  # G 54 mm: shorter than flush's pad is wide
     assert reason(90.0).startswith("the remote centre of compliance is 0 mm below")  # it turns about its centre
 
 
