@@ -178,6 +178,13 @@ def _best(rows: list[dict[str, Any]], column: str, lower: bool) -> dict[str, Any
     return (min if lower else max)(ok, key=lambda r: r[column])
 
 
+def _ties(rows: list[dict[str, Any]], best: dict[str, Any], column: str) -> list[dict[str, Any]]:
+    """The feasible designs whose ``column`` equals ``best``'s to 1e-9 (relative): an index can be flat along a
+    ridge (at gamma = 90 deg the GCI and GPI do not depend on delta), and then its optimum is all of them."""
+    value = best[column]
+    return [r for r in rows if r.get("feasible") and abs(r.get(column, math.nan) - value) <= 1e-9 * abs(value)]
+
+
 def _cell(row: dict[str, Any], metric: str) -> str:
     return f"{row[metric]:.3g} [{row[metric + '_low']:.3g}, {row[metric + '_high']:.3g}]"
 
@@ -210,6 +217,16 @@ def _answer(
     for index in ["gci_2", "gpi_2"] if part.shape == "fixed" else ["pos_gci_2", "pos_gpi_2"]:
         best = _best(rows, index, lower=False)
         if best is None:
+            continue
+        tied = _ties(rows, best, index)
+        if len(tied) > 1:
+            values = [r[metric] for r in tied]
+            worst, best_tied = max(values), min(values)
+            lines.append(
+                f"  The {index} optimum is a tie of {len(tied)} designs ({', '.join(_key(r, part) for r in tied)}); "
+                f"over them {metric} ranges from {best_tied:.3g} to {worst:.3g}: {worst - task_best[metric]:+.3g} "
+                f"from the task's best at worst ({_relative(False, worst - task_best[metric], task_best[metric])})."
+            )
             continue
         diff = best[metric] - task_best[metric]
         lines.append(

@@ -224,3 +224,15 @@ def test_a_study_that_loses_a_node_finishes_on_the_head_with_every_design_once(t
         for point in part.points():
             assert json.loads(design_file(out, part.name, point).read_text())["row"]["part"] == part.name
     assert rows == read_rows(reference)  # the values an undisturbed run gives
+
+
+def test_an_index_flat_along_a_ridge_has_every_design_of_the_ridge_as_its_optimum():
+    from pps_agents.design.report import _ties
+
+    rows = [
+        {"feasible": True, "gci_2": 0.408, "delta_deg": 5.0},
+        {"feasible": True, "gci_2": 0.408 * (1 + 1e-12), "delta_deg": 60.0},
+        {"feasible": True, "gci_2": 0.40, "delta_deg": 30.0},
+        {"feasible": False, "gci_2": 0.408, "delta_deg": 90.0},
+    ]
+    assert [r["delta_deg"] for r in _ties(rows, rows[0], "gci_2")] == [5.0, 60.0]
