@@ -12,16 +12,10 @@ $(STAMP): pyproject.toml
 	command -v Xvfb >/dev/null || (apt-get update -qq && apt-get install -y -qq xvfb >/dev/null)
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install --quiet torch==2.13.0
-	$(PY) -m pip install --quiet -e ".[sim,train,dev,zoo,sweep,data,docs]"
+	$(PY) -m pip install --quiet -e ".[sim,train,dev,zoo,sweep,data,docs,bench]"
 	touch $(STAMP)
 
 install: $(STAMP)
-
-# the benchmarks' optional peer env (panda-gym), on top of the set-up
-BENCH_STAMP := $(VENV)/.installed-bench
-$(BENCH_STAMP): $(STAMP)
-	$(PY) -m pip install --quiet -e ".[bench]"
-	touch $(BENCH_STAMP)
 
 ## demo: the main job on defaults: the paper reproduction into out/demo, then the shipped PPO policy
 ## against the four scripted shape policies on 200 fresh seeded episodes each, report in out/demo/eval
@@ -48,7 +42,7 @@ docs: $(STAMP)
 	$(VENV)/bin/sphinx-build -W --keep-going -b html docs out/docs
 
 ## bench: speed figures (ratios measured in the same run), with panda-gym as the peer env
-bench: $(BENCH_STAMP)
+bench: $(STAMP)
 	$(PY) -m benchmarks.run
 
 ## profile-train: where the time of a short PPO run goes (env physics, overhead, IPC, updates, ...)

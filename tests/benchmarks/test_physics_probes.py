@@ -1,7 +1,6 @@
 """The physics benchmarks measure the models they say they measure."""
 
 import numpy as np
-import pytest
 
 from benchmarks import bench_physics, mujoco_probe
 from pps_gym.sim import SimConfig
@@ -39,7 +38,6 @@ def test_the_full_probe_holds_the_home_pose_like_the_simulator():
 
 
 def test_the_mujoco_model_matches_the_compliance_model_and_closes_its_loops():
-    pytest.importorskip("mujoco")
     row = mujoco_probe.static_compliance(60.0, 20.0, SimConfig())
     ratio = np.asarray(row["ratio"])
     assert np.nanmax(np.abs(ratio - 1.0)) < 0.01
