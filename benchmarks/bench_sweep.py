@@ -23,7 +23,7 @@ TARGET = 1.7
 
 
 def _spec():
-    base = load_sweep(package_path("configs", "sweeps", "seeds.yaml"))
+    base = load_sweep(package_path("configs", "sweeps", "tiny.yaml"))  # a one-stage config: its budget is set here
     return replace(
         base,
         n_timesteps=N_TIMESTEPS,

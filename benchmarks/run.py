@@ -37,6 +37,9 @@ class _Tee:
         for stream in self.streams:
             stream.flush()
 
+    def __getattr__(self, name: str) -> object:  # encoding, isatty, ...: the terminal's (Ray Tune reads them)
+        return getattr(self.streams[0], name)
+
 
 def _header() -> str:
     return (

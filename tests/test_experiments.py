@@ -1,10 +1,11 @@
-"""The studies under experiments/ (not installed): every training config and sweep file there still loads and
+"""The studies under experiments/ (not installed): every training config, sweep and study file there still loads and
 validates against today's library, and every analysis script runs on its committed data."""
 
 from pathlib import Path
 
 import pytest
 import yaml
+from pps_agents.design.study import load_study
 from pps_agents.ppo.config import load_recipe
 from pps_agents.sweep.driver import load_sweep
 
@@ -22,6 +23,8 @@ def test_every_config_and_sweep_of_a_study_loads(path):
     if "base_config" in data:
         spec = load_sweep(path)
         assert spec.seeds
+    elif "parts" in data:  # a design study
+        assert load_study(path).n_designs
     else:
         assert load_recipe(path).stages
 

@@ -4,10 +4,10 @@ import math
 
 import gymnasium as gym
 import numpy as np
-
-import pps_gym  # noqa: F401
 from pps_agents.scripted import TrackScriptedPolicy
 from pps_agents.scripted.base import model_shape
+
+import pps_gym  # noqa: F401
 
 
 def test_a_sensed_shape_at_the_range_end_is_one_the_core_takes():
