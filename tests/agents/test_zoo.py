@@ -43,7 +43,7 @@ def test_the_asymmetric_policy_goes_to_the_zoo_by_its_class_path():
     cfg = load_train_config(SHIPPED_RECIPE, stage="patient_critic")
     entry = zoo_hyperparameters(cfg)
     assert get_class_by_name(entry["policy"]) is AsymmetricActorCriticPolicy  # as the zoo imports it
-    assert entry["policy_kwargs"] == {"net_arch": [128, 128], "actor_inputs": 33}
+    assert entry["policy_kwargs"] == {"net_arch": [128, 128], "log_std_init": -1.5, "actor_inputs": 33}
     assert entry["env_kwargs"]["critic_observation"] is True
 
 
