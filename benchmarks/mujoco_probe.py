@@ -31,6 +31,7 @@ import numpy as np
 from pps_gym.core import Design, cartesian_compliance, complete_pose, limb_axes, limb_points, triangle_points
 from pps_gym.core.rotations import euler_zyx
 from pps_gym.sim import PPSSim, SimConfig
+from pps_gym.sim.validate import compared_terms
 
 #: (gamma, delta) in degrees: the shapes of the simulator's compliance check
 SHAPES = ((90.0, 60.0), (90.0, 10.0), (60.0, 45.0), (60.0, 20.0), (60.0, 8.0))
@@ -202,9 +203,7 @@ def static_compliance(gamma: float, delta: float, cfg: SimConfig) -> dict[str, o
         sim.step(SETTLE_STEPS)
         measured[i] = _twist(*sim.centre_and_rotation(), centre0, rot0)[i] / amp
         closure = max(closure, sim.closure_error())
-    compared = np.zeros(6, dtype=bool)
-    for block in (slice(0, 3), slice(3, 6)):
-        compared[block] = model[block] > 0.01 * model[block].max()
+    compared = compared_terms({"model": model})  # the simulator validation's rule: the same terms compared
     ratio = np.where(compared, measured / model, np.nan)
     return {"gamma": gamma, "delta": delta, "ratio": ratio, "closure": closure}
 
