@@ -231,7 +231,8 @@ def run_trial(config: dict[str, Any], spec: dict[str, Any], out: str) -> None:
         train_recipe(recipe, run, config["seed"], resume=resume, progress_bar=False, on_evaluation=_report_evaluation)
         evaluation = sweep.evaluation
         rows = evaluate(recipe.env_id, [str(run)], evaluation.episodes, evaluation.seed, workers=sweep.cpus_per_trial)
-        write_episodes(rows, final)
+        # the trial's folder name, not its path: the record is kept on other machines
+        write_episodes([{**row, "policy": run.name} for row in rows], final)
     with open(final) as fh:
         rows = list(csv.DictReader(fh))
     tune.report(

@@ -78,6 +78,8 @@ def test_embedded_sweep_retries_a_failed_trial_reports_resumes_and_summarises(tm
         for name in ("config.yaml", "model.zip", "vecnormalize.pkl", "eval_log.csv", "final_eval.csv", "tb"):
             assert (run / name).exists(), name
         assert len((run / "eval_log.csv").read_text().splitlines()) >= 1 + 2  # evaluations every 1024 steps
+        policies = {row.split(",")[0] for row in (run / "final_eval.csv").read_text().splitlines()[1:]}
+        assert policies == {run.name}  # the record names the trial, not a path of this machine
     progress = [json.loads(line) for p in (out / "tune").glob("*/result.json") for line in p.open()]
     assert sum(p["phase"] == "training" for p in progress) >= 4 and sum(p["phase"] == "final" for p in progress) == 2
     assert (out / "scripted_eval.csv").read_text().count("\n") == 1 + len(task("PPS-Insert-v0").policies) * 2
