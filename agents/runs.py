@@ -280,13 +280,20 @@ def training_steps(spec: str | PolicySpec) -> tuple[int, int]:
 
 
 def source_steps(spec: str | PolicySpec) -> int | None:
-    """The environment steps of the policy a fine-tuned run started from (its ``init_from.yaml``): 0 for
-    a run that was not fine-tuned, None when the record does not say."""
-    record = find_run(spec).folder / INIT_RECORD
-    if not record.exists():
-        return 0
-    steps = (yaml.safe_load(record.read_text()) or {}).get("source_env_steps")
-    return None if steps is None else int(steps)
+    """The environment steps of the policy a fine-tuned run started from: from its ``init_from.yaml``, or
+    for a staged recipe's run (its ``recipe.yaml``) the steps of the stages before the last; 0 for a run
+    that was not fine-tuned, None when the record does not say."""
+    folder = find_run(spec).folder
+    record = folder / INIT_RECORD
+    if record.exists():
+        steps = (yaml.safe_load(record.read_text()) or {}).get("source_env_steps")
+        return None if steps is None else int(steps)
+    if (folder / RECIPE_RECORD).exists():
+        stages = yaml.safe_load((folder / RECIPE_RECORD).read_text())["stages"]
+        if len(stages) > 1:
+            steps = stages[-2].get("env_steps")  # each stage records all the steps behind its policy
+            return None if steps is None else int(steps)
+    return 0
 
 
 def source_env_steps(spec: str | PolicySpec) -> int | None:

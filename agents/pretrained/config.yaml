@@ -6,6 +6,7 @@ PPS-Insert-v0:
     net_arch:
     - 128
     - 128
+    log_std_init: -1.5
   normalize:
     norm_obs: true
     norm_reward: true
@@ -22,8 +23,6 @@ PPS-Insert-v0:
     ent_coef: 0.0
     max_grad_norm: 0.5
     target_kl: 0.02
-  pretrain: null
-  init_from: runs/ppo_insert_robust
   env_kwargs:
     randomisation:
       friction:
@@ -37,5 +36,13 @@ PPS-Insert-v0:
   eval_episodes: 20
   eval_seed: 900000
   checkpoint_freq: 50000
+  pretrain: null
+  init_from: stages/2_friction
+  torch_threads: 1
+  vec_env_kwargs:
+    n_workers: 2
+    pin_cpus: false
+  curriculum: null
+  residual: null
   critic_warmup: 50000
-seed: 2
+seed: 0

@@ -10,12 +10,22 @@ from __future__ import annotations
 import shutil
 from pathlib import Path
 
-from ..runs import CONFIG, CURRICULUM_LOG, EVAL_LOG, FINAL_EVAL, RECIPE_RECORD, TRIAL_RECORD
+from ..runs import (
+    CONFIG,
+    CURRICULUM_LOG,
+    EVAL_LOG,
+    FINAL_EVAL,
+    INIT_RECORD,
+    PRETRAIN_RECORD,
+    RECIPE_RECORD,
+    TRIAL_RECORD,
+)
 
 __all__ = ["SWEEP_FILES", "TRIAL_FILES", "restore_records", "save_records"]
 
-#: what a trial's record holds: its label and seed, final evaluation, training evaluations, curriculum and config
-TRIAL_FILES = (TRIAL_RECORD, FINAL_EVAL, EVAL_LOG, CURRICULUM_LOG, RECIPE_RECORD, CONFIG)
+#: what a trial's record holds: its label and seed, final evaluation, training evaluations, curriculum, config
+#: and the provenance of its policy (a recipe's stages, the policy it was fine-tuned from, its demonstrations)
+TRIAL_FILES = (TRIAL_RECORD, FINAL_EVAL, EVAL_LOG, CURRICULUM_LOG, RECIPE_RECORD, CONFIG, INIT_RECORD, PRETRAIN_RECORD)
 #: what the sweep's record holds besides its trials: the scripted policies' evaluation and the summary
 SWEEP_FILES = ("scripted_eval.csv", "summary.md", "summary.csv", "trials.csv", "curves.csv", "learning_curves.png")
 

@@ -1,24 +1,22 @@
 """The shipped policy: present, small, reproducible from its config, and runnable."""
 
 import re
-from pathlib import Path
+from dataclasses import replace
 
 import numpy as np
 import pytest
 import yaml
 from pps_agents.evaluation.report import targets
 from pps_agents.evaluation.rollouts import evaluate
-from pps_agents.ppo.config import TrainConfig, load_train_config
+from pps_agents.ppo.config import SHIPPED_RECIPE, Recipe, TrainConfig, load_recipe
 from pps_agents.ppo.trained import TrainedPolicy
 from pps_agents.runs import PRETRAINED, find_run, trained_env_kwargs, training_steps
 
 from pps_gym.envs.tasks.insert import OBS_LAYOUT
 
-REPO = Path(__file__).resolve().parents[2]
-
 
 def test_shipped_run_is_complete_and_small():
-    for name in ("model.zip", "vecnormalize.pkl", "config.yaml", "init_from.yaml", "eval_log.csv"):
+    for name in ("model.zip", "vecnormalize.pkl", "config.yaml", "recipe.yaml", "eval_log.csv"):
         assert (PRETRAINED / name).exists(), name
     assert sum(p.stat().st_size for p in PRETRAINED.iterdir()) < 1_000_000
     run = find_run("pretrained")
@@ -26,34 +24,36 @@ def test_shipped_run_is_complete_and_small():
     assert run.vecnormalize == PRETRAINED / "vecnormalize.pkl"
 
 
-#: sha256 of agents/pretrained/model.zip at commit 93ed6f6: the friction fine-tune
-#: (experiments/fine_tunes/configs/ppo_insert_robust.yaml) shipped until 2026-12-18, which the patient
-#: fine-tunes start from (``runs/ppo_insert_robust``)
-PREVIOUS_SHIPPED_SHA256 = "693a277a0f28da26699b8074bd11489125902d2d9a1a8324ef47513a61bee6e3"
-PREVIOUS_SHIPPED_STEPS = 21_313 + 978_944 + 501_760  # its base's demonstrations and PPO, and its own PPO
-
-
-def test_shipped_policy_is_the_asymmetric_critic_patient_fine_tune_of_the_friction_fine_tune():
+def test_shipped_policy_is_the_recipes_first_training_seed_trained_to_its_end():
+    """`make train` trains what was shipped: the recipe file's stages, as resolved today, with seed 0."""
+    record = yaml.safe_load((PRETRAINED / "recipe.yaml").read_text())
+    recipe = load_recipe(SHIPPED_RECIPE)
+    assert record["seed"] == 0 and record["env_id"] == recipe.env_id
+    trained = Recipe.from_dict(record, record["env_id"])
+    assert [_learning(s.config) for s in trained.stages] == [s.config for s in recipe.stages]
+    assert all(stage["finished"] for stage in record["stages"])
     saved = yaml.safe_load((PRETRAINED / "config.yaml").read_text())
-    config = load_train_config(REPO / "experiments/fine_tunes/configs/ppo_insert_robust_patient_critic.yaml")
-    assert TrainConfig.parse(saved["PPS-Insert-v0"], "PPS-Insert-v0") == config and saved["seed"] == 2
-    record = yaml.safe_load((PRETRAINED / "init_from.yaml").read_text())
-    assert record["model_sha256"] == PREVIOUS_SHIPPED_SHA256 and record["env_kwargs"] == {}
-    demo, ppo = training_steps("pretrained")
-    assert demo == 0 and 0 < ppo <= saved["PPS-Insert-v0"]["n_timesteps"] + 2048  # PPO rounds up to a rollout
+    last = TrainConfig.parse(saved["PPS-Insert-v0"], "PPS-Insert-v0")
+    assert saved["seed"] == 0 and last.init_from == record["stages"][-2]["folder"]  # relative: no machine's path
+    assert _learning(replace(last, init_from=None)) == recipe.stages[-1].config
+
+
+def _learning(cfg: TrainConfig) -> TrainConfig:
+    """``cfg`` without the CPU keys the seeds sweep sets per trial (threads, workers), which say where it runs."""
+    return replace(cfg, torch_threads=None, vec_env_kwargs=None)
 
 
 def test_shipped_policy_records_its_whole_budget():
-    """The steps of the policy it was fine-tuned from (and of that one's own source) are in init_from.yaml,
-    so the budget target is checked."""
+    """The steps of the stages before the last are in recipe.yaml, so the budget target is checked."""
     from pps_agents.evaluation.report import TARGET_BUDGET, _budget_check
     from pps_agents.runs import source_steps
 
+    stages = yaml.safe_load((PRETRAINED / "recipe.yaml").read_text())["stages"]
     demo, ppo = training_steps("pretrained")
-    assert source_steps("pretrained") == PREVIOUS_SHIPPED_STEPS
+    assert source_steps("pretrained") == stages[-2]["env_steps"]
+    assert demo + ppo + stages[-2]["env_steps"] == stages[-1]["env_steps"] <= TARGET_BUDGET
     text, met = _budget_check("pretrained", demo, ppo)
-    assert met and demo + ppo + PREVIOUS_SHIPPED_STEPS <= TARGET_BUDGET
-    assert "of the policy it was fine-tuned from" in text
+    assert met and "of the policy it was fine-tuned from" in text
 
 
 def test_shipped_policy_normalises_through_sb3s_vecnormalize():
