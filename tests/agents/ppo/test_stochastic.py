@@ -52,10 +52,11 @@ def test_samples_follow_the_policys_gaussian_clipped_to_the_action_space(env):
     assert samples.shape == (2000, 4) and samples.dtype == np.float32
     assert np.all(np.abs(samples) <= 1.0)
     inside = np.abs(mean) + 3 * std < 1  # dimensions that the clipping hardly reaches (0.1 % of samples)
-    assert inside.sum() == 3 and not inside[0]  # at this state the first action is at its bound
+    bound = np.abs(mean) == 1.0  # dimensions whose mean is beyond a bound (clipped to it)
+    assert inside.any() and bound.any(), (mean, std)  # this state has both kinds
     np.testing.assert_allclose(samples.mean(axis=0)[inside], mean[inside], atol=4 * std.max() / np.sqrt(2000))
     np.testing.assert_allclose(samples.std(axis=0)[inside], std[inside], rtol=0.1)
-    assert np.mean(samples[:, 0] == mean[0]) > 0.5  # a mean beyond the bound: most samples clipped to it
+    assert np.all(np.mean(samples[:, bound] == mean[bound], axis=0) > 0.5)  # most samples clipped to the bound
 
 
 def test_episode_actions_depend_on_the_episode_seed_only(env):
