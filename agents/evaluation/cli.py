@@ -18,6 +18,7 @@ from pps_gym.envs.robot import CONTROL_PERIOD
 from ..tasks import task
 from .media import record_video
 from .policies import check_policy
+from .protocol import BenchmarkProtocol, default_protocol
 from .report import conditions, plots, summary, targets
 from .rollouts import check_env_kwargs, evaluate, write_episodes
 
@@ -54,6 +55,13 @@ def _parse(argv: list[str] | None) -> tuple[argparse.Namespace, dict[str, Any]]:
         metavar="KEY=VALUE",
         help="change a condition: an env kwarg or section field, e.g. clearance=3e-4, randomisation.friction=[0.4,0.6]",
     )
+    parser.add_argument(
+        "--targets",
+        type=Path,
+        metavar="FILE",
+        help="check each trained policy against this benchmark protocol (default for PPS-Insert-v0: "
+        "configs/benchmark_insert.yaml, when its reference policy is evaluated too)",
+    )
     parser.add_argument("--video", action="store_true", help="record one episode per policy (640x480, mp4)")
     parser.add_argument("--no-progress", action="store_true", help="no progress bar")
     args = parser.parse_args(argv)
@@ -65,9 +73,28 @@ def _parse(argv: list[str] | None) -> tuple[argparse.Namespace, dict[str, Any]]:
             check_policy(spec, scripted)
         env_kwargs = env_overrides(args.env_set)
         check_env_kwargs(env_kwargs, args.env_id)
+        args.protocol = _protocol(args)
     except ValueError as exc:
         parser.error(str(exc))
     return args, env_kwargs
+
+
+def _protocol(args: argparse.Namespace) -> BenchmarkProtocol | None:
+    """The protocol the trained policies are checked against: ``--targets``' (which must fit the evaluation),
+    or the task's default when its reference policy is evaluated beside a trained one; None: no check."""
+    trained = [p for p in args.policies if p not in task(args.env_id).policies]
+    if args.targets is None:
+        protocol = default_protocol(args.env_id)
+        return protocol if protocol is not None and trained and protocol.reference in args.policies else None
+    protocol = BenchmarkProtocol.load(args.targets)
+    if protocol.env_id != args.env_id:
+        raise ValueError(f"--targets {args.targets} is a protocol of {protocol.env_id}, not of --env-id {args.env_id}")
+    if not trained or protocol.reference not in args.policies:
+        raise ValueError(
+            f"--targets {args.targets} checks trained policies against {protocol.reference!r}: evaluate at least one "
+            f"trained policy and {protocol.reference!r}, got {args.policies}"
+        )
+    return protocol
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -89,8 +116,8 @@ def main(argv: list[str] | None = None) -> int:
     table += conditions(env_kwargs) + ".\n\n" + summary(rows, env_id)
     trained = [p for p in args.policies if p not in task(env_id).policies]
     contact = task(env_id).contact_report is not None
-    if contact and trained and {"stiff", "switch"} <= set(args.policies):
-        table += "\n\n" + "\n\n".join(targets(rows, spec, env_id) for spec in trained)
+    if args.protocol is not None:
+        table += "\n\n" + "\n\n".join(targets(rows, spec, args.protocol) for spec in trained)
     command = " ".join(["pps-eval", *(argv if argv is not None else sys.argv[1:])])
     figures = "![traces](traces.png) ![success vs force](success_vs_force.png)\n" if contact else ""
     (args.out / "summary.md").write_text(f"# {env_id} evaluation\n\n`{command}`\n\n{table}\n\n{figures}")

@@ -11,6 +11,7 @@ import numpy as np
 
 from ..runs import PolicySpec, source_steps, training_steps
 from ..tasks import task
+from .protocol import BenchmarkProtocol
 from .rollouts import OUTCOMES
 
 __all__ = ["FAILURES_NOTE", "conditions", "plots", "summary", "targets", "wilson_interval"]
@@ -110,41 +111,33 @@ def _policy_stats(rows: list[dict[str, Any]], spec: str) -> dict[str, float]:
     }
 
 
-#: the benchmark targets of a trained PPS-Insert-v0 policy
-TARGET_SUCCESS = 0.97
-TARGET_FORCE_RATIO = 0.5  # of stiff's mean peak contact force
-TARGET_DELTA_FREE = 40.0  # deg, at least
-TARGET_DELTA_CONTACT = 15.0  # deg, at most
-
-
-TARGET_BUDGET = 2_000_000  # environment steps, demonstrations and a fine-tuned policy's source included
-
-
-def _budget_check(trained: str, demo: int, ppo: int) -> tuple[str, bool]:
+def _budget_check(trained: str, demo: int, ppo: int, budget: int) -> tuple[str, bool]:
     source = source_steps(trained)
-    text = f"trained within {TARGET_BUDGET / 1e6:g} M environment steps: {demo:,} demonstration + {ppo:,} PPO"
+    text = f"trained within {budget / 1e6:g} M environment steps: {demo:,} demonstration + {ppo:,} PPO"
     if source is None:
         return text + ", fine-tuned from a policy whose steps init_from.yaml does not record", False
     if source:
         text += f" + {source:,} of the policy it was fine-tuned from"
-    return text, demo + ppo + source <= TARGET_BUDGET
+    return text, demo + ppo + source <= budget
 
 
-def targets(rows: list[dict[str, Any]], trained: str, env_id: str) -> str:
-    """Markdown checklist of the shipped-policy targets for ``trained``: success, peak force against
-    ``stiff``'s, at least as good as the best scripted policy in ``rows`` on success and on peak force
-    (each against the best on that measure), and visible shape switching."""
-    t, stiff = _policy_stats(rows, trained), _policy_stats(rows, "stiff")
+def targets(rows: list[dict[str, Any]], trained: str, protocol: BenchmarkProtocol) -> str:
+    """Markdown checklist of ``protocol``'s targets for ``trained``: success, peak force against the
+    reference's, at least as good as the best scripted policy in ``rows`` on success and on peak force (each
+    against the best on that measure), visible shape switching and the training budget."""
+    env_id, ref = protocol.env_id, protocol.reference
+    t, reference = _policy_stats(rows, trained), _policy_stats(rows, ref)
     scripted = {p: _policy_stats(rows, p) for p in task(env_id).policies if any(r["policy"] == p for r in rows)}
     best_success = max(scripted, key=lambda p: scripted[p]["success"])
     best_force = min(scripted, key=lambda p: scripted[p]["peak"])
     demo, ppo = training_steps(trained)
+    ratio = protocol.max_force_ratio
     checks = [
-        (f"success >= {TARGET_SUCCESS:.0%}: {t['success']:.1%}", t["success"] >= TARGET_SUCCESS),
+        (f"success >= {protocol.min_success:.0%}: {t['success']:.1%}", t["success"] >= protocol.min_success),
         (
-            f"mean peak contact force <= {TARGET_FORCE_RATIO:.0%} of stiff's: {t['peak']:.1f} N vs "
-            f"{TARGET_FORCE_RATIO * stiff['peak']:.1f} N ({t['peak'] / stiff['peak']:.0%} of {stiff['peak']:.1f} N)",
-            t["peak"] <= TARGET_FORCE_RATIO * stiff["peak"],
+            f"mean peak contact force <= {ratio:.0%} of {ref}'s: {t['peak']:.1f} N vs "
+            f"{ratio * reference['peak']:.1f} N ({t['peak'] / reference['peak']:.0%} of {reference['peak']:.1f} N)",
+            t["peak"] <= ratio * reference["peak"],
         ),
         (
             f"success at least the best scripted policy's ({best_success}): {t['success']:.1%} vs "
@@ -156,12 +149,15 @@ def targets(rows: list[dict[str, Any]], trained: str, env_id: str) -> str:
             f"{scripted[best_force]['peak']:.1f} N",
             t["peak"] <= scripted[best_force]["peak"],
         ),
-        (f"free-space mean delta >= {TARGET_DELTA_FREE:.0f} deg: {t['free']:.1f} deg", t["free"] >= TARGET_DELTA_FREE),
         (
-            f"contact mean delta <= {TARGET_DELTA_CONTACT:.0f} deg: {t['contact']:.1f} deg",
-            t["contact"] <= TARGET_DELTA_CONTACT,
+            f"free-space mean delta >= {protocol.min_delta_free:g} deg: {t['free']:.1f} deg",
+            t["free"] >= protocol.min_delta_free,
         ),
-        _budget_check(trained, demo, ppo),
+        (
+            f"contact mean delta <= {protocol.max_delta_contact:g} deg: {t['contact']:.1f} deg",
+            t["contact"] <= protocol.max_delta_contact,
+        ),
+        _budget_check(trained, demo, ppo, protocol.max_env_steps),
     ]
     lines = [f"Targets for `{trained}` on {int(t['n'])} episodes:", ""]
     lines += [f"- [{'x' if ok else ' '}] {text}{'' if ok else ' (missed)'}" for text, ok in checks]

@@ -16,7 +16,8 @@ from typing import Any
 import numpy as np
 import yaml
 
-from ..evaluation.report import TARGET_DELTA_CONTACT, wilson_interval
+from ..evaluation.protocol import INSERT_PROTOCOL
+from ..evaluation.report import wilson_interval
 from ..ppo.config import load_recipe
 from ..runs import EVAL_LOG, FINAL_EVAL, TRIAL_RECORD
 from ..stats import Estimate, improvement_estimate, iqm_estimate
@@ -42,8 +43,8 @@ class TrialResult:
     @property
     def switches(self) -> bool:
         """Whether the policy turns compliant in contact: its mean contact delta is at most the benchmark's
-        ``TARGET_DELTA_CONTACT`` (deg)."""
-        return bool(self.delta_contact <= TARGET_DELTA_CONTACT)
+        ``INSERT_PROTOCOL.max_delta_contact`` (deg)."""
+        return bool(self.delta_contact <= INSERT_PROTOCOL.max_delta_contact)
 
 
 def _mean_column(rows: list[dict[str, str]], name: str) -> float:
@@ -127,7 +128,7 @@ def _trial_lines(trials: list[TrialResult]) -> list[str]:
     lines = [
         "",
         "Per trial, on the held-out episodes (success with its Wilson 95 % interval; a policy switches when its mean "
-        f"contact delta is at most {TARGET_DELTA_CONTACT:g} deg):",
+        f"contact delta is at most {INSERT_PROTOCOL.max_delta_contact:g} deg):",
         "",
         "| configuration | seed | success [95 % CI] | mean peak force (N) | delta free / contact (deg) | switches |",
         "|---|---|---|---|---|---|",

@@ -18,6 +18,7 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
+from pps_agents.evaluation.protocol import INSERT_PROTOCOL
 from pps_agents.evaluation.report import summary, targets
 
 BLOCKS = (4600000, 4900000, 5000000)
@@ -82,7 +83,7 @@ def main(argv: list[str] | None = None) -> None:
     for row in rows:
         row["trace"] = None
     print(summary(rows, "PPS-Insert-v0"))
-    print(targets(rows, args.policy, "PPS-Insert-v0"))
+    print(targets(rows, args.policy, INSERT_PROTOCOL))
 
 
 if __name__ == "__main__":

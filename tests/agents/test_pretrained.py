@@ -6,6 +6,7 @@ from dataclasses import replace
 import numpy as np
 import pytest
 import yaml
+from pps_agents.evaluation.protocol import INSERT_PROTOCOL
 from pps_agents.evaluation.report import targets
 from pps_agents.evaluation.rollouts import evaluate
 from pps_agents.ppo.config import SHIPPED_RECIPE, Recipe, TrainConfig, load_recipe
@@ -45,14 +46,14 @@ def _learning(cfg: TrainConfig) -> TrainConfig:
 
 def test_shipped_policy_records_its_whole_budget():
     """The steps of the stages before the last are in recipe.yaml, so the budget target is checked."""
-    from pps_agents.evaluation.report import TARGET_BUDGET, _budget_check
+    from pps_agents.evaluation.report import _budget_check
     from pps_agents.runs import source_steps
 
     stages = yaml.safe_load((PRETRAINED / "recipe.yaml").read_text())["stages"]
     demo, ppo = training_steps("pretrained")
     assert source_steps("pretrained") == stages[-2]["env_steps"]
-    assert demo + ppo + stages[-2]["env_steps"] == stages[-1]["env_steps"] <= TARGET_BUDGET
-    text, met = _budget_check("pretrained", demo, ppo)
+    assert demo + ppo + stages[-2]["env_steps"] == stages[-1]["env_steps"] <= INSERT_PROTOCOL.max_env_steps
+    text, met = _budget_check("pretrained", demo, ppo, INSERT_PROTOCOL.max_env_steps)
     assert met and "of the policy it was fine-tuned from" in text
 
 
@@ -79,7 +80,7 @@ def test_shipped_policy_normalises_through_sb3s_vecnormalize():
 
 def test_shipped_policy_acts_and_the_target_report_reads_its_rows():
     rows = evaluate("PPS-Insert-v0", ["pretrained", "stiff", "switch"], episodes=1, seed=424242, workers=1)
-    report = targets(rows, "pretrained", "PPS-Insert-v0")
+    report = targets(rows, "pretrained", INSERT_PROTOCOL)
     assert report.count("- [") == 7 and "on 1 episodes" in report
 
 

@@ -5,7 +5,7 @@ import textwrap
 
 import pytest
 import yaml
-from pps_agents.evaluation.report import TARGET_BUDGET
+from pps_agents.evaluation.protocol import INSERT_PROTOCOL
 from pps_agents.ppo import train as train_module
 from pps_agents.ppo.config import DEFAULT_CONFIG, SHIPPED_RECIPE, load_recipe, load_train_config
 from pps_agents.ppo.train import main as train_main
@@ -44,7 +44,7 @@ def test_the_shipped_recipe_is_its_three_fine_tunes_within_the_budget():
     assert critic.env_kwargs["randomisation"] == friction.env_kwargs["randomisation"]  # inherited
     assert critic.hyperparameters["gamma"] == 0.999 and critic.hyperparameters["learning_rate"] == 1e-4
     assert [s.config.n_timesteps for s in recipe.stages] == [1_000_000, 500_000, 450_000]
-    assert recipe.n_timesteps <= TARGET_BUDGET
+    assert recipe.n_timesteps <= INSERT_PROTOCOL.max_env_steps
     assert load_train_config(SHIPPED_RECIPE, stage="friction") == friction
     with pytest.raises(ValueError, match=r"is a staged recipe .*warm_start, friction, patient_critic"):
         load_train_config(SHIPPED_RECIPE)
