@@ -39,3 +39,14 @@ def test_every_link_of_the_readme_leads_to_a_file():
 def test_no_dated_entries_and_no_issue_words():
     assert not re.search(r"20\d\d-\d\d-\d\d", README)
     assert not re.search(r"\bissues?\b", README, re.IGNORECASE)
+
+
+def test_no_page_of_the_docs_or_the_studies_speaks_of_the_issue_tracker():
+    """Users read the docs and the studies' records as well: they talk of targets, not of issues or their items."""
+    pages = [*REPO.glob("docs/**/*.md"), *REPO.glob("experiments/**/*.md"), *REPO.glob("agents/**/*.md")]
+    said = [
+        f"{p.relative_to(REPO)}: {m.group(0)!r}"
+        for p in pages
+        for m in re.finditer(r"\bissues?\b|\bitems? \d", p.read_text(), re.IGNORECASE)
+    ]
+    assert len(pages) > 20 and not said
