@@ -217,10 +217,10 @@ def run_config(run: SavedRun) -> tuple[str, dict[str, Any]] | None:
 
 
 def trained_env_kwargs(spec: str | PolicySpec) -> dict[str, Any]:
-    """The env kwargs of the policy interface (``POLICY_INTERFACE`` of the run's env) a trained-policy spec
-    was trained with (from its pps-train ``config.yaml``; {} for an rl-zoo3 folder or what is no run): an
-    evaluation builds its env with them, so that, for example, a policy trained in pose control acts in
-    pose control."""
+    """The env kwargs of the policy interface and of the robot (``POLICY_INTERFACE`` and ``ROBOT`` of the run's
+    env) a trained-policy spec was trained with (from its pps-train ``config.yaml``; {} for an rl-zoo3 folder
+    or what is no run): an evaluation builds its env with them, so that, for example, a policy trained in
+    pose control acts in pose control, and one trained on another design acts on that design."""
     try:
         saved = run_config(find_run(spec))
     except ValueError:
@@ -229,7 +229,8 @@ def trained_env_kwargs(spec: str | PolicySpec) -> dict[str, Any]:
         return {}
     env_id, config = saved
     trained = config.get("env_kwargs") or {}
-    return {key: trained[key] for key in env_class(env_id).POLICY_INTERFACE if key in trained}
+    cls = env_class(env_id)
+    return {key: trained[key] for key in (*cls.POLICY_INTERFACE, *cls.ROBOT) if key in trained}
 
 
 class _ZooConfigLoader(yaml.SafeLoader):

@@ -12,13 +12,13 @@ __all__ = ["config_kwargs", "env_overrides", "load_env_config", "load_mapping", 
 
 _TOP = {"env_id", "env_kwargs"}
 #: the sections of env kwargs whose fields ``env_overrides`` sets one by one
-_SECTIONS = {"randomisation", "reward_weights", "sim_config"}
+_SECTIONS = {"design", "randomisation", "reward_weights", "sim_config"}
 
 
 def config_kwargs(env_id: str) -> tuple[str, ...]:
-    """The env kwargs a config file may set for ``env_id``: every argument of its env but the design (not
-    a YAML value); their values are validated by the env's constructor."""
-    return tuple(name for name in env_class(env_id).kwarg_names() if name != "design")
+    """The env kwargs a config file may set for ``env_id``: every argument of its env (the design as a mapping
+    of its fields); their values are validated by the env's constructor."""
+    return env_class(env_id).kwarg_names()
 
 
 def overridable_kwargs() -> tuple[str, ...]:
@@ -85,7 +85,7 @@ def parse_value(raw: str) -> Any:
 
 def env_overrides(items: list[str]) -> dict[str, Any]:
     """Env kwargs from ``KEY=VALUE`` items (values parsed as YAML), e.g. ``clearance=3e-4`` or
-    ``randomisation.friction=[0.4,0.6]``: a dotted key sets one field of a section (``randomisation``,
+    ``randomisation.friction=[0.4,0.6]``: a dotted key sets one field of a section (``design``, ``randomisation``,
     ``reward_weights``, ``sim_config``), the rest keeping their defaults.
 
     Unknown keys raise ``ValueError`` naming the allowed ones; the values are validated by the

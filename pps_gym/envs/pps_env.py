@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import inspect
 import math
-from dataclasses import replace
+from dataclasses import fields, replace
 from typing import Any, ClassVar
 
 from ..core import Design
@@ -55,6 +55,20 @@ def _start_shapes(value: Any, fixed_shape: float | None) -> tuple[float, ...] | 
     return values_in_range("start_shapes", value, (1, MAX_START_SHAPES), *SHAPE_RANGE, "rad")
 
 
+def _design(value: Design | dict[str, float] | None) -> Design:
+    """The env's design: ``DEFAULT_DESIGN``, a :class:`~pps_gym.core.Design`, or a mapping of some of its fields
+    (SI: m and rad, as in a config file: ``{gamma: 1.5707963}``) over ``DEFAULT_DESIGN``'s."""
+    if value is None or isinstance(value, Design):
+        return value or DEFAULT_DESIGN
+    if not isinstance(value, dict):
+        raise ValueError(f"design must be a pps_gym.core.Design or a mapping of its fields, got {type(value).__name__}")
+    allowed = [f.name for f in fields(Design)]
+    unknown = sorted(set(value) - set(allowed))
+    if unknown:
+        raise ValueError(f"design has unknown keys {unknown}; allowed: {allowed} (m and rad)")
+    return replace(DEFAULT_DESIGN, **value)
+
+
 class PPSTaskEnv(RobotTaskEnv):
     """A 3-PPS task env: the shared arguments, validated (errors name the argument and its range).
 
@@ -70,6 +84,9 @@ class PPSTaskEnv(RobotTaskEnv):
     #: the arguments that say what a trained policy's actions and observation mean: a trained policy is
     #: evaluated with its own (a subclass adds those of its task)
     POLICY_INTERFACE: ClassVar[tuple[str, ...]] = ("control_mode", "shape_action", "fixed_shape")
+    #: the arguments that say which robot a trained policy was trained on (its geometry and its tool): a trained
+    #: policy is evaluated on its own robot unless the evaluation sets them
+    ROBOT: ClassVar[tuple[str, ...]] = ("design", "tool_length")
     #: the arguments that add privileged entries to the observation (simulator state a critic reads, not
     #: what a robot senses); a dataset of the task leaves them out
     PRIVILEGED: ClassVar[tuple[str, ...]] = ()
@@ -90,7 +107,7 @@ class PPSTaskEnv(RobotTaskEnv):
 
     def __init__(
         self,
-        design: Design | None = None,
+        design: Design | dict[str, float] | None = None,
         control_mode: str = "actuator",
         fixed_shape: float | None = None,
         render_mode: str | None = None,
@@ -107,9 +124,7 @@ class PPSTaskEnv(RobotTaskEnv):
         start_shapes: tuple[float, ...] | None = None,
         tool_length: float | None = None,
     ) -> None:
-        if design is not None and not isinstance(design, Design):
-            raise ValueError(f"design must be a pps_gym.core.Design, got {type(design).__name__}")
-        self.design = design or DEFAULT_DESIGN
+        self.design = _design(design)
         if control_mode not in ("actuator", "pose"):
             raise ValueError(f"control_mode must be 'actuator' or 'pose', got {control_mode!r}")
         if shape_action not in SHAPE_ACTIONS:
@@ -176,11 +191,11 @@ class PPSTaskEnv(RobotTaskEnv):
 
     @classmethod
     def condition_kwargs(cls) -> tuple[str, ...]:
-        """The arguments that set a task's conditions (the physics too): every argument but the design,
-        the presentation, the exploration and those of the policy interface other than the control mode
-        and a fixed shape (under which a policy may be measured)."""
+        """The arguments that set a task's conditions (the robot and the physics too): every argument but the
+        presentation, the exploration and those of the policy interface other than the control mode and a
+        fixed shape (under which a policy may be measured)."""
         interface_only = set(cls.POLICY_INTERFACE) - {"control_mode", "fixed_shape"}
-        left_out = {"design", *cls.PRESENTATION, *cls.EXPLORATION, *interface_only}
+        left_out = {*cls.PRESENTATION, *cls.EXPLORATION, *interface_only}
         return tuple(name for name in cls.kwarg_names() if name not in left_out)
 
     def __getstate__(self) -> dict[str, Any]:

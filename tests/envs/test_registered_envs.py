@@ -1,6 +1,7 @@
 """Every registered env id: both env checkers, determinism, bad actions, pickling, closing twice, and the
 conventions shared by the suite (reset info with the step keys, ``dt``, the Robot/Task delegation)."""
 
+import math
 import pickle
 import warnings
 
@@ -11,6 +12,7 @@ from gymnasium.utils.env_checker import check_env
 
 import pps_gym
 from pps_gym.envs import RobotTaskEnv
+from pps_gym.envs.pps_env import DEFAULT_DESIGN
 
 ENV_IDS = sorted(pps_gym.ENVIRONMENTS)
 
@@ -154,3 +156,21 @@ def test_the_tool_length_moves_the_tip_and_a_bad_one_is_refused(env_id):
         env.close()
     with pytest.raises(ValueError, match=r"tool_length must be in \[0.03, 0.3\]"):
         gym.make(env_id, tool_length=0.5)
+
+
+@pytest.mark.parametrize("env_id", ENV_IDS)
+def test_a_design_given_as_a_mapping_changes_those_fields_and_a_bad_one_is_refused(env_id):
+    env = gym.make(env_id, design={"gamma": math.radians(75.0), "b": 0.13})
+    try:
+        design = env.unwrapped.design
+        assert (design.gamma, design.b, design.a) == (math.radians(75.0), 0.13, DEFAULT_DESIGN.a)
+        env.reset(seed=0)
+        assert env.unwrapped.robot.sim.design.gamma == design.gamma  # the simulated robot is that design
+    finally:
+        env.close()
+    with pytest.raises(ValueError, match=r"design has unknown keys \['tilt'\]; allowed: \['a', 'b', 'delta'"):
+        gym.make(env_id, design={"tilt": 1.0})
+    with pytest.raises(ValueError, match=r"gamma must be in \[0, 1.5708\]"):
+        gym.make(env_id, design={"gamma": 2.0})
+    with pytest.raises(ValueError, match=r"pps_gym\.core\.Design or a mapping of its fields, got float"):
+        gym.make(env_id, design=1.0)

@@ -622,10 +622,11 @@ class PPSInsertEnv(PPSTaskEnv):
 
     Arguments
     ---------
-    design (Design), clearance (m, [1e-4, 2e-3]), randomisation (Randomisation or mapping),
-    reward_weights (RewardWeights or mapping), control_mode ("actuator" | "pose"), shape_action ("rate" |
-    "target"), fixed_shape (rad in [2, 90] deg, or None), start_shapes (1 to 32 shapes, rad in [2, 90]
-    deg, or None: the shapes an episode may start at; needs ``fixed_shape`` None), damage_force (N, > 0),
+    design (Design, or a mapping of some of its fields over the default design's, m and rad), clearance (m,
+    [1e-4, 2e-3]), randomisation (Randomisation or mapping), reward_weights (RewardWeights or mapping),
+    control_mode ("actuator" | "pose"), shape_action ("rate" | "target"), fixed_shape (rad in [2, 90] deg, or
+    None), start_shapes (1 to 32 shapes, rad in [2, 90] deg, or None: the shapes an episode may start at;
+    needs ``fixed_shape`` None), damage_force (N, > 0),
     critic_observation (bool, default False: append ``CRITIC_ENTRIES``), tool_length (m in [0.03, 0.3], or
     None: the 94 mm peg; e.g. the tip at another design's centre of compliance),
     render_mode (None | "rgb_array" | "human"),

@@ -19,6 +19,8 @@ def test_env_overrides_parse_kwargs_and_section_fields():
         "randomisation.hole_tilt=0.05"
     )
     assert conditions({}) == "default conditions"
+    robot = env_overrides(["design.gamma=1.2", "design.b=0.13", "tool_length=0.1"])  # another robot
+    assert robot == {"design": {"gamma": 1.2, "b": 0.13}, "tool_length": 0.1}
 
 
 @pytest.mark.parametrize(

@@ -326,12 +326,15 @@ def test_a_trained_policy_is_evaluated_under_the_evaluation_conditions_not_its_t
     cfg = apply_overrides(load_train_config(DEFAULT_CONFIG), small)
     overrides = ["env_kwargs.randomisation={friction: [0.8, 1.0]}", "env_kwargs.reward_weights={force: 1.0}"]
     run = tmp_path / "dr"
-    train(apply_overrides(cfg, [*overrides, "env_kwargs.control_mode=pose"]), run, 0, progress_bar=False)
-    assert trained_env_kwargs(str(run)) == {"control_mode": "pose"}
-    assert trained_env_kwargs(f"{run}@256") == {"control_mode": "pose"}  # a checkpoint acts as its run does
+    robot = ["env_kwargs.design={gamma: 1.2}", "env_kwargs.tool_length=0.1"]  # another robot: kept in evaluation
+    train(apply_overrides(cfg, [*overrides, *robot, "env_kwargs.control_mode=pose"]), run, 0, progress_bar=False)
+    kept = {"control_mode": "pose", "design": {"gamma": 1.2}, "tool_length": 0.1}
+    assert trained_env_kwargs(str(run)) == kept
+    assert trained_env_kwargs(f"{run}@256") == kept  # a checkpoint acts as its run does
     env, _ = _env_and_policy(str(run), {}, "PPS-Insert-v0")
     try:
         assert env.unwrapped.robot.control_mode == "pose"
+        assert env.unwrapped.design.gamma == 1.2 and env.unwrapped.tool.length == 0.1
         assert env.unwrapped.randomisation.friction == (0.2, 0.4)  # the default conditions
         assert env.unwrapped.reward_weights.force == 0.2
     finally:
