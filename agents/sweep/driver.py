@@ -36,6 +36,7 @@ from typing import Any
 import yaml
 
 from pps_gym.envs.config_io import load_mapping
+from pps_gym.envs.registry import env_class
 
 from ..evaluation.rollouts import evaluate, write_episodes
 from ..ppo.config import Recipe, config_env_id, load_recipe
@@ -157,11 +158,17 @@ def load_sweep(path: str | Path) -> SweepSpec:
         baseline=data.get("baseline"),
     )
     first = {k: v[0] for k, v in spec.grid.items()}
+    robots = []
     for name in spec.variants:  # every variant and every grid value must make a valid training config
-        trial_config(spec, spec.variants[name], first)
+        robots.append(trained_robot(trial_config(spec, spec.variants[name], first)))
         for key, values in spec.grid.items():
             for value in values:
-                trial_config(spec, spec.variants[name], {**first, key: value})
+                robots.append(trained_robot(trial_config(spec, spec.variants[name], {**first, key: value})))
+    if any(robot != robots[0] for robot in robots):
+        raise ValueError(
+            "every configuration of a sweep must train on one robot (env_kwargs design and tool_length), on which "
+            f"the scripted policies are evaluated too; got {robots}"
+        )
     if spec.baseline is not None and spec.baseline not in spec.labels():
         raise ValueError(f"baseline {spec.baseline!r} is not one of the configurations {spec.labels()}")
     check_seeds_disjoint(spec)
@@ -184,6 +191,12 @@ def trial_config(spec: SweepSpec, overrides: dict[str, Any], searched: dict[str,
     else:
         items += ["vec_env=pinned", f"vec_env_kwargs={{n_workers: {cpus}, pin_cpus: false}}"]
     return load_recipe(spec.base_config).with_overrides(items)
+
+
+def trained_robot(recipe: Recipe) -> dict[str, Any]:
+    """The robot (the env's ``ROBOT`` arguments: design, tool) the recipe's final policy is trained on."""
+    env_kwargs = recipe.stages[-1].config.env_kwargs
+    return {key: env_kwargs[key] for key in env_class(recipe.env_id).ROBOT if key in env_kwargs}
 
 
 def check_seeds_disjoint(spec: SweepSpec) -> None:
@@ -298,7 +311,8 @@ def _scripted(spec: SweepSpec, out: Path) -> Path:
     remote = ray.remote(num_cpus=spec.cpus_per_trial)(evaluate)
     policies = list(task(env_id).policies)
     first, episodes, cpus = spec.evaluation.seed, spec.evaluation.episodes, spec.cpus_per_trial
-    rows = ray.get(remote.remote(env_id, policies, episodes, first, workers=cpus))
+    robot = trained_robot(trial_config(spec, next(iter(spec.variants.values())), {}))  # every trial's (load_sweep)
+    rows = ray.get(remote.remote(env_id, policies, episodes, first, workers=cpus, env_kwargs=robot or None))
     write_episodes(rows, path)
     return path
 

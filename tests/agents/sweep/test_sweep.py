@@ -16,7 +16,7 @@ from pathlib import Path
 
 import pytest
 import yaml
-from pps_agents.sweep.driver import load_sweep, run_sweep, run_trial, unfinished_trials
+from pps_agents.sweep.driver import load_sweep, run_sweep, run_trial, trained_robot, trial_config, unfinished_trials
 from pps_agents.sweep.records import restore_records, save_records
 from pps_agents.sweep.report import write_summary
 from pps_agents.tasks import task
@@ -35,6 +35,7 @@ TINY = REPO / "configs" / "sweeps" / "tiny.yaml"
         ({"cpus_per_trial": 0}, r"cpus_per_trial must be an integer in \[1, 1024\]"),
         ({"grid": {"hyperparameters.learning_rate": [2.0]}}, r"learning_rate must be a number in \(0, 1\]"),
         ({"random": {"x": {"normal": [0, 1]}}}, "random.x must be one of"),
+        ({"variants": {"a": {}, "b": {"env_kwargs.design": {"gamma": 1.2}}}}, "must train on one robot"),
     ],
 )
 def test_bad_sweep_files_name_the_key(tmp_path, change, match):
@@ -43,6 +44,19 @@ def test_bad_sweep_files_name_the_key(tmp_path, change, match):
     path.write_text(yaml.safe_dump(data))
     with pytest.raises(ValueError, match=match):
         load_sweep(path)
+
+
+def test_a_sweeps_robot_is_the_design_its_variants_train_on(tmp_path):
+    data = {
+        **yaml.safe_load(TINY.read_text()),
+        "variants": {"tall": {"env_kwargs.design": {"gamma": 1.2}}},
+        "baseline": None,
+    }
+    path = tmp_path / "tall.yaml"
+    path.write_text(yaml.safe_dump(data))
+    spec = load_sweep(path)
+    assert trained_robot(trial_config(spec, spec.variants["tall"], {})) == {"design": {"gamma": 1.2}}
+    assert trained_robot(trial_config(load_sweep(TINY), {}, {})) == {}  # the default robot
 
 
 def _test_sweep(tmp_path: Path) -> Path:
