@@ -19,7 +19,7 @@ import yaml
 from ..evaluation.protocol import INSERT_PROTOCOL
 from ..evaluation.report import wilson_interval
 from ..ppo.config import load_recipe
-from ..runs import EVAL_LOG, FINAL_EVAL, TRIAL_RECORD
+from ..runs import EVAL_LOG, FINAL_EVAL, RECIPE_RECORD, TRIAL_RECORD
 from ..stats import Estimate, improvement_estimate, iqm_estimate
 
 __all__ = ["TrialResult", "collect", "learning_curves", "write_summary"]
@@ -29,7 +29,8 @@ __all__ = ["TrialResult", "collect", "learning_curves", "write_summary"]
 class TrialResult:
     """One finished trial: its configuration, seed, final success rate and mean peak force (N) on the
     ``episodes`` held-out episodes, the mean shape delta (deg) in free space and in contact (NaN for a task
-    that does not record it), and its eval log (env steps, success rate, mean peak force)."""
+    that does not record it), its eval log (env steps, success rate, mean peak force) and, for a staged recipe,
+    its training wall time (s; NaN when the trial does not record it)."""
 
     configuration: str
     seed: int
@@ -39,6 +40,7 @@ class TrialResult:
     episodes: int = 0
     delta_free: float = float("nan")
     delta_contact: float = float("nan")
+    train_seconds: float = float("nan")  # the training's wall time (a staged recipe's stages together), s
 
     @property
     def switches(self) -> bool:
@@ -82,9 +84,18 @@ def collect(out: Path) -> list[TrialResult]:
                 len(rows),
                 _mean_column(rows, "delta_free"),
                 _mean_column(rows, "delta_contact"),
+                _train_seconds(run),
             )
         )
     return results
+
+
+def _train_seconds(run: Path) -> float:
+    """A staged run's training wall time, its stages' ``seconds`` in ``recipe.yaml`` together (NaN without it)."""
+    if not (run / RECIPE_RECORD).exists():
+        return float("nan")
+    stages = yaml.safe_load((run / RECIPE_RECORD).read_text())["stages"]
+    return float(sum(stage.get("seconds", float("nan")) for stage in stages))
 
 
 def _budget(spec: Any) -> int:
@@ -103,6 +114,7 @@ TRIAL_FIELDS = (
     "delta_free",
     "delta_contact",
     "switches",
+    "train_seconds",
 )
 
 
@@ -119,6 +131,7 @@ def _trial_values(t: TrialResult) -> list[Any]:
         t.delta_free,
         t.delta_contact,
         t.switches if np.isfinite(t.delta_contact) else "",
+        t.train_seconds,
     ]
 
 
@@ -130,15 +143,17 @@ def _trial_lines(trials: list[TrialResult]) -> list[str]:
         "Per trial, on the held-out episodes (success with its Wilson 95 % interval; a policy switches when its mean "
         f"contact delta is at most {INSERT_PROTOCOL.max_delta_contact:g} deg):",
         "",
-        "| configuration | seed | success [95 % CI] | mean peak force (N) | delta free / contact (deg) | switches |",
-        "|---|---|---|---|---|---|",
+        "| configuration | seed | success [95 % CI] | mean peak force (N) | delta free / contact (deg) | switches "
+        "| training wall time (min) |",
+        "|---|---|---|---|---|---|---|",
     ]
     for t in trials:
-        _, _, _, success, low, high, peak, free, contact, switches = _trial_values(t)
+        _, _, _, success, low, high, peak, free, contact, switches, seconds = _trial_values(t)
         switch = "-" if switches == "" else ("yes" if switches else "no")
+        minutes = f"{seconds / 60:.0f}" if np.isfinite(seconds) else "-"
         lines.append(
             f"| {t.configuration} | {t.seed} | {success:.3f} [{low:.3f}, {high:.3f}] | {peak:.1f} | "
-            f"{free:.1f} / {contact:.1f} | {switch} |"
+            f"{free:.1f} / {contact:.1f} | {switch} | {minutes} |"
         )
     for name in dict.fromkeys(t.configuration for t in trials):
         sel = [t for t in trials if t.configuration == name and np.isfinite(t.delta_contact)]

@@ -1,0 +1,27 @@
+"""The sweep summary's per-trial table, read from kept trial records (the recipe over seeds)."""
+
+import shutil
+from pathlib import Path
+
+import numpy as np
+import yaml
+from pps_agents.sweep.report import _trial_lines, collect
+
+REPO = Path(__file__).resolve().parents[3]
+KEPT = REPO / "experiments" / "recipe_seeds" / "results"
+
+
+def test_the_per_trial_table_gives_each_seeds_result_and_its_training_wall_time(tmp_path):
+    trials = collect(KEPT)
+    assert [t.seed for t in trials][:2] == [0, 1] and all(t.episodes == 200 for t in trials)
+    for t in trials:
+        stages = yaml.safe_load((KEPT / "runs" / f"default_s{t.seed}" / "recipe.yaml").read_text())["stages"]
+        assert t.train_seconds == sum(stage["seconds"] for stage in stages)
+    lines = _trial_lines(trials)
+    row = next(line for line in lines if line.startswith("| default | 1 |"))
+    assert row.endswith(f"| {trials[1].train_seconds / 60:.0f} |") and "yes" in row
+
+    bare = tmp_path / "runs" / "default_s0"  # a trial without a recipe record: no wall time
+    shutil.copytree(KEPT / "runs" / "default_s0", bare, ignore=shutil.ignore_patterns("recipe.yaml", "*.zip", "*.pkl"))
+    (only,) = collect(tmp_path)
+    assert np.isnan(only.train_seconds) and _trial_lines([only])[5].endswith("| - |")
