@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The design study (grid, then the multi-objective search; make design-study), then the shipped recipe at the
-# paper's index-optimal tilt over three training seeds (learned.yaml; about 75 min per seed here). Finished
+# paper's index-optimal tilt over three training seeds (learned.yaml; about 3 h for the three seeds here, two at a time). Finished
 # trials' records are kept in results/learned, so the learned part can span sessions. See README.md.
 set -euo pipefail
 here=$(dirname "$0")
