@@ -9,6 +9,6 @@ seeds: [0, 1, 2]
 variants:
   gamma_90:
     env_kwargs.design: {gamma: 1.5707963267948966}
-cpus_per_trial: 1          # two trials at once on the 2 cores: about 1.5x the throughput of one on both
+cpus_per_trial: 1   # two trials at once: make bench had 2 processes at 1.69x one, PPO on 2 workers at 1.14x
 max_failures: 2
 evaluation: {episodes: 200, seed: 5800000}
