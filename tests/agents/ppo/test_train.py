@@ -300,11 +300,12 @@ def test_init_from_starts_from_a_saved_policy_and_its_normalisation(tmp_path):
 
     assert record["model_sha256"] == hashlib.sha256((source / "model.zip").read_bytes()).hexdigest()
     assert record["source_env_steps"] == 512  # no demonstrations, 512 PPO steps
+    from pps_agents.evaluation.protocol import INSERT_PROTOCOL
     from pps_agents.evaluation.report import _budget_check
     from pps_agents.runs import source_steps
 
     assert source_steps(str(tmp_path / "tuned")) == 512 and source_steps(str(source)) == 0
-    text, ok = _budget_check(str(tmp_path / "tuned"), 0, 1024)
+    text, ok = _budget_check(str(tmp_path / "tuned"), 0, 1024, INSERT_PROTOCOL.max_env_steps)
     assert ok and text.endswith("0 demonstration + 1,024 PPO + 512 of the policy it was fine-tuned from")
 
     pose = apply_overrides(tuned, ["env_kwargs.control_mode=pose"])
