@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import inspect
 import math
-from dataclasses import fields, replace
+from dataclasses import asdict, replace
 from typing import Any, ClassVar
 
 from ..core import Design
@@ -62,11 +62,7 @@ def _design(value: Design | dict[str, float] | None) -> Design:
         return value or DEFAULT_DESIGN
     if not isinstance(value, dict):
         raise ValueError(f"design must be a pps_gym.core.Design or a mapping of its fields, got {type(value).__name__}")
-    allowed = [f.name for f in fields(Design)]
-    unknown = sorted(set(value) - set(allowed))
-    if unknown:
-        raise ValueError(f"design has unknown keys {unknown}; allowed: {allowed} (m and rad)")
-    return replace(DEFAULT_DESIGN, **value)
+    return from_mapping(Design, {**asdict(DEFAULT_DESIGN), **value}, "design")  # refuses unknown keys
 
 
 class PPSTaskEnv(RobotTaskEnv):
