@@ -116,6 +116,9 @@ class RewardWeights:
     positioning : per step in free space, the decrease of the tip's lateral error e to the hole axis
         (capped at 10 mm) per millimetre; a decrease is credited in proportion to how stiff the shape
         is (0 at delta <= 20 deg, 1 at >= 60 deg), an increase always costs.
+    free_shape : per step in free space, minus how far the shape is from the star shape: 1 minus the
+        positioning term's stiffness credit (0 at delta >= 60 deg, 1 at <= 20 deg), so that turning
+        compliant costs for every step before the touch it is for (0, the default: off).
     force : per step, minus (contact force - force_free) / 10 N when above ``force_free`` N.
     peak : per step, minus the rise of the episode's peak contact force above ``force_free`` N, / 10 N:
         over an episode it sums to minus (peak - force_free) / 10 N, the evaluation's peak-force metric,
@@ -127,6 +130,7 @@ class RewardWeights:
     """
 
     positioning: float = 0.25
+    free_shape: float = 0.0
     force: float = 0.2
     force_free: float = 5.0
     peak: float = 0.0
@@ -268,6 +272,7 @@ class InsertRules:
         peak = max(self._prev_peak, s.contact_force)
         terms = {
             "positioning": positioning,
+            "free_shape": -w.free_shape * (1.0 - credit) if free else 0.0,
             "force": -w.force * max(0.0, s.contact_force - w.force_free) / 10.0,
             "peak": -w.peak * (max(0.0, peak - w.force_free) - max(0.0, self._prev_peak - w.force_free)) / 10.0,
             "insertion": w.insertion * (depth_now - depth_before) / SUCCESS_DEPTH,
@@ -282,7 +287,7 @@ class InsertRules:
 
 
 #: reward term names, in the order of ``info["reward_terms"]``; each also appears flat as ``reward_<term>``
-REWARD_TERMS = ("positioning", "force", "peak", "insertion", "success", "failure", "action")
+REWARD_TERMS = ("positioning", "free_shape", "force", "peak", "insertion", "success", "failure", "action")
 
 #: info key -> meaning and unit; every step's info and the reset info carry exactly these keys (reset adds
 #: ``scenario``); values are floats, bools or str, so ``Monitor(info_keywords=...)`` can log any of them

@@ -46,6 +46,19 @@ def test_positioning_is_credited_while_stiff_only(task):
     assert run(task, away)["positioning"] == pytest.approx(-2 * w)
 
 
+def test_free_shape_prices_each_free_step_away_from_the_star_shape_and_is_off_by_default(task):
+    free = [state(0.002, -0.01, math.radians(d)) for d in (60.0, 60.0, 40.0, 20.0, 3.0)]
+    assert run(task, free)["free_shape"] == 0.0  # RewardWeights().free_shape is 0
+    rules = InsertRules(Randomisation(), RewardWeights(free_shape=0.4), 5e-4, 50.0)
+    rules.start(-0.01, 0.002)
+    parts = [rules.reward(s, False, False)[1]["free_shape"] for s in free[1:]]
+    assert parts == pytest.approx([0.0, -0.2, -0.4, -0.4])  # star: free; 40 deg: half; 20 deg and below: all
+    touching = state(0.002, -0.001, COMPLIANT, force=1.0)  # in contact, compliant is what the task wants
+    inserted = state(0.0, 0.005, COMPLIANT)
+    assert rules.reward(touching, False, False)[1]["free_shape"] == 0.0
+    assert rules.reward(inserted, False, False)[1]["free_shape"] == 0.0
+
+
 def test_insertion_is_a_depth_potential_to_the_success_depth(task):
     path = [state(0.0, d) for d in np.linspace(-0.05, SUCCESS_DEPTH + 0.005, 30)]
     assert run(task, path)["insertion"] == pytest.approx(
