@@ -17,6 +17,7 @@ from __future__ import annotations
 import json
 import re
 import zipfile
+from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -53,6 +54,7 @@ __all__ = [
     "find_run",
     "latest_checkpoint",
     "read_run_config",
+    "robot_env_kwargs",
     "run_config",
     "source_env_steps",
     "source_steps",
@@ -229,8 +231,13 @@ def trained_env_kwargs(spec: str | PolicySpec) -> dict[str, Any]:
         return {}
     env_id, config = saved
     trained = config.get("env_kwargs") or {}
-    cls = env_class(env_id)
-    return {key: trained[key] for key in (*cls.POLICY_INTERFACE, *cls.ROBOT) if key in trained}
+    interface = {key: trained[key] for key in env_class(env_id).POLICY_INTERFACE if key in trained}
+    return {**interface, **robot_env_kwargs(trained, env_id)}
+
+
+def robot_env_kwargs(env_kwargs: Mapping[str, Any], env_id: str) -> dict[str, Any]:
+    """The robot's env kwargs (``ROBOT`` of task ``env_id``: design, tool) that ``env_kwargs`` sets."""
+    return {key: env_kwargs[key] for key in env_class(env_id).ROBOT if key in env_kwargs}
 
 
 class _ZooConfigLoader(yaml.SafeLoader):

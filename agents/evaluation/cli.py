@@ -79,10 +79,15 @@ def _parse(argv: list[str] | None) -> tuple[argparse.Namespace, dict[str, Any]]:
     return args, env_kwargs
 
 
+def _trained(args: argparse.Namespace) -> list[str]:
+    """The evaluated policies that are not the task's scripted ones: trained runs and checkpoints."""
+    return [p for p in args.policies if p not in task(args.env_id).policies]
+
+
 def _protocol(args: argparse.Namespace) -> BenchmarkProtocol | None:
     """The protocol the trained policies are checked against: ``--targets``' (which must fit the evaluation),
     or the task's default when its reference policy is evaluated beside a trained one; None: no check."""
-    trained = [p for p in args.policies if p not in task(args.env_id).policies]
+    trained = _trained(args)
     if args.targets is None:
         protocol = default_protocol(args.env_id)
         return protocol if protocol is not None and trained and protocol.reference in args.policies else None
@@ -114,10 +119,9 @@ def main(argv: list[str] | None = None) -> int:
     write_episodes(rows, args.out / "episodes.csv")
     table = f"{env_id}: {args.episodes} episodes per policy, seeds {args.seed}-{args.seed + args.episodes - 1}; "
     table += conditions(env_kwargs) + ".\n\n" + summary(rows, env_id)
-    trained = [p for p in args.policies if p not in task(env_id).policies]
     contact = task(env_id).contact_report is not None
     if args.protocol is not None:
-        table += "\n\n" + "\n\n".join(targets(rows, spec, args.protocol) for spec in trained)
+        table += "\n\n" + "\n\n".join(targets(rows, spec, args.protocol) for spec in _trained(args))
     command = " ".join(["pps-eval", *(argv if argv is not None else sys.argv[1:])])
     figures = "![traces](traces.png) ![success vs force](success_vs_force.png)\n" if contact else ""
     (args.out / "summary.md").write_text(f"# {env_id} evaluation\n\n`{command}`\n\n{table}\n\n{figures}")

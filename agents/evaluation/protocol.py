@@ -4,12 +4,12 @@ PPS-Insert-v0's, and the default there)."""
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, fields
 from pathlib import Path
-from typing import Any
 
 import yaml
+
+from pps_gym.core.checks import check_range
 
 from ..resources import package_path
 from ..tasks import TASKS, task
@@ -52,10 +52,10 @@ class BenchmarkProtocol:
             raise ValueError(
                 f"reference must be one of {self.env_id}'s scripted policies {scripted}, got {self.reference!r}"
             )
-        _check_range("min_success", self.min_success, 0.0, 1.0)
-        _check_range("max_force_ratio", self.max_force_ratio, 0.0, 10.0, open_low=True)
-        _check_range("min_delta_free", self.min_delta_free, 0.0, 90.0)
-        _check_range("max_delta_contact", self.max_delta_contact, 0.0, 90.0)
+        check_range("min_success", self.min_success, 0.0, 1.0)
+        check_range("max_force_ratio", self.max_force_ratio, 0.0, 10.0, low_open=True)
+        check_range("min_delta_free", self.min_delta_free, 0.0, 90.0)
+        check_range("max_delta_contact", self.max_delta_contact, 0.0, 90.0)
         if isinstance(self.max_env_steps, bool) or not isinstance(self.max_env_steps, int) or self.max_env_steps < 1:
             raise ValueError(f"max_env_steps must be an integer >= 1 (env steps), got {self.max_env_steps!r}")
 
@@ -73,13 +73,6 @@ class BenchmarkProtocol:
             return cls(**data)
         except (TypeError, ValueError) as exc:
             raise ValueError(f"{path}: {exc}") from None
-
-
-def _check_range(name: str, value: Any, low: float, high: float, open_low: bool = False) -> None:
-    ok = isinstance(value, int | float) and not isinstance(value, bool) and math.isfinite(value)
-    ok = ok and (low < value if open_low else low <= value) and value <= high
-    if not ok:
-        raise ValueError(f"{name} must be a number in {'(' if open_low else '['}{low:g}, {high:g}], got {value!r}")
 
 
 INSERT_PROTOCOL = BenchmarkProtocol.load(INSERT_PROTOCOL_FILE)

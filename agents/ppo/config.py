@@ -518,7 +518,9 @@ def apply_overrides(cfg: TrainConfig, overrides: list[str]) -> TrainConfig:
         path, raw = item.split("=", 1)
         keys = path.split(".")
         node = out
-        for k in keys[:-1]:
+        for depth, k in enumerate(keys[:-1]):
+            if depth > 0 and node.get(k) is None:
+                node[k] = {}  # a section the config leaves at its defaults (validated below, as any value)
             if not isinstance(node.get(k), dict):
                 raise ValueError(f"override {item!r}: {k!r} is not a section of the config")
             node = node[k]

@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import argparse
 import csv
+import dataclasses
 import itertools
 import re
 import sys
@@ -36,14 +37,13 @@ from typing import Any
 import yaml
 
 from pps_gym.envs.config_io import load_mapping
-from pps_gym.envs.registry import env_class
 
 from ..evaluation.rollouts import evaluate, write_episodes
 from ..ppo.config import Recipe, config_env_id, load_recipe
 from ..ppo.pretrain import DEMO_SEED
 from ..ppo.train import train_recipe
 from ..resources import package_path
-from ..runs import EVAL_LOG, FINAL_EVAL, RECIPE_RECORD, TRIAL_RECORD, checkpoints
+from ..runs import EVAL_LOG, FINAL_EVAL, RECIPE_RECORD, TRIAL_RECORD, checkpoints, robot_env_kwargs
 from ..tasks import task
 from ..tuning import add_tune_arguments, new_or_restored, ray_session, run_config
 from .records import restore_records, save_records
@@ -90,6 +90,8 @@ class SweepSpec:
     max_failures: int = 1
     evaluation: FinalEvaluation = field(default_factory=FinalEvaluation)
     baseline: str | None = None
+    #: the env's robot kwargs (design, tool_length) every trial trains on, and the scripted policies run on
+    robot: dict[str, Any] = field(default_factory=dict)
 
     def labels(self) -> list[str]:
         """The configurations' labels: variant names, with the grid's values (random draws are added
@@ -172,7 +174,7 @@ def load_sweep(path: str | Path) -> SweepSpec:
     if spec.baseline is not None and spec.baseline not in spec.labels():
         raise ValueError(f"baseline {spec.baseline!r} is not one of the configurations {spec.labels()}")
     check_seeds_disjoint(spec)
-    return spec
+    return dataclasses.replace(spec, robot=robots[0])
 
 
 def trial_config(spec: SweepSpec, overrides: dict[str, Any], searched: dict[str, Any]) -> Recipe:
@@ -195,8 +197,7 @@ def trial_config(spec: SweepSpec, overrides: dict[str, Any], searched: dict[str,
 
 def trained_robot(recipe: Recipe) -> dict[str, Any]:
     """The robot (the env's ``ROBOT`` arguments: design, tool) the recipe's final policy is trained on."""
-    env_kwargs = recipe.stages[-1].config.env_kwargs
-    return {key: env_kwargs[key] for key in env_class(recipe.env_id).ROBOT if key in env_kwargs}
+    return robot_env_kwargs(recipe.stages[-1].config.env_kwargs, recipe.env_id)
 
 
 def check_seeds_disjoint(spec: SweepSpec) -> None:
@@ -311,8 +312,7 @@ def _scripted(spec: SweepSpec, out: Path) -> Path:
     remote = ray.remote(num_cpus=spec.cpus_per_trial)(evaluate)
     policies = list(task(env_id).policies)
     first, episodes, cpus = spec.evaluation.seed, spec.evaluation.episodes, spec.cpus_per_trial
-    robot = trained_robot(trial_config(spec, next(iter(spec.variants.values())), {}))  # every trial's (load_sweep)
-    rows = ray.get(remote.remote(env_id, policies, episodes, first, workers=cpus, env_kwargs=robot or None))
+    rows = ray.get(remote.remote(env_id, policies, episodes, first, workers=cpus, env_kwargs=spec.robot or None))
     write_episodes(rows, path)
     return path
 

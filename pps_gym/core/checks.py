@@ -8,11 +8,14 @@ __all__ = ["check_finite", "check_range"]
 
 
 def check_range(name: str, value: float, low: float, high: float, *, low_open: bool = False) -> float:
-    """Return ``value`` as float, or raise ``ValueError`` naming ``name`` and the allowed range."""
+    """Return ``value`` as float, or raise ``ValueError`` naming ``name`` and the allowed range (a bool or a
+    string is no number here, even where ``float`` would take it)."""
+    left = "(" if low_open else "["
+    if isinstance(value, bool | str | bytes):
+        raise ValueError(f"{name} must be a number in {left}{low:g}, {high:g}], got {value!r}")
     value = float(value)
     bad_low = value <= low if low_open else value < low
     if not math.isfinite(value) or bad_low or value > high:
-        left = "(" if low_open else "["
         raise ValueError(f"{name} must be in {left}{low:g}, {high:g}], got {value!r}")
     return value
 

@@ -21,9 +21,9 @@ def test_the_insert_protocol_is_its_file():
 @pytest.mark.parametrize(
     ("change", "match"),
     [
-        ({"min_success": 1.5}, r"min_success must be a number in \[0, 1\], got 1.5"),
-        ({"max_force_ratio": 0}, r"max_force_ratio must be a number in \(0, 10\], got 0"),
-        ({"min_delta_free": -1}, r"min_delta_free must be a number in \[0, 90\]"),
+        ({"min_success": 1.5}, r"min_success must be in \[0, 1\], got 1.5"),
+        ({"max_force_ratio": 0}, r"max_force_ratio must be in \(0, 10\], got 0"),
+        ({"min_delta_free": -1}, r"min_delta_free must be in \[0, 90\]"),
         ({"max_delta_contact": "15"}, r"max_delta_contact must be a number in \[0, 90\], got '15'"),
         ({"max_env_steps": 0.5}, r"max_env_steps must be an integer >= 1"),
         ({"reference": "gentle"}, r"reference must be one of PPS-Insert-v0's scripted policies .*'gentle'"),

@@ -64,3 +64,12 @@ def test_the_schema_checks_every_field_a_config_must_have():
 
     required = {f.name for f in dataclasses.fields(TrainConfig) if f.default is dataclasses.MISSING}
     assert set(_SCHEMA) == required - {"env_id"}
+
+
+def test_an_override_may_open_an_env_section_the_config_leaves_at_its_defaults():
+    cfg = load_train_config(DEFAULT_CONFIG)
+    assert "reward_weights" not in cfg.env_kwargs
+    changed = apply_overrides(cfg, ["env_kwargs.reward_weights.free_shape=0.2"])
+    assert changed.env_kwargs["reward_weights"] == {"free_shape": 0.2}
+    with pytest.raises(ValueError, match=r"'n_envs' is not a section of the config"):
+        apply_overrides(cfg, ["n_envs.x=1"])  # a top-level key that is no section stays an error
