@@ -30,7 +30,7 @@ import numpy as np
 import pybullet
 
 import pps_gym  # noqa: F401
-from pps_gym.core import Design, complete_pose, limb_axes, limb_points, triangle_points
+from pps_gym.core import Design, complete_pose, joint_coordinates, triangle_points
 from pps_gym.sim import SimConfig, ToolSpec
 from pps_gym.sim.client import PyBullet
 from pps_gym.sim.mechanism import Link, _collision_shapes, body_parts, create_bodies, link_table
@@ -122,10 +122,7 @@ class Probe:
     def _pose(self) -> None:
         c, m = self.pb.client, self.mech
         pose = np.asarray(complete_pose(DESIGN, *HOME), dtype=float)
-        f, g, _ = limb_axes(DESIGN.delta, DESIGN.gamma)
-        off = limb_points(DESIGN, pose) - triangle_points(DESIGN.b)
-        self.inputs = np.einsum("ij,ij->i", off, f)
-        slide = np.einsum("ij,ij->i", off, g)
+        self.inputs, slide = joint_coordinates(DESIGN, pose)
         for k in (1, 2, 3):
             servo = f"driver_{k}" if self._has(f"driver_{k}") else f"carriage_{k}"
             c.resetJointState(*m.ref(servo), float(self.inputs[k - 1]))

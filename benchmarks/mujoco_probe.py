@@ -28,8 +28,15 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from pps_gym.core import Design, cartesian_compliance, complete_pose, limb_axes, limb_points, triangle_points
-from pps_gym.core.rotations import euler_zyx
+from pps_gym.core import (
+    Design,
+    cartesian_compliance,
+    complete_pose,
+    joint_coordinates,
+    limb_axes,
+    triangle_points,
+)
+from pps_gym.core.rotations import euler_zyx, small_rotation
 from pps_gym.sim import PPSSim, SimConfig
 from pps_gym.sim.validate import compared_terms
 
@@ -72,9 +79,7 @@ class Home:
 
 def home_of(design: Design) -> Home:
     pose = np.asarray(complete_pose(design, *HOME), dtype=float)
-    f, g, _ = limb_axes(design.delta, design.gamma)
-    off = limb_points(design, pose) - triangle_points(design.b)
-    return Home(pose, np.einsum("ij,ij->i", off, f), np.einsum("ij,ij->i", off, g))
+    return Home(pose, *joint_coordinates(design, pose))
 
 
 def _limb_xml(k: int, origin: np.ndarray, axes: tuple[np.ndarray, ...], home: Home, cfg: SimConfig, inner: str) -> str:
@@ -180,9 +185,8 @@ class MuJoCoPPS:
 
 
 def _twist(centre: np.ndarray, rot: np.ndarray, centre0: np.ndarray, rot0: np.ndarray) -> np.ndarray:
-    rr = rot @ rot0.T
-    dth = 0.5 * np.array([rr[2, 1] - rr[1, 2], rr[0, 2] - rr[2, 0], rr[1, 0] - rr[0, 1]])
-    return np.concatenate([centre - centre0, dth])
+    """Small twist (dp of the MP centre; dtheta) from (centre0, rot0) to (centre, rot)."""
+    return np.concatenate([centre - centre0, small_rotation(rot, rot0)])
 
 
 def static_compliance(gamma: float, delta: float, cfg: SimConfig) -> dict[str, object]:

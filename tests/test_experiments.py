@@ -61,3 +61,18 @@ def test_the_sweeps_of_the_60_deg_config_still_start_at_60_deg():
     for name in ("scratch_start_shape", "scratch_ablation"):
         (shapes,) = start_shapes(name)
         assert len(shapes) == 9 and (min(shapes), max(shapes)) == pytest.approx(SHAPE_RANGE, abs=1e-6), name
+
+
+def test_the_free_shape_study_tables_come_from_its_committed_episodes(capsys):
+    import importlib.util
+
+    path = EXPERIMENTS / "recipe_free_shape" / "tables.py"
+    spec = importlib.util.spec_from_file_location("free_shape_tables", path)
+    tables = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(tables)
+    tables.main([])
+    out = capsys.readouterr().out
+    # seed 1's free-space delta at each stage, then with the last stage priced (the README's figures)
+    assert "| s1_1_warm_start | 50 |" in out and "34.9 / 2.5" in out
+    assert "| s1_3_patient_critic_free_shape | 50 |" in out and "37.8 / 3.2" in out
+    assert "| default_s1 | 200 | 100.0%" in out and "34.5 / 2.9" in out

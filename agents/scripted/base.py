@@ -4,13 +4,12 @@ tracks them, so the action reaches the inputs at the actuators' speed limit)."""
 
 from __future__ import annotations
 
-import math
 from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
-from pps_gym.core import InfeasiblePoseError, inverse_position
+from pps_gym.core import InfeasiblePoseError, inverse_position, sensed_shape
 from pps_gym.envs.robot import ACTUATOR_SPEED, SHAPE_SPEED
 
 __all__ = ["Observation", "ScriptedBase", "model_shape"]
@@ -21,9 +20,9 @@ Observation = NDArray[np.floating]
 
 
 def model_shape(delta: float) -> float:
-    """A sensed shape angle (rad) as the core's models take it: at least 1e-3 rad, and at most pi/2 (the
-    float32 observation rounds pi/2 up, past the core's range)."""
-    return min(max(delta, 1e-3), math.pi / 2)
+    """A sensed shape angle (rad) as the scripted policies' models take it: at least 1e-3 rad
+    (:func:`~pps_gym.core.sensed_shape`)."""
+    return sensed_shape(delta, floor=1e-3)
 
 
 class ScriptedBase:

@@ -3,7 +3,7 @@
 Never imports a simulator or Gymnasium; the simulation and the environments build on it.
 """
 
-from .design import Design, InfeasiblePoseError
+from .design import Design, InfeasiblePoseError, sensed_shape
 from .geometry import actuator_axes, constraint_normals, limb_axes, passive_axes, triangle_points
 from .indices import GlobalIndices, IndexMaps, LocalIndices, Workspace, global_indices, index_maps, local_indices
 from .kinematics import (
@@ -11,6 +11,7 @@ from .kinematics import (
     forward_position,
     inverse_position,
     jacobian,
+    joint_coordinates,
     limb_points,
     passive_displacement,
     pose_feasibility,
@@ -32,6 +33,7 @@ __all__ = [
     "Design",
     "InfeasiblePoseError",
     "SingularStiffnessError",
+    "sensed_shape",
     "GlobalIndices",
     "IndexMaps",
     "LocalIndices",
@@ -49,6 +51,7 @@ __all__ = [
     "inverse_position",
     "inverse_position_delta0",
     "jacobian",
+    "joint_coordinates",
     "jacobian_delta0",
     "limb_axes",
     "limb_points",

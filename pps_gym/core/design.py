@@ -7,11 +7,17 @@ from dataclasses import dataclass
 
 from .checks import check_range
 
-__all__ = ["Design", "InfeasiblePoseError"]
+__all__ = ["Design", "InfeasiblePoseError", "sensed_shape"]
 
 
 class InfeasiblePoseError(ValueError):
     """A design or pose that the mechanism cannot assemble (the message says why)."""
+
+
+def sensed_shape(delta: float, floor: float = 1e-6) -> float:
+    """A measured or observed shape angle (rad) clamped into the range the models take, [``floor``, pi/2]:
+    a simulated shape can dip below 0 and a float32 observation rounds pi/2 up, past the range."""
+    return min(max(delta, floor), math.pi / 2)
 
 
 @dataclass(frozen=True)

@@ -23,6 +23,7 @@ from .rotations import euler_rate_matrix, euler_zyx
 __all__ = [
     "complete_pose",
     "inverse_position",
+    "joint_coordinates",
     "passive_displacement",
     "forward_position",
     "jacobian",
@@ -186,6 +187,15 @@ def passive_displacement(
 ) -> Array | tuple[Array, Array]:
     """Passive prismatic displacements d_i = (a_i - b_i) . g_i in metres, (..., 3)."""
     return _project(design, z, psi, theta, "g", return_mask)
+
+
+def joint_coordinates(design: Design, pose: ArrayLike) -> tuple[Array, Array]:
+    """Actuator inputs l_i = (a_i - b_i) . f_i and passive displacements d_i = (a_i - b_i) . g_i, metres,
+    each (..., 3), of a full ``pose`` (..., 6) as it is (no feasibility check: a simulator writing its
+    joints takes the pose it was given)."""
+    f, g, _ = limb_axes(design.delta, design.gamma)
+    off = _limb_offsets(design, pose)
+    return np.einsum("...ij,ij->...i", off, f), np.einsum("...ij,ij->...i", off, g)
 
 
 def _pose_rates(a: ArrayLike, delta: ArrayLike, psi: Array, theta: Array, phi: Array) -> tuple[Array, Array, Array]:

@@ -10,7 +10,7 @@ import math
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-__all__ = ["rot_x", "rot_y", "rot_z", "euler_zyx", "euler_rate_matrix", "euler_from_matrix", "skew"]
+__all__ = ["rot_x", "rot_y", "rot_z", "euler_zyx", "euler_rate_matrix", "euler_from_matrix", "skew", "small_rotation"]
 
 Array = NDArray[np.float64]
 
@@ -96,3 +96,10 @@ def skew(v: ArrayLike) -> Array:
     x, y, z = v[..., 0], v[..., 1], v[..., 2]
     o = np.zeros_like(x)
     return _stack([[o, -z, y], [z, o, -x], [-y, x, o]])
+
+
+def small_rotation(r1: ArrayLike, r0: ArrayLike) -> Array:
+    """The small rotation (3,), rad, that turns ``r0`` into ``r1`` (3, 3): the axial vector of the skew part
+    of r1 r0^T, exact to first order in the angle."""
+    rr = np.asarray(r1, dtype=float) @ np.asarray(r0, dtype=float).T
+    return 0.5 * np.array([rr[2, 1] - rr[1, 2], rr[0, 2] - rr[2, 0], rr[1, 0] - rr[0, 1]])

@@ -14,7 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from ..core import Design, InfeasiblePoseError, inverse_position
+from ..core import Design, InfeasiblePoseError, inverse_position, sensed_shape
 from ..core.tracking import PoseTracker
 from ..sim import CellSim, SimConfig, StartState, ToolSpec
 from .layout import ObsEntry
@@ -111,11 +111,6 @@ class Health:
     reason: str = ""
 
 
-def _shape(delta: float) -> float:
-    """A measured shape angle clamped into the core's range (0, pi/2] rad."""
-    return min(max(delta, 1e-6), math.pi / 2)
-
-
 class PPSRobot:
     """Turns actions into actuator and shape targets and measurements into observations' raw parts."""
 
@@ -201,7 +196,7 @@ class PPSRobot:
         self._reset_state(start, bias)
 
     def shape_design(self, delta: float) -> Design:
-        return self.sim.design.with_shape(delta=_shape(delta))
+        return self.sim.design.with_shape(delta=sensed_shape(delta))
 
     def apply(self, action: Array) -> None:
         """Set targets from an action in [-1, 1]^4 (already checked: :meth:`check_action`)."""
@@ -243,7 +238,7 @@ class PPSRobot:
         delta = sim.shape_angle()
         tracker = self.tracker
         try:
-            tracker.update(l, _shape(delta), tol=FK_TOL)
+            tracker.update(l, sensed_shape(delta), tol=FK_TOL)
             self.estimate_ok = True
         except InfeasiblePoseError:
             self.estimate_ok = False  # the estimate is the last one; health() reports the fault

@@ -10,7 +10,7 @@ import numpy as np
 import pybullet
 from numpy.typing import ArrayLike, NDArray
 
-from ..core import Design, complete_pose, limb_axes, limb_points, pose_delta0, triangle_points
+from ..core import Design, complete_pose, joint_coordinates, pose_delta0
 from ..core.checks import check_finite, check_range
 from ..core.rotations import euler_from_matrix
 from .client import PyBullet
@@ -107,9 +107,7 @@ class PPSSim:
     def _write_joint_state(self, pose: Array, delta: float) -> Array:
         """Put every joint where ``pose`` at shape ``delta`` has it; returns the actuator inputs l (m)."""
         c, m = self._pb.client, self.mech
-        f, g, _ = limb_axes(delta, self.design.gamma)
-        off = limb_points(self.design, pose) - triangle_points(self.design.b)
-        l, d = np.einsum("ij,ij->i", off, f), np.einsum("ij,ij->i", off, g)
+        l, d = joint_coordinates(self.design.with_shape(delta=delta), pose)
         for i in range(3):
             c.resetJointState(*m.driver.refs[i], float(l[i]))
             c.resetJointState(*m.active.refs[i], 0.0)

@@ -27,7 +27,7 @@ from ..core import (
     limb_axes,
     limb_points,
 )
-from ..core.rotations import euler_zyx
+from ..core.rotations import euler_zyx, small_rotation
 from .config import SimConfig
 from .pps_sim import PPSSim
 
@@ -39,11 +39,9 @@ def displacement(pose: Array, ref: Array, offset: Array | None = None) -> Array:
     """Small twist (dp of a body point; dtheta) from pose ``ref`` to ``pose``; ``offset`` is the point
     relative to the MP centre in the MP frame of ``ref`` (default the centre)."""
     r1, r0 = euler_zyx(*pose[3:]), euler_zyx(*ref[3:])
-    rr = r1 @ r0.T
-    dth = 0.5 * np.array([rr[2, 1] - rr[1, 2], rr[0, 2] - rr[2, 0], rr[1, 0] - rr[0, 1]])
     off = np.zeros(3) if offset is None else offset
     dp = (pose[:3] + r1 @ off) - (ref[:3] + r0 @ off)
-    return np.concatenate([dp, dth])
+    return np.concatenate([dp, small_rotation(r1, r0)])
 
 
 def gravity_wrench(design: Design, pose: Array, config: SimConfig) -> tuple[Array, Array]:

@@ -8,6 +8,7 @@ from pps_gym.core import (
     forward_position,
     inverse_position,
     jacobian,
+    joint_coordinates,
     limb_axes,
     limb_points,
     passive_displacement,
@@ -229,3 +230,12 @@ def test_tool_inverse_out_of_reach_is_infeasible():
     design = Design.from_degrees(0.125, 0.125, 60, 60)
     with pytest.raises(InfeasiblePoseError, match="no pose puts the tool point"):
         tool_inverse(design, [0.0, 0.0, -0.094], [0.3, 0.0, 0.2])
+
+
+def test_joint_coordinates_of_a_pose_are_its_inputs_and_passive_displacements():
+    design = Design.from_degrees(0.125, 0.125, 60, 60)
+    z, psi, theta = np.array([0.3, 0.28]), np.array([0.01, -0.05]), np.array([-0.02, 0.04])
+    l, d = joint_coordinates(design, complete_pose(design, z, psi, theta))
+    assert l.shape == d.shape == (2, 3)
+    assert np.allclose(l, inverse_position(design, z, psi, theta), atol=1e-14)
+    assert np.allclose(d, passive_displacement(design, z, psi, theta), atol=1e-14)

@@ -1,7 +1,17 @@
 import numpy as np
+from scipy.spatial.transform import Rotation
 
 from pps_gym.core.linalg3 import inv3, sym3_eigvalsh
-from pps_gym.core.rotations import euler_from_matrix, euler_rate_matrix, euler_zyx, rot_x, rot_y, rot_z, skew
+from pps_gym.core.rotations import (
+    euler_from_matrix,
+    euler_rate_matrix,
+    euler_zyx,
+    rot_x,
+    rot_y,
+    rot_z,
+    skew,
+    small_rotation,
+)
 
 
 def test_euler_is_the_product_and_inverts(rng):
@@ -32,3 +42,11 @@ def test_closed_form_3x3_linear_algebra(rng):
     diag = np.zeros((2, 3, 3))
     diag[0] = np.diag([3.0, 1.0, 2.0])  # already diagonal, and a zero matrix
     np.testing.assert_allclose(sym3_eigvalsh(diag), [[1, 2, 3], [0, 0, 0]], atol=1e-15)
+
+
+def test_small_rotation_is_the_angle_vector_of_a_small_turn(rng):
+    r0 = Rotation.random(random_state=1).as_matrix()
+    angle = 1e-4 * rng.normal(size=3)
+    r1 = Rotation.from_rotvec(angle).as_matrix() @ r0  # turned by `angle` in the world frame
+    assert np.allclose(small_rotation(r1, r0), angle, rtol=1e-6, atol=1e-12)
+    assert np.allclose(small_rotation(r0, r0), 0.0)

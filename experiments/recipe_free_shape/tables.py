@@ -1,0 +1,42 @@
+"""The tables of this study's README from its committed episodes: ``python experiments/recipe_free_shape/tables.py``."""
+
+from __future__ import annotations
+
+import csv
+import math
+import sys
+from pathlib import Path
+
+from pps_agents.evaluation.report import summary
+
+RESULTS = Path(__file__).resolve().parent / "results"
+TABLES = {
+    "stages_dev.csv": "each stage of seeds 1 and 2 on the development episodes 9400200-9400249",
+    "stage3_probe_dev.csv": "seed 1's last stage again with free_shape 0.2, same development episodes",
+    "baseline_heldout.csv": "the recipe's seeds 0-2 on the held-out episodes 5900000-5900199",
+}
+
+
+def _typed(row: dict[str, str]) -> dict[str, object]:
+    out: dict[str, object] = {}
+    for key, value in row.items():
+        if key in ("policy", "outcome"):
+            out[key] = value
+        elif key == "success":
+            out[key] = value == "True"
+        else:
+            out[key] = float(value) if value != "" else math.nan
+    return out
+
+
+def main(argv: list[str] | None = None) -> int:
+    names = argv if argv else list(TABLES)
+    for name in names:
+        with open(RESULTS / name) as fh:
+            rows = [_typed(r) for r in csv.DictReader(fh)]
+        print(f"{name}: {TABLES.get(name, '')}\n\n{summary(rows, 'PPS-Insert-v0')}\n")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
