@@ -591,10 +591,11 @@ class PPSInsertEnv(PPSTaskEnv):
     -------
     The sum of the terms in ``info["reward_terms"]`` (see :class:`~pps_gym.envs.RewardWeights`):
     positioning (in free space, the decrease of the tip's lateral error to the hole axis, credited in
-    proportion to the shape's stiffness), contact force above 5 N, insertion progress (the depth
-    gained, from 30 mm above the hole top to the success depth), a success bonus, a failure penalty
-    and a small action cost. Positioning and insertion are potential differences: hovering earns
-    nothing, so the only lasting reward is inserting.
+    proportion to the shape's stiffness), the shape's distance from the star shape in free space (off
+    by default), contact force above 5 N, the rise of the episode's peak force (off by default),
+    insertion progress (the depth gained, from 30 mm above the hole top to the success depth), a
+    success bonus, a failure penalty and a small action cost. Positioning and insertion are potential
+    differences: hovering earns nothing, so the only lasting reward is inserting.
 
     Starting State
     --------------
@@ -622,7 +623,8 @@ class PPSInsertEnv(PPSTaskEnv):
     tip depth below the hole top, negative above), ``delta`` (rad, measured shape), ``stiffness``
     (N m/rad, rotational stiffness about y at the estimated tip), ``physics_ok`` (bool) and
     ``physics_reason`` (str, '' when ok) from the physics guard, ``reward_terms`` (dict of the reward's
-    parts) and the same parts flat as ``reward_positioning``, ``reward_force``, ``reward_peak``, ``reward_insertion``,
+    parts) and the same parts flat as ``reward_positioning``, ``reward_free_shape``, ``reward_force``,
+    ``reward_peak``, ``reward_insertion``,
     ``reward_success``, ``reward_failure`` and ``reward_action`` (zero at reset).
 
     Arguments
