@@ -7,8 +7,9 @@ the ratios to the full model hold on a shared machine:
 - **structure**, the mechanism at rest at home (delta = 60 deg, the env's tool, no fixtures): the full model,
   then one feature removed at a time: a loop-closure constraint, the driver bodies (the spring then pulls
   the carriage straight to the servo target), the constraint-compliance bodies along n, the shape arms
-  (limbs 2 and 3 on the base at the design's shape), the springs, the servo motors, and the solver's
-  iterations and residual threshold;
+  (limbs 2 and 3 on the base at the design's shape), the springs, the servo motors, the passive sliders'
+  dampers moved from PyBullet's PD plugin to Bullet's own joint damping, and the solver's iterations and
+  residual threshold;
 - **task**, the physics of whole ``PPS-Insert-v0`` episodes under the scripted ``switch`` policy (free
   space and contact), with the solver's iterations changed and with the peg's contacts off.
 
@@ -54,6 +55,7 @@ class Variant:
     springs: bool = True
     servos: bool = True
     one_tree: bool = False  # limbs 2 and 3 as branches of the main body (the earlier model), not bodies
+    engine_damping: bool = False  # the passive sliders' dampers as Bullet's joint damping, out of PD_CONTROL
 
 
 def _rz(angle: float) -> np.ndarray:
@@ -146,9 +148,13 @@ class Probe:
                             cfg.actuator_damping))  # fmt: skip
             if self._has(f"constraint_{k}"):
                 springs.append((f"constraint_{k}", 0.0, cfg.k_constraint, cfg.constraint_damping))
-            springs.append((f"slider_{k}", 0.0, 0.0, cfg.passive_damping))
+            if variant.engine_damping:
+                c.changeDynamics(*m.ref(f"slider_{k}"), jointDamping=cfg.passive_damping)
+            else:
+                springs.append((f"slider_{k}", 0.0, 0.0, cfg.passive_damping))
+        self.pd_joints = [name for name, *_ in springs] if variant.springs else []
         if variant.springs:
-            m.joints(*(name for name, *_ in springs)).control(
+            m.joints(*self.pd_joints).control(
                 c, pybullet.PD_CONTROL, targetPositions=[t for _, t, _, _ in springs],
                 targetVelocities=[0.0] * len(springs), positionGains=[k for *_, k, _ in springs],
                 velocityGains=[d for *_, d in springs], forces=[1e7] * len(springs),
@@ -192,6 +198,7 @@ def structure_variants() -> list[Variant]:
                 drop=("driver_1", "driver_2", "driver_3", "constraint_1", "constraint_2", "constraint_3")),
         Variant("springs off (no PD forces)", springs=False),
         Variant("servo motors off", servos=False),
+        Variant("passive dampers as joint damping", engine_damping=True),
         Variant("5 solver iterations", config=dataclasses.replace(base, solver_iterations=5)),
         Variant("30 solver iterations", config=dataclasses.replace(base, solver_iterations=30)),
         Variant("residual threshold 1e-7", config=dataclasses.replace(base, solver_residual_threshold=1e-7)),

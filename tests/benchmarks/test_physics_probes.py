@@ -42,3 +42,15 @@ def test_the_mujoco_model_matches_the_compliance_model_and_closes_its_loops():
     ratio = np.asarray(row["ratio"])
     assert np.nanmax(np.abs(ratio - 1.0)) < 0.01
     assert float(row["closure"]) < 1e-6  # m
+
+
+def test_the_engine_damping_variant_moves_the_slider_dampers_out_of_the_pd_plugin():
+    variant = next(v for v in bench_physics.structure_variants() if v.engine_damping)
+    moved, full = bench_physics.Probe(variant), bench_physics.Probe(bench_physics.Variant("full model"))
+    try:
+        sliders = {"slider_1", "slider_2", "slider_3"}
+        assert sliders <= set(full.pd_joints) and not sliders & set(moved.pd_joints)
+        assert len(moved.pd_joints) == len(full.pd_joints) - 3  # the six springs stay
+    finally:
+        moved.close()
+        full.close()
