@@ -76,3 +76,5 @@ def test_the_free_shape_study_tables_come_from_its_committed_episodes(capsys):
     assert "| s1_1_warm_start | 50 |" in out and "34.9 / 2.5" in out
     assert "| s1_3_patient_critic_free_shape | 50 |" in out and "37.8 / 3.2" in out
     assert "| default_s1 | 200 | 100.0%" in out and "34.5 / 2.9" in out
+    # the priced recipe's seed 0 on the held-out block, beside stiff's peak (the 51 % of the README)
+    assert "| free_shape_s0 | 200 | 100.0%" in out and "56.7 / 16.1" in out and "| stiff | 200 | 82.0%" in out

@@ -14,6 +14,8 @@ TABLES = {
     "stages_dev.csv": "each stage of seeds 1 and 2 on the development episodes 9400200-9400249",
     "stage3_probe_dev.csv": "seed 1's last stage again with free_shape 0.2, same development episodes",
     "baseline_heldout.csv": "the recipe's seeds 0-2 on the held-out episodes 5900000-5900199",
+    "free_shape_stages_dev.csv": "the priced recipe's seed 0 after its first two stages, development episodes",
+    "heldout_with_scripted.csv": "the priced recipe's seed 0 and the scripted policies, episodes 5900000-5900199",
 }
 
 

@@ -1,0 +1,2 @@
+configuration: free_shape
+seed: 0
