@@ -9,6 +9,7 @@ describe the contact phase.
 from __future__ import annotations
 
 import csv
+import math
 import multiprocessing as mp
 from dataclasses import dataclass
 from pathlib import Path
@@ -24,7 +25,7 @@ from ..ppo.trained import start_episode
 from ..tasks import task
 from .policies import load_policy, policy_env_kwargs
 
-__all__ = ["CHUNK", "OUTCOMES", "check_env_kwargs", "evaluate", "run_episode", "write_episodes"]
+__all__ = ["CHUNK", "OUTCOMES", "check_env_kwargs", "evaluate", "read_episodes", "run_episode", "write_episodes"]
 
 CHUNK = 10  # episodes per job: the progress bar advances by one job
 
@@ -209,3 +210,22 @@ def write_episodes(rows: list[dict[str, Any]], path: Path) -> None:
         writer.writeheader()
         for r in rows:
             writer.writerow({k: r[k] for k in fields})
+
+
+#: the text columns of an episodes CSV; ``success`` is a bool and every other column a number
+_TEXT_COLUMNS = ("policy", "outcome")
+
+
+def read_episodes(path: Path) -> list[dict[str, Any]]:
+    """The rows :func:`write_episodes` wrote, typed again: ``policy`` and ``outcome`` as text, ``success``
+    and ``physics_ok`` as bools, the rest as floats (NaN where a column was empty, e.g. no contact)."""
+
+    def typed(key: str, value: str) -> Any:
+        if key in _TEXT_COLUMNS:
+            return value
+        if value in ("True", "False"):
+            return value == "True"
+        return float(value) if value != "" else math.nan
+
+    with open(path, newline="") as fh:
+        return [{k: typed(k, v) for k, v in row.items()} for row in csv.DictReader(fh)]

@@ -2,12 +2,11 @@
 
 from __future__ import annotations
 
-import csv
-import math
 import sys
 from pathlib import Path
 
 from pps_agents.evaluation.report import summary
+from pps_agents.evaluation.rollouts import read_episodes
 
 RESULTS = Path(__file__).resolve().parent / "results"
 TABLES = {
@@ -19,23 +18,10 @@ TABLES = {
 }
 
 
-def _typed(row: dict[str, str]) -> dict[str, object]:
-    out: dict[str, object] = {}
-    for key, value in row.items():
-        if key in ("policy", "outcome"):
-            out[key] = value
-        elif key == "success":
-            out[key] = value == "True"
-        else:
-            out[key] = float(value) if value != "" else math.nan
-    return out
-
-
 def main(argv: list[str] | None = None) -> int:
     names = argv if argv else list(TABLES)
     for name in names:
-        with open(RESULTS / name) as fh:
-            rows = [_typed(r) for r in csv.DictReader(fh)]
+        rows = read_episodes(RESULTS / name)
         print(f"{name}: {TABLES.get(name, '')}\n\n{summary(rows, 'PPS-Insert-v0')}\n")
     return 0
 

@@ -2,11 +2,13 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pytest
 from pps_agents.evaluation.cli import main
 from pps_agents.evaluation.report import conditions
-from pps_agents.evaluation.rollouts import evaluate
+from pps_agents.evaluation.rollouts import evaluate, read_episodes, write_episodes
 
 from pps_gym.envs.config_io import env_overrides
 
@@ -93,3 +95,16 @@ def test_each_episode_says_how_it_ended_and_the_summary_counts_the_failures():
     assert sum(failed.values()) >= 1
     expected = ", ".join(f"{o} {n}" for o, n in failed.items() if n)
     assert f"| {expected} |" in summary(rows, "PPS-Insert-v0")
+
+
+def test_read_episodes_types_again_what_write_episodes_wrote(tmp_path):
+    rows = [
+        {"policy": "runs/a", "seed": 7, "success": True, "outcome": "success", "peak_force": 6.5, "trace": [1]},
+        {"policy": "stiff", "seed": 8, "success": False, "outcome": "stuck", "peak_force": math.nan, "trace": []},
+    ]
+    write_episodes(rows, tmp_path / "episodes.csv")
+    back = read_episodes(tmp_path / "episodes.csv")
+    assert [r["policy"] for r in back] == ["runs/a", "stiff"] and [r["outcome"] for r in back] == ["success", "stuck"]
+    assert [r["success"] for r in back] == [True, False] and all(isinstance(r["success"], bool) for r in back)
+    assert [r["seed"] for r in back] == [7.0, 8.0] and back[0]["peak_force"] == 6.5
+    assert math.isnan(back[1]["peak_force"]) and "trace" not in back[0]
