@@ -212,7 +212,7 @@ def write_episodes(rows: list[dict[str, Any]], path: Path) -> None:
             writer.writerow({k: r[k] for k in fields})
 
 
-#: the text columns of an episodes CSV; ``success`` is a bool and every other column a number
+#: the text columns of an episodes CSV; "True"/"False" columns (``success``, ...) are bools, the rest numbers
 _TEXT_COLUMNS = ("policy", "outcome")
 
 
