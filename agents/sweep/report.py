@@ -18,6 +18,7 @@ import yaml
 
 from ..evaluation.protocol import INSERT_PROTOCOL
 from ..evaluation.report import wilson_interval
+from ..evaluation.rollouts import read_episodes
 from ..ppo.config import load_recipe
 from ..runs import EVAL_LOG, FINAL_EVAL, RECIPE_RECORD, TRIAL_RECORD
 from ..stats import Estimate, improvement_estimate, iqm_estimate
@@ -49,9 +50,9 @@ class TrialResult:
         return bool(self.delta_contact <= INSERT_PROTOCOL.max_delta_contact)
 
 
-def _mean_column(rows: list[dict[str, str]], name: str) -> float:
-    """The mean of a column over the episodes that have a value in it (NaN when none has)."""
-    values = np.array([float(r[name]) for r in rows if r.get(name) not in (None, "", "nan")], dtype=float)
+def _mean_column(rows: list[dict[str, Any]], name: str) -> float:
+    """The mean of a column over the episodes that have a finite value in it (NaN when none has)."""
+    values = np.array([r[name] for r in rows if name in r], dtype=float)
     values = values[np.isfinite(values)]
     return float(values.mean()) if len(values) else float("nan")
 
@@ -69,7 +70,7 @@ def collect(out: Path) -> list[TrialResult]:
         if not (run / FINAL_EVAL).exists():
             continue
         meta = yaml.safe_load(trial.read_text())
-        rows = _read_csv(run / FINAL_EVAL)
+        rows = read_episodes(run / FINAL_EVAL)
         log = _read_csv(run / EVAL_LOG) if (run / EVAL_LOG).exists() else []
         curve = np.array(
             [[float(r["timesteps"]), float(r["success_rate"]), float(r["mean_peak_contact_force"])] for r in log]
@@ -78,8 +79,8 @@ def collect(out: Path) -> list[TrialResult]:
             TrialResult(
                 meta["configuration"],
                 int(meta["seed"]),
-                float(np.mean([r["success"] == "True" for r in rows])),
-                float(np.mean([float(r["peak_force"]) for r in rows])),
+                float(np.mean([r["success"] for r in rows])),
+                float(np.mean([r["peak_force"] for r in rows])),
                 curve,
                 len(rows),
                 _mean_column(rows, "delta_free"),
@@ -205,13 +206,13 @@ def _scripted_rows(out: Path) -> list[str]:
     path = out / "scripted_eval.csv"
     if not path.exists():
         return []
-    rows = _read_csv(path)
+    rows = read_episodes(path)
     lines = []
     for policy in dict.fromkeys(r["policy"] for r in rows):
         sel = [r for r in rows if r["policy"] == policy]
-        k = sum(r["success"] == "True" for r in sel)
+        k = sum(r["success"] for r in sel)
         lo, hi = wilson_interval(k, len(sel))
-        force = np.mean([float(r["peak_force"]) for r in sel])
+        force = np.mean([r["peak_force"] for r in sel])
         lines.append(
             f"| {policy} (scripted) | - | {k / len(sel):.3f} [{lo:.3f}, {hi:.3f}] (Wilson) | {force:.1f} | - | - |"
         )
