@@ -29,6 +29,7 @@ _MAX_NEWTON = 8
 
 Vec = tuple[float, float, float]
 Mat = tuple[Vec, Vec, Vec]  # rows
+Evaluation = tuple[tuple[float, ...], Mat, list[Vec], Vec]  # pose, rotation, MP offsets r_i, inputs l at one q
 
 
 def _cross(u: Vec, v: Vec) -> Vec:
@@ -150,11 +151,12 @@ class PoseTracker:
         if hasattr(self, "_pose"):
             self._set(self._pose[2:5])
 
-    def _set(self, q: tuple[float, ...]) -> None:
-        self._pose, self._rot, self._r, self._l = self._evaluate(q)
+    def _set(self, q: tuple[float, ...], evaluated: Evaluation | None = None) -> None:
+        """Track q; ``evaluated`` is ``_evaluate(q)`` at the current shape when the caller has it already."""
+        self._pose, self._rot, self._r, self._l = self._evaluate(q) if evaluated is None else evaluated
 
     # ------------------------------------------------------------ kinematics
-    def _evaluate(self, q: tuple[float, ...]) -> tuple[tuple[float, ...], Mat, list[Vec], Vec]:
+    def _evaluate(self, q: tuple[float, ...]) -> Evaluation:
         """Pose, rotation (rows), MP offsets r_i = R a'_i and inputs l at q = (z, psi, theta)."""
         z, psi, theta = q
         a, b, sd, cd = self._a, self._b, self._sd, self._cd
@@ -188,7 +190,8 @@ class PoseTracker:
         ct, st, cp, sp = math.cos(theta), math.sin(theta), math.cos(phi), math.sin(phi)
         e_cols = ((cp * ct, sp * ct, -st), (-sp, cp, 0.0), (0.0, 0.0, 1.0))  # omega per unit dpsi, dtheta, dphi
         n = self._n
-        me = [tuple(_dot(_cross(r[i], n[i]), col) for col in e_cols) for i in range(3)]
+        rn = [_cross(r[i], n[i]) for i in range(3)]
+        me = [(_dot(rn[i], e_cols[0]), _dot(rn[i], e_cols[1]), _dot(rn[i], e_cols[2])) for i in range(3)]
         # unknowns (x, y, phi) rates, knowns (z, psi, theta): A_u du/dq_k = -A_q[:, k]
         a_u: Mat = tuple((n[i][0], n[i][1], me[i][2]) for i in range(3))  # type: ignore[assignment]
         rhs = ((0.0, 0.0, 0.0), (-me[0][0], -me[1][0], -me[2][0]), (-me[0][1], -me[1][1], -me[2][1]))
@@ -200,7 +203,13 @@ class PoseTracker:
         for i in range(3):
             f, rf = self._f[i], _cross(r[i], self._f[i])
             # dl_i/dq_k = f_i . (dp/dq_k + omega_k x r_i) = f_i . dp/dq_k + (r_i x f_i) . omega_k
-            jac.append(tuple(_dot(f, lin[k]) + _dot(rf, omega[k]) for k in range(3)))
+            jac.append(
+                (
+                    _dot(f, lin[0]) + _dot(rf, omega[0]),
+                    _dot(f, lin[1]) + _dot(rf, omega[1]),
+                    _dot(f, lin[2]) + _dot(rf, omega[2]),
+                )
+            )
         return tuple(jac)  # type: ignore[return-value]
 
     def jacobian(self) -> Array:
@@ -228,16 +237,22 @@ class PoseTracker:
         d_start, l_start, q_start = self.delta, self._l, self._pose[2:5]
         for n_steps in (1, 4, 16, 64):
             q: Vec | None = q_start  # type: ignore[assignment]
+            evaluated: Evaluation | None = None
             for k in range(1, n_steps + 1):
                 t = k / n_steps
                 if n_steps > 1 or d_end != self.delta:
                     self.set_shape(d_start + t * (d_end - d_start))
                 goal = tuple(l_start[i] + t * (target[i] - l_start[i]) for i in range(3))
-                q = self._newton(q, goal, (tol if k == n_steps else 1e3 * tol) * scale)  # type: ignore[arg-type]
-                if q is None:
+                # the first start is the tracked q, evaluated at the current shape by _set; a later one's
+                # evaluation is at the shape before
+                start = self._tracked() if k == 1 else None
+                found = self._newton(q, goal, (tol if k == n_steps else 1e3 * tol) * scale, start)  # type: ignore[arg-type]
+                if found is None:
+                    q = None
                     break
+                q, evaluated = found
             if q is not None:
-                self._set(q)
+                self._set(q, evaluated)
                 return self.pose
         self.set_shape(d_start)
         self._set(q_start)
@@ -245,13 +260,21 @@ class PoseTracker:
             f"no assembly reachable from the tracked pose for l={list(target)} m at delta={d_end:.6g} rad"
         )
 
-    def _newton(self, q: Vec, target: Vec, tol: float) -> Vec | None:
-        """Undamped Newton from q to inputs ``target`` (m), within ``tol`` m; None when it stalls."""
-        pose, _, r, li = self._evaluate(q)
+    def _tracked(self) -> Evaluation:
+        """``_evaluate`` of the tracked q at the current shape, as :meth:`_set` stored it."""
+        return self._pose, self._rot, self._r, self._l
+
+    def _newton(
+        self, q: Vec, target: Vec, tol: float, evaluated: Evaluation | None = None
+    ) -> tuple[Vec, Evaluation] | None:
+        """Undamped Newton from q to inputs ``target`` (m), within ``tol`` m: the solution and its
+        evaluation, or None when it stalls. ``evaluated`` is ``_evaluate(q)`` when the caller has it."""
+        current = self._evaluate(q) if evaluated is None else evaluated
+        pose, _, r, li = current
         err = (li[0] - target[0], li[1] - target[1], li[2] - target[2])
         for _ in range(_MAX_NEWTON):
             if max(abs(v) for v in err) <= tol:
-                return q if self._passive_ok(pose, r) else None
+                return (q, current) if self._passive_ok(pose, r) else None
             try:
                 dq = self._newton_step(pose, r, err)
             except ZeroDivisionError:
@@ -259,11 +282,13 @@ class PoseTracker:
             q_new = (q[0] - dq[0], q[1] - dq[1], q[2] - dq[2])
             if abs(q_new[1]) >= 1.2 or abs(q_new[2]) >= 1.2:
                 return None
-            pose_new, _, r_new, l_new = self._evaluate(q_new)
+            candidate = self._evaluate(q_new)
+            l_new = candidate[3]
             err_new = (l_new[0] - target[0], l_new[1] - target[1], l_new[2] - target[2])
             if not all(math.isfinite(v) for v in err_new) or _dot(err_new, err_new) >= _dot(err, err):
                 return None
-            q, pose, r, err = q_new, pose_new, r_new, err_new
+            q, current, err = q_new, candidate, err_new
+            pose, r = current[0], current[2]
         return None
 
     def pose_after(self, dl: ArrayLike) -> Array:

@@ -92,6 +92,7 @@ class PPSSim:
             self.home_pose = np.asarray(complete_pose(design, *home), dtype=float)
         self.home_inputs = self._write_joint_state(self.home_pose, design.delta)
         self._joints = self.mech.active + self.mech.constraint + self.mech.passive + self.mech.shape + self.mech.driver
+        self._inputs = self.mech.driver + self.mech.active  # an input is its servo position plus its spring's
         self._build_extras()
         self._wrench: tuple[Array, Array, Array] | None = None
         self._settle_steps = settle_steps
@@ -309,7 +310,7 @@ class PPSSim:
 
     def actuator_state(self) -> tuple[Array, Array]:
         """Measured actuator inputs (3,), m, and speeds (3,), m/s, from one joint-state query."""
-        states = (self.mech.driver + self.mech.active).states(self._pb.client)
+        states = self._inputs.states(self._pb.client)
         return (
             np.array([states[i][0] + states[i + 3][0] for i in range(3)]),
             np.array([states[i][1] + states[i + 3][1] for i in range(3)]),
@@ -329,42 +330,48 @@ class PPSSim:
         tilt against the spherical joints' range).
         """
         c, m, cfg = self._pb.client, self.mech, self.config
+        # plain floats: a dozen small NumPy calls cost more than the physics queries here
         states = self._joints.states(c)
-        q = np.array([s[0] for s in states])
-        qd = np.array([s[1] for s in states])
+        q = [s[0] for s in states]
+        qd = [s[1] for s in states]
         centre, rot = self._platform_frame()
-        closure = 0.0
-        for k in (2, 3):
-            slider = np.array(c.getLinkState(*m.passive.refs[k - 1], computeForwardKinematics=1)[0])
-            closure = max(closure, float(np.linalg.norm(slider - (centre + rot @ m.platform_points[k - 1]))))
-        loop_force = max(float(np.linalg.norm(c.getConstraintState(cid))) for cid in m.loop_constraints.values())
+        sliders = np.array([c.getLinkState(*m.passive.refs[k - 1], computeForwardKinematics=1)[0] for k in (2, 3)])
+        closure = float(np.linalg.norm(sliders - (centre + m.platform_points[1:3] @ rot.T), axis=1).max())
+        loop_force = max(
+            math.sqrt(sum(v * v for v in c.getConstraintState(cid))) for cid in m.loop_constraints.values()
+        )
         spring_a, spring_c, servo = q[:3], q[3:6], q[11:14]
-        spring = float(max(np.max(np.abs(spring_a)) * cfg.k_actuator, np.max(np.abs(spring_c)) * cfg.k_constraint))
+        spring = max(max(map(abs, spring_a)) * cfg.k_actuator, max(map(abs, spring_c)) * cfg.k_constraint)
         lo, hi = cfg.actuator_range
         margin = cfg.limit_margin
-        at_limit = bool(np.any(servo <= lo + margin) or np.any(servo >= hi - margin))
+        at_limit = any(v <= lo + margin or v >= hi - margin for v in servo)
         if math.isfinite(self.design.passive_stroke):
-            at_limit |= bool(np.any(np.abs(q[6:9]) >= self.design.passive_stroke - margin))
+            at_limit |= any(abs(v) >= self.design.passive_stroke - margin for v in q[6:9])
         tilt = math.acos(min(1.0, max(-1.0, float(rot[2, 2]))))
-        finite = bool(np.all(np.isfinite(q)) and np.all(np.isfinite(qd)) and np.all(np.isfinite(centre)))
-        speed = float(np.max(np.abs(qd))) if finite else math.inf
-        checks = [
-            (not finite, "non-finite state"),
-            (closure > cfg.max_closure_error, f"loop-closure error {closure:.3g} m > {cfg.max_closure_error:g} m"),
+        finite = all(map(math.isfinite, q)) and all(map(math.isfinite, qd)) and bool(np.all(np.isfinite(centre)))
+        speed = max(map(abs, qd)) if finite else math.inf
+        checks = [  # (fault, its message), the message formatted only for the fault reported
+            (not finite, lambda: "non-finite state"),
+            (
+                closure > cfg.max_closure_error,
+                lambda: f"loop-closure error {closure:.3g} m > {cfg.max_closure_error:g} m",
+            ),
             (
                 loop_force > cfg.max_constraint_force,
-                f"loop constraint force {loop_force:.3g} N > {cfg.max_constraint_force:g} N",
+                lambda: f"loop constraint force {loop_force:.3g} N > {cfg.max_constraint_force:g} N",
             ),
-            (spring > cfg.max_spring_force, f"spring force {spring:.3g} N > {cfg.max_spring_force:g} N"),
-            (speed > cfg.max_joint_speed, f"joint speed {speed:.3g} > {cfg.max_joint_speed:g}"),
-            (at_limit, f"a joint is within {margin:g} m of a hard stop (jammed)"),
+            (spring > cfg.max_spring_force, lambda: f"spring force {spring:.3g} N > {cfg.max_spring_force:g} N"),
+            (speed > cfg.max_joint_speed, lambda: f"joint speed {speed:.3g} > {cfg.max_joint_speed:g}"),
+            (at_limit, lambda: f"a joint is within {margin:g} m of a hard stop (jammed)"),
             (
                 tilt > cfg.spherical_range,
-                f"MP tilt {math.degrees(tilt):.1f} deg beyond the spherical joint range "
-                f"{math.degrees(cfg.spherical_range):.1f} deg (jammed)",
+                lambda: (
+                    f"MP tilt {math.degrees(tilt):.1f} deg beyond the spherical joint range "
+                    f"{math.degrees(cfg.spherical_range):.1f} deg (jammed)"
+                ),
             ),
         ]
-        reason = next((msg for bad, msg in checks if bad), "")
+        reason = next((message() for bad, message in checks if bad), "")
         return {
             "ok": reason == "",
             "reason": reason,
