@@ -150,8 +150,8 @@ class PPSRobot:
         is stale), or when, in free space, the estimated peg tip is more than ``ESTIMATE_TOLERANCE``
         from the simulated one (the springs hold the mechanism away from the rigid model: jammed)."""
         guard = self.sim.health()
-        if not guard["ok"]:
-            return Health(False, guard["reason"])
+        if not guard.ok:
+            return Health(False, guard.reason)
         if not self.estimate_ok:
             return Health(False, "no rigid pose fits the measured inputs (stale pose estimate)")
         if not free_space:

@@ -2,7 +2,7 @@
 
 from .cell import CellSim, Contact, FixtureSpec, HoleSpec
 from .config import LEGACY_SIM_CONFIG, Camera, SimConfig, ToolSpec
-from .pps_sim import PPSSim, StartState
+from .pps_sim import PhysicsHealth, PPSSim, StartState
 
 __all__ = [
     "LEGACY_SIM_CONFIG",
@@ -12,6 +12,7 @@ __all__ = [
     "HoleSpec",
     "CellSim",
     "PPSSim",
+    "PhysicsHealth",
     "ToolSpec",
     "SimConfig",
     "StartState",

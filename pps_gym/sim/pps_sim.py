@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Any
 
 import numpy as np
 import pybullet
@@ -17,7 +16,7 @@ from .client import PyBullet
 from .config import SimConfig, ToolSpec
 from .mechanism import Joints, Mechanism, build_mechanism
 
-__all__ = ["PPSSim"]
+__all__ = ["PPSSim", "PhysicsHealth", "StartState"]
 
 _POINT_UPDATE = 10  # physics steps between updates of an external force's world application point
 
@@ -33,6 +32,29 @@ class StartState:
     index: int
     delta: float
     inputs: Array
+
+
+@dataclass(frozen=True)
+class PhysicsHealth:
+    """The guard's verdict on the latest physics step (:meth:`PPSSim.health`).
+
+    ``ok`` is False at the first fault found, which ``reason`` names ('' when ok). The measured values:
+    ``finite`` (every joint state and the MP centre finite), ``closure_error`` (m, the largest gap of the
+    loop closures), ``max_constraint_force`` (N, the loop-closure constraints), ``max_spring_force`` (N, the
+    actuator and constraint springs), ``max_joint_speed`` (m/s or rad/s), ``at_limit`` (a joint within
+    ``SimConfig.limit_margin`` of a hard stop) and ``tilt`` (rad, the MP's tilt, against the spherical
+    joints' range).
+    """
+
+    ok: bool
+    reason: str
+    finite: bool
+    closure_error: float
+    max_constraint_force: float
+    max_spring_force: float
+    max_joint_speed: float
+    at_limit: bool
+    tilt: float
 
 
 class PPSSim:
@@ -321,14 +343,8 @@ class PPSSim:
         s2, s3 = self.mech.shape.states(self._pb.client)
         return 0.5 * (s3[0] - s2[0])
 
-    def health(self) -> dict[str, Any]:
-        """Guard for the latest step: loop closure, forces, speeds, limits, finiteness.
-
-        Keys: ``ok`` (bool), ``reason`` ('' when ok), ``finite``, ``closure_error`` (m),
-        ``max_constraint_force`` (N, loop-closure constraints), ``max_spring_force`` (N, actuator and
-        constraint springs), ``max_joint_speed`` (m/s or rad/s), ``at_limit`` (bool), ``tilt`` (rad, MP
-        tilt against the spherical joints' range).
-        """
+    def health(self) -> PhysicsHealth:
+        """Guard for the latest step: loop closure, forces, speeds, limits, finiteness."""
         c, m, cfg = self._pb.client, self.mech, self.config
         # plain floats: a dozen small NumPy calls cost more than the physics queries here
         states = self._joints.states(c)
@@ -372,17 +388,17 @@ class PPSSim:
             ),
         ]
         reason = next((message() for bad, message in checks if bad), "")
-        return {
-            "ok": reason == "",
-            "reason": reason,
-            "finite": finite,
-            "closure_error": closure,
-            "max_constraint_force": loop_force,
-            "max_spring_force": spring,
-            "max_joint_speed": speed,
-            "at_limit": at_limit,
-            "tilt": tilt,
-        }
+        return PhysicsHealth(
+            ok=reason == "",
+            reason=reason,
+            finite=finite,
+            closure_error=closure,
+            max_constraint_force=loop_force,
+            max_spring_force=spring,
+            max_joint_speed=speed,
+            at_limit=at_limit,
+            tilt=tilt,
+        )
 
     def close(self) -> None:
         """Disconnect the client; idempotent."""

@@ -167,13 +167,13 @@ def check_shape_sweep(low_deg: float = 2.0, gamma: float = math.pi / 2, sample_e
                 sim.step(sample_every)
                 step += sample_every
                 h = sim.health()
-                out["finite"] &= h["finite"]
+                out["finite"] &= h.finite
                 d_now = sim.shape_angle()
                 model = forward_position(design.with_shape(delta=d_now), l, guess=guess)
                 guess = model
                 out["t"].append(step * sim.config.dt)
                 out["delta"].append(d_now)
-                out["closure"].append(h["closure_error"])
+                out["closure"].append(h.closure_error)
                 out["pose_err"].append(float(np.max(np.abs(sim.platform_pose()[:3] - model[:3]))))
     return out
 
@@ -192,7 +192,7 @@ def _until_flagged(sim: PPSSim, command: Any, onset: Any, max_steps: int, grace:
             first = k
         if flagged is None:
             health = sim.health()
-            if not health["ok"]:
+            if not health.ok:
                 flagged = k
         if flagged is not None and (first is not None or k >= flagged + grace):
             break
@@ -201,9 +201,9 @@ def _until_flagged(sim: PPSSim, command: Any, onset: Any, max_steps: int, grace:
     return {
         "onset": first,
         "flagged_step": flagged,
-        "reason": health["reason"],
-        "finite": health["finite"],
-        "recovered": sim.health()["ok"],
+        "reason": health.reason,
+        "finite": health.finite,
+        "recovered": sim.health().ok,
     }
 
 

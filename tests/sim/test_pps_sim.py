@@ -24,7 +24,7 @@ def test_home_state_is_the_core_pose(sim):
     np.testing.assert_allclose(sim.platform_pose(), complete_pose(STAR, 0.3, 0.0, 0.0), atol=1e-12)
     np.testing.assert_allclose(sim.actuator_positions(), inverse_position(STAR, 0.3, 0.0, 0.0), atol=1e-12)
     assert sim.shape_angle() == pytest.approx(STAR.delta, abs=1e-12)
-    assert sim.health()["ok"]
+    assert sim.health().ok
 
 
 def test_shape_actuator_respects_its_speed_limit(sim):
