@@ -4,6 +4,7 @@ curriculum and the critic's warm-up."""
 from __future__ import annotations
 
 import csv
+import math
 import time
 from collections.abc import Callable
 from dataclasses import astuple, dataclass
@@ -13,6 +14,8 @@ from typing import Any
 import numpy as np
 from stable_baselines3.common.callbacks import BaseCallback, EvalCallback
 
+from pps_gym.envs.thresholds import CONTACT_FORCE
+
 from .config import Curriculum
 
 __all__ = ["EVAL_LOG_COLUMNS", "CriticWarmup", "Curriculum", "CurriculumCallback", "EvalRecord", "TaskEvalCallback"]
@@ -21,17 +24,46 @@ __all__ = ["EVAL_LOG_COLUMNS", "CriticWarmup", "Curriculum", "CurriculumCallback
 @dataclass(frozen=True)
 class EvalRecord:
     """One evaluation during training: env steps, mean episode reward, success rate, mean peak contact
-    force (N) of the evaluation episodes, and the wall time the evaluation took (s)."""
+    force (N) of the evaluation episodes, the wall time the evaluation took (s), and the episodes' mean shape
+    delta (deg) before the first contact and from it on (each episode's mean, averaged over the episodes that
+    have such steps; NaN when none has), which shows when a policy learns to switch its shape."""
 
     timesteps: int
     mean_reward: float
     success_rate: float
     mean_peak_contact_force: float
     eval_seconds: float
+    mean_delta_free: float = float("nan")
+    mean_delta_contact: float = float("nan")
 
 
 #: Columns of a run's ``eval_log.csv``: the fields of :class:`EvalRecord`.
 EVAL_LOG_COLUMNS = tuple(EvalRecord.__dataclass_fields__)
+
+
+class _EpisodeShapes:
+    """Each evaluation episode's mean shape delta (deg) before its first contact (a peak contact force of
+    ``CONTACT_FORCE`` or more) and from it on, from the steps' infos (``delta``, ``peak_contact_force``)."""
+
+    def __init__(self) -> None:
+        self._steps: dict[int, list[tuple[float, bool]]] = {}
+        self.free: list[float] = []
+        self.contact: list[float] = []
+
+    def add(self, env_index: int, info: dict[str, Any], done: bool) -> None:
+        if "delta" in info:
+            touched = float(info.get("peak_contact_force", 0.0)) >= CONTACT_FORCE
+            self._steps.setdefault(env_index, []).append((math.degrees(float(info["delta"])), touched))
+        if done:
+            steps = self._steps.pop(env_index, [])
+            for touched, means in ((False, self.free), (True, self.contact)):
+                deltas = [d for d, t in steps if t is touched]
+                if deltas:
+                    means.append(float(np.mean(deltas)))
+
+    def means(self) -> tuple[float, float]:
+        """The mean over the finished episodes of each one's mean delta in free space and in contact, deg."""
+        return tuple(float(np.mean(v)) if v else float("nan") for v in (self.free, self.contact))  # type: ignore[return-value]
 
 
 class TaskEvalCallback(EvalCallback):
@@ -48,17 +80,21 @@ class TaskEvalCallback(EvalCallback):
         self.on_evaluation = on_evaluation
         self.eval_seconds = 0.0
         self._forces: list[float] = []
+        self._shapes = _EpisodeShapes()
 
     def _log_success_callback(self, locals_: dict[str, Any], globals_: dict[str, Any]) -> None:
         super()._log_success_callback(locals_, globals_)
+        info = locals_["info"]
+        self._shapes.add(locals_["i"], info, bool(locals_["done"]))
         if locals_["done"]:
-            self._forces.append(float(locals_["info"].get("peak_contact_force", np.nan)))
+            self._forces.append(float(info.get("peak_contact_force", np.nan)))
 
     def _on_step(self) -> bool:
         evaluating = self.eval_freq > 0 and self.n_calls % self.eval_freq == 0
         if not evaluating:
             return super()._on_step()
         self._forces = []
+        self._shapes = _EpisodeShapes()
         t0 = time.perf_counter()
         keep_going = super()._on_step()
         seconds = time.perf_counter() - t0
@@ -66,7 +102,10 @@ class TaskEvalCallback(EvalCallback):
         success = float(np.mean(self._is_success_buffer)) if self._is_success_buffer else float("nan")
         force = float(np.mean(self._forces)) if self._forces else float("nan")
         self.logger.record("eval/mean_peak_contact_force", force)
-        record = EvalRecord(self.num_timesteps, float(self.last_mean_reward), success, force, round(seconds, 3))
+        free, contact = self._shapes.means()
+        record = EvalRecord(
+            self.num_timesteps, float(self.last_mean_reward), success, force, round(seconds, 3), free, contact
+        )
         new = not self.log_csv.exists()
         with open(self.log_csv, "a", newline="") as fh:
             writer = csv.writer(fh)

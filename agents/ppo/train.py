@@ -4,8 +4,8 @@ The config file's top-level key is the env id it trains (``configs/ppo_insert.ya
 ``ppo_track.yaml``, ``ppo_flush.yaml``).
 
 Each run directory holds ``config.yaml`` (the resolved configuration), ``checkpoints/``, ``model.zip``,
-``vecnormalize.pkl``, ``eval_log.csv`` (success rate, contact forces and the evaluation's wall time on
-held-out seeds, ``pps_agents.callbacks.EVAL_LOG_COLUMNS``), ``tb/``
+``vecnormalize.pkl``, ``eval_log.csv`` (success rate, contact forces, the shape in free space and in
+contact, and the evaluation's wall time on held-out seeds, ``pps_agents.ppo.callbacks.EVAL_LOG_COLUMNS``), ``tb/``
 (TensorBoard) and, with a ``pretrain`` section, ``pretrain.yaml`` (the behaviour-cloning warm start:
 demonstration steps, their success rate, the fit's losses); with ``residual`` ({policy, scale}), the policy
 learns a correction of a scripted policy's actions (``pps_agents.ppo.residual``); with ``init_from`` (a saved policy:

@@ -15,6 +15,8 @@ TABLES = {
     "baseline_heldout.csv": "the recipe's seeds 0-2 on the held-out episodes 5900000-5900199",
     "free_shape_stages_dev.csv": "the priced recipe's seed 0 after its first two stages, development episodes",
     "heldout_with_scripted.csv": "the priced recipe's seed 0 and the scripted policies, episodes 5900000-5900199",
+    "free_shape_and_peak_stages_dev.csv": "both prices from the first stage, seed 0 after its first two stages, "
+    "development episodes",
 }
 
 

@@ -44,3 +44,22 @@ def test_the_actor_is_frozen_for_the_warmup_and_learns_after_it(tmp_path):
     actor2, _ = _parameters(resumed.model)
     assert _changed(actor1, actor2)
     assert all(p.requires_grad for p in resumed.model.policy.parameters())
+
+
+def test_the_eval_log_shape_means_are_per_episode_means_split_at_the_first_contact():
+    import math
+
+    from pps_agents.ppo.callbacks import _EpisodeShapes
+
+    shapes = _EpisodeShapes()
+    rad = math.radians
+    # env 0: two free steps at 60 and 40 deg, then contact at 10 and 2 deg; env 1, interleaved: never touches
+    shapes.add(0, {"delta": rad(60), "peak_contact_force": 0.0}, False)
+    shapes.add(1, {"delta": rad(30), "peak_contact_force": 0.0}, False)
+    shapes.add(0, {"delta": rad(40), "peak_contact_force": 0.2}, False)
+    shapes.add(1, {"delta": rad(50), "peak_contact_force": 0.0}, True)
+    shapes.add(0, {"delta": rad(10), "peak_contact_force": 3.0}, False)
+    shapes.add(0, {"delta": rad(2), "peak_contact_force": 3.0}, True)
+    free, contact = shapes.means()
+    assert math.isclose(free, (50.0 + 40.0) / 2) and math.isclose(contact, 6.0)
+    assert [math.isnan(v) for v in _EpisodeShapes().means()] == [True, True]

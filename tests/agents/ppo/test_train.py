@@ -47,6 +47,8 @@ def test_train_resume_evaluate_end_to_end(tmp_path):
     assert ckpt.name == "ppo_1024_steps.zip" and stats is not None
     log = np.genfromtxt(run / "eval_log.csv", delimiter=",", names=True)
     assert log.size >= 1 and np.all(np.isfinite(np.atleast_1d(log["mean_peak_contact_force"])))
+    free = np.atleast_1d(log["mean_delta_free"])
+    assert np.all((free > 0.0) & (free <= 90.0))  # every episode starts in free space
 
     resumed = apply_overrides(cfg, ["n_timesteps=1536"])
     train(resumed, run, 1, resume=True, progress_bar=False)
