@@ -89,6 +89,10 @@ from .vec_env import PinnedSubprocVecEnv, default_workers, learner_threads
 
 __all__ = ["TrainingRun", "check_init_from", "prepare", "learn", "train", "train_recipe", "stage_folder", "main"]
 
+#: model attributes left out of a saved model.zip: where this machine keeps the run's TensorBoard logs (a resumed
+#: run sets it again), so that a shipped model names no machine's path
+MACHINE_SPECIFIC = ("tensorboard_log",)
+
 
 def make_id(env_id: str) -> str:
     """``env_id`` with the module prefix that makes subprocess workers import pps_gym (registration)."""
@@ -406,7 +410,7 @@ def learn(prepared: TrainingRun, progress_bar: bool = True, extra_callbacks: lis
     except KeyboardInterrupt:
         interrupted = prepared.interrupted = True
     finally:
-        model.save(str(run / MODEL))
+        model.save(str(run / MODEL), exclude=list(MACHINE_SPECIFIC))
         if isinstance(venv, VecNormalize):
             venv.save(str(run / VECNORMALIZE))
         venv.close()

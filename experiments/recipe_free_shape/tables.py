@@ -17,6 +17,10 @@ TABLES = {
     "heldout_with_scripted.csv": "the priced recipe's seed 0 and the scripted policies, episodes 5900000-5900199",
     "free_shape_and_peak_stages_dev.csv": "both prices from the first stage, seed 0 after its first two stages, "
     "development episodes",
+    "free_shape_and_peak_dev_9400300.csv": "both prices, seeds 0-1 after the friction and the last stage, and the "
+    "scripted policies, development episodes 9400300-9400499",
+    "free_shape_and_peak_heldout_with_scripted.csv": "both prices, seeds 0-1 and the scripted policies, held-out "
+    "episodes 6100000-6100199",
 }
 
 

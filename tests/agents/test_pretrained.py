@@ -1,6 +1,7 @@
 """The shipped policy: present, small, reproducible from its config, and runnable."""
 
 import re
+import zipfile
 from dataclasses import replace
 
 import numpy as np
@@ -109,7 +110,10 @@ def test_the_shipped_policy_acts_alike_with_and_without_the_critics_entries(stoc
 
 
 def test_no_shipped_file_names_a_machines_path():
+    with zipfile.ZipFile(PRETRAINED / "model.zip") as model:
+        texts = {"model.zip's data": model.read("data").decode()}  # the saved attributes, as JSON
     for path in PRETRAINED.iterdir():
         if path.suffix in (".yaml", ".csv", ".md"):
-            text = path.read_text()
-            assert not re.search(r"(^|[\s'\"])/(work|home|root|tmp|Users)/", text, re.MULTILINE), path.name
+            texts[path.name] = path.read_text()
+    for name, text in texts.items():
+        assert not re.search(r"(^|[\s'\"])/(work|home|root|tmp|Users)/", text, re.MULTILINE), name

@@ -1,0 +1,2 @@
+configuration: free_shape_and_peak
+seed: 0
