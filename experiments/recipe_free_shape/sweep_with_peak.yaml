@@ -5,7 +5,7 @@
 # a time on both CPUs; each final policy and the scripted policies on the 200 held-out episodes 6100000-6100199,
 # a block no development looked at.
 #   pps-sweep experiments/recipe_free_shape/sweep_with_peak.yaml --out out/recipe_free_shape_peak \
-#     --records experiments/recipe_free_shape/results_with_peak
+#     --records experiments/recipe_free_shape/results/with_peak
 base_config: ppo_insert_recipe.yaml
 seeds: [0, 1, 2]
 variants:
