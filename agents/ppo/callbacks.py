@@ -63,7 +63,9 @@ class _EpisodeShapes:
 
     def means(self) -> tuple[float, float]:
         """The mean over the finished episodes of each one's mean delta in free space and in contact, deg."""
-        return tuple(float(np.mean(v)) if v else float("nan") for v in (self.free, self.contact))  # type: ignore[return-value]
+        free = float(np.mean(self.free)) if self.free else float("nan")
+        contact = float(np.mean(self.contact)) if self.contact else float("nan")
+        return free, contact
 
 
 class TaskEvalCallback(EvalCallback):
