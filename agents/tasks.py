@@ -11,13 +11,16 @@ import importlib
 from dataclasses import dataclass
 from typing import Any
 
+import numpy as np
+
 from pps_gym import task_ids
 from pps_gym.envs import EpisodeMetric, env_class
+from pps_gym.envs.thresholds import CONTACT_FORCE
 
 from .resources import package_path
 from .scripted import FlushScriptedPolicy, InsertScriptedPolicy, ScriptedBase, TrackScriptedPolicy
 
-__all__ = ["TASKS", "ContactReport", "TaskSpec", "register", "task", "task_of"]
+__all__ = ["TASKS", "ContactReport", "TaskSpec", "has_touched", "register", "shape_by_phase", "task", "task_of"]
 
 
 @dataclass(frozen=True)
@@ -28,6 +31,22 @@ class ContactReport:
     plot of force and shape over time."""
 
     time_label: str = "time to success (s)"
+
+
+def has_touched(info: dict[str, Any]) -> bool:
+    """Whether a contact task's episode has touched the fixture by this step's ``info``: its peak contact
+    force so far (``peak_contact_force``, N; 0 when the task reports none) is ``CONTACT_FORCE`` or more."""
+    return float(info.get("peak_contact_force", 0.0)) >= CONTACT_FORCE
+
+
+def shape_by_phase(deltas: np.ndarray, touched: np.ndarray) -> tuple[float, float]:
+    """An episode's mean shape delta (deg) before its first contact and from it on, from its per-step
+    deltas (rad) and :func:`has_touched` flags; NaN for a phase with no steps."""
+    free, contact = deltas[~touched], deltas[touched]
+    return (
+        float(np.degrees(free.mean())) if free.size else float("nan"),
+        float(np.degrees(contact.mean())) if contact.size else float("nan"),
+    )
 
 
 @dataclass(frozen=True)

@@ -22,7 +22,7 @@ from tqdm import tqdm
 from pps_gym.envs.thresholds import COMPLIANT_SHAPE, CONTACT_FORCE, STIFF_SHAPE
 
 from ..ppo.trained import start_episode
-from ..tasks import task
+from ..tasks import has_touched, shape_by_phase, task
 from .policies import load_policy, policy_env_kwargs
 
 __all__ = ["CHUNK", "OUTCOMES", "check_env_kwargs", "evaluate", "read_episodes", "run_episode", "write_episodes"]
@@ -100,10 +100,11 @@ def _contact_episode(env: Any, policy: Any, spec: str, seed: int, keep_trace: bo
         obs, _, terminated, truncated, info = env.step(policy(obs))
         forces.append(info["contact_force"])
         deltas.append(info["delta"])
-        touched.append(info["peak_contact_force"] >= CONTACT_FORCE)
+        touched.append(has_touched(info))
         if terminated or truncated:
             break
-    f, d, t = np.array(forces), np.array(deltas), np.array(touched)
+    f, d, t = np.array(forces), np.array(deltas), np.array(touched, dtype=bool)
+    delta_free, delta_contact = shape_by_phase(d, t)
     return {
         "policy": spec,
         "seed": seed,
@@ -114,8 +115,8 @@ def _contact_episode(env: Any, policy: Any, spec: str, seed: int, keep_trace: bo
         "rms_contact_force": float(np.sqrt(np.mean(f[f >= CONTACT_FORCE] ** 2))) if (f >= CONTACT_FORCE).any() else 0.0,
         **{m.key: float(info[m.key]) for m in task(env_id).metrics if m.key != "peak_contact_force"},
         "time_to_insertion": len(f) * env.unwrapped.dt if info["is_success"] else float("nan"),
-        "delta_free": float(np.degrees(d[~t].mean())) if (~t).any() else float("nan"),
-        "delta_contact": float(np.degrees(d[t].mean())) if t.any() else float("nan"),
+        "delta_free": delta_free,
+        "delta_contact": delta_contact,
         "switches": _switches(d),
         "trace": (f.tolist(), np.degrees(d).tolist()) if keep_trace else None,
     }

@@ -14,8 +14,7 @@ from typing import Any
 import numpy as np
 from stable_baselines3.common.callbacks import BaseCallback, EvalCallback
 
-from pps_gym.envs.thresholds import CONTACT_FORCE
-
+from ..tasks import has_touched, shape_by_phase
 from .config import Curriculum
 
 __all__ = ["EVAL_LOG_COLUMNS", "CriticWarmup", "Curriculum", "CurriculumCallback", "EvalRecord", "TaskEvalCallback"]
@@ -42,8 +41,8 @@ EVAL_LOG_COLUMNS = tuple(EvalRecord.__dataclass_fields__)
 
 
 class _EpisodeShapes:
-    """Each evaluation episode's mean shape delta (deg) before its first contact (a peak contact force of
-    ``CONTACT_FORCE`` or more) and from it on, from the steps' infos (``delta``, ``peak_contact_force``)."""
+    """Each evaluation episode's mean shape delta (deg) before its first contact and from it on
+    (:func:`~pps_agents.tasks.shape_by_phase`), from the steps' infos (``delta``, ``peak_contact_force``)."""
 
     def __init__(self) -> None:
         self._steps: dict[int, list[tuple[float, bool]]] = {}
@@ -52,14 +51,12 @@ class _EpisodeShapes:
 
     def add(self, env_index: int, info: dict[str, Any], done: bool) -> None:
         if "delta" in info:
-            touched = float(info.get("peak_contact_force", 0.0)) >= CONTACT_FORCE
-            self._steps.setdefault(env_index, []).append((math.degrees(float(info["delta"])), touched))
-        if done:
-            steps = self._steps.pop(env_index, [])
-            for touched, means in ((False, self.free), (True, self.contact)):
-                deltas = [d for d, t in steps if t is touched]
-                if deltas:
-                    means.append(float(np.mean(deltas)))
+            self._steps.setdefault(env_index, []).append((float(info["delta"]), has_touched(info)))
+        if done and (steps := self._steps.pop(env_index, [])):
+            deltas, touched = np.array([d for d, _ in steps]), np.array([t for _, t in steps], dtype=bool)
+            for mean, means in zip(shape_by_phase(deltas, touched), (self.free, self.contact), strict=True):
+                if not math.isnan(mean):
+                    means.append(mean)
 
     def means(self) -> tuple[float, float]:
         """The mean over the finished episodes of each one's mean delta in free space and in contact, deg."""

@@ -1,16 +1,20 @@
 """Every task id through the agents: its scripted policies in pps-eval, and a short PPO run through
 pps-train (its config file) that pps-eval then plays."""
 
+import math
+
 import gymnasium as gym
+import numpy as np
 import pytest
 import yaml
 from pps_agents.evaluation.cli import main as eval_main
 from pps_agents.ppo.config import config_env_id
 from pps_agents.ppo.train import main as train_main
 from pps_agents.resources import package_path
-from pps_agents.tasks import TASKS, task
+from pps_agents.tasks import TASKS, has_touched, shape_by_phase, task
 
 import pps_gym
+from pps_gym.envs.thresholds import CONTACT_FORCE
 
 ENV_IDS = sorted(pps_gym.ENVIRONMENTS)
 
@@ -113,3 +117,14 @@ def test_a_trained_policy_is_evaluated_in_the_env_it_was_trained_in(tmp_path):
     _close_cached()
     merged = merge_env_kwargs({"randomisation": {"friction": [0.1, 0.2]}}, {"randomisation": {"hole_tilt": 0.0}})
     assert merged == {"randomisation": {"friction": [0.1, 0.2], "hole_tilt": 0.0}}
+
+
+def test_the_contact_phase_starts_at_the_contact_force_threshold_and_splits_the_shape_means():
+    assert has_touched({"peak_contact_force": CONTACT_FORCE})
+    assert not has_touched({"peak_contact_force": 0.99 * CONTACT_FORCE})
+    assert not has_touched({})  # a task that reports no contact force never touches
+    deltas = np.radians([60.0, 40.0, 10.0, 2.0])
+    free, contact = shape_by_phase(deltas, np.array([False, False, True, True]))
+    assert math.isclose(free, 50.0) and math.isclose(contact, 6.0)
+    never = shape_by_phase(deltas, np.zeros(4, dtype=bool))
+    assert math.isclose(never[0], 28.0) and math.isnan(never[1])
