@@ -81,6 +81,21 @@ class TaskEvalCallback(EvalCallback):
         self._forces: list[float] = []
         self._shapes = _EpisodeShapes()
 
+    def _on_training_start(self) -> None:
+        super()._on_training_start()
+        if self.log_csv.exists():
+            self._continue_log()
+
+    def _continue_log(self) -> None:
+        """A resumed run's log keeps the evaluations up to its checkpoint (those after it are done again) and
+        takes the current columns; a column that a log written by an older version lacks is NaN."""
+        with open(self.log_csv, newline="") as fh:
+            rows = [row for row in csv.DictReader(fh) if int(row["timesteps"]) <= self.num_timesteps]
+        with open(self.log_csv, "w", newline="") as fh:
+            writer = csv.writer(fh)
+            writer.writerow(EVAL_LOG_COLUMNS)
+            writer.writerows([row.get(column) or "nan" for column in EVAL_LOG_COLUMNS] for row in rows)
+
     def _log_success_callback(self, locals_: dict[str, Any], globals_: dict[str, Any]) -> None:
         super()._log_success_callback(locals_, globals_)
         info = locals_["info"]

@@ -8,6 +8,7 @@ import yaml
 from pps_agents.evaluation.cli import main as eval_main
 from pps_agents.evaluation.report import summary, wilson_interval
 from pps_agents.evaluation.rollouts import evaluate
+from pps_agents.ppo.callbacks import EVAL_LOG_COLUMNS
 from pps_agents.ppo.config import (
     DEFAULT_CONFIG,
     apply_overrides,
@@ -50,9 +51,16 @@ def test_train_resume_evaluate_end_to_end(tmp_path):
     free = np.atleast_1d(log["mean_delta_free"])
     assert np.all((free > 0.0) & (free <= 90.0))  # every episode starts in free space
 
+    # as an older version wrote it (no shape columns), with an evaluation after the checkpoint resumed from
+    old_columns = "timesteps,mean_reward,success_rate,mean_peak_contact_force,eval_seconds"
+    old_rows = [",".join(row.split(",")[:5]) for row in (run / "eval_log.csv").read_text().split()[1:]]
+    (run / "eval_log.csv").write_text("\n".join([old_columns, *old_rows, "99999,1.0,1.0,5.0,0.1"]) + "\n")
     resumed = apply_overrides(cfg, ["n_timesteps=1536"])
     train(resumed, run, 1, resume=True, progress_bar=False)
     assert latest_checkpoint(run)[0].name == "ppo_1536_steps.zip"
+    log = np.genfromtxt(run / "eval_log.csv", delimiter=",", names=True)
+    assert log.dtype.names == EVAL_LOG_COLUMNS and list(log["timesteps"]) == [512, 1024, 1536]
+    assert np.isnan(log["mean_delta_free"][:2]).all() and np.isfinite(log["mean_delta_free"][2])
 
     rows = evaluate("PPS-Insert-v0", ["stiff", str(run)], episodes=2, seed=123, workers=1)
     assert [r["policy"] for r in rows] == ["stiff", "stiff", str(run), str(run)]
