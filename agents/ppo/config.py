@@ -618,11 +618,35 @@ class Recipe:
         """The recipe as resolved configs, stage by stage (what a staged run records)."""
         return {"stages": [{"name": s.name, "config": s.config.as_dict()} for s in self.stages]}
 
+    def difference(self, other: Recipe) -> str | None:
+        """The first difference between this recipe and ``other`` in words (a stage's name or a resolved
+        config key, dotted, with both values), or None when they train the same."""
+        if self.names != other.names:
+            return f"the stages are {self.names} here, {other.names} there"
+        for mine, theirs in zip(self.stages, other.stages, strict=True):
+            here, there = _flatten(mine.config.as_dict()), _flatten(theirs.config.as_dict())
+            for key in sorted(set(here) | set(there)):
+                value, other_value = here.get(key, "unset"), there.get(key, "unset")
+                if value != other_value:
+                    return f"stage {mine.name!r} has {key}={value!r} here, {other_value!r} there"
+        return None
+
     @classmethod
     def from_dict(cls, data: Mapping[str, Any], env_id: str) -> Recipe:
         """The staged recipe :meth:`as_dict` wrote."""
         stages = tuple(Stage(s["name"], TrainConfig.parse(s["config"], env_id)) for s in data["stages"])
         return cls(env_id, stages, staged=True)
+
+
+def _flatten(data: Mapping[str, Any], prefix: str = "") -> dict[str, Any]:
+    """A nested mapping as dotted keys and their values."""
+    flat: dict[str, Any] = {}
+    for key, value in data.items():
+        if isinstance(value, Mapping) and value:
+            flat.update(_flatten(value, f"{prefix}{key}."))
+        else:
+            flat[f"{prefix}{key}"] = value
+    return flat
 
 
 def _check_stage_follows(before: Stage, after: Stage, env_id: str) -> None:

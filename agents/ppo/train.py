@@ -87,7 +87,17 @@ from .residual import ResidualWrapper
 from .trained import legacy_policy_class
 from .vec_env import PinnedSubprocVecEnv, default_workers, learner_threads
 
-__all__ = ["TrainingRun", "check_init_from", "prepare", "learn", "train", "train_recipe", "stage_folder", "main"]
+__all__ = [
+    "TrainingRun",
+    "check_init_from",
+    "prepare",
+    "learn",
+    "recipe_of_run",
+    "train",
+    "train_recipe",
+    "stage_folder",
+    "main",
+]
 
 #: model attributes left out of a saved model.zip: where this machine keeps the run's TensorBoard logs (a resumed
 #: run sets it again), so that a shipped model names no machine's path
@@ -520,7 +530,7 @@ def train_recipe(
     return run / MODEL
 
 
-def _recipe_of_run(run: Path) -> tuple[Recipe, int]:
+def recipe_of_run(run: Path) -> tuple[Recipe, int]:
     """The recipe and seed of a run folder, from its ``recipe.yaml`` (staged) or ``config.yaml``."""
     if (run / RECIPE_RECORD).exists():
         record = _read_recipe_record(run)
@@ -546,7 +556,7 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     try:
         if args.resume:
-            recipe, seed = _recipe_of_run(args.resume)
+            recipe, seed = recipe_of_run(args.resume)
             run = args.resume
         else:
             recipe, seed = load_recipe(args.config), args.seed

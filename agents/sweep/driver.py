@@ -41,9 +41,9 @@ from pps_gym.envs.config_io import load_mapping
 from ..evaluation.rollouts import evaluate, write_episodes
 from ..ppo.config import Recipe, config_env_id, load_recipe
 from ..ppo.pretrain import DEMO_SEED
-from ..ppo.train import train_recipe
+from ..ppo.train import recipe_of_run, train_recipe
 from ..resources import package_path
-from ..runs import EVAL_LOG, FINAL_EVAL, RECIPE_RECORD, TRIAL_RECORD, checkpoints, robot_env_kwargs
+from ..runs import CONFIG, EVAL_LOG, FINAL_EVAL, RECIPE_RECORD, TRIAL_RECORD, checkpoints, robot_env_kwargs
 from ..tasks import task
 from ..tuning import add_tune_arguments, new_or_restored, ray_session, run_config
 from .records import restore_records, save_records
@@ -119,14 +119,23 @@ def _int(name: str, value: Any, low: int, high: int) -> int:
     return value
 
 
+def _base_config(sweep: Path, base: Path) -> Path:
+    """A sweep's ``base_config``: a path, absolute or relative to the sweep file (or, as before, to the
+    working directory), or the name of one of the package's configs."""
+    candidates = [base] if base.is_absolute() else [sweep.parent / base, base, package_path("configs", str(base))]
+    for candidate in candidates:
+        if candidate.exists():
+            return candidate
+    raise ValueError(
+        f"base_config {str(base)!r} is neither a file (beside the sweep file or from here) nor one of the "
+        "package's configs"
+    )
+
+
 def load_sweep(path: str | Path) -> SweepSpec:
     """Read and validate a sweep file; errors name the key and what is allowed."""
     data = load_mapping(path, _KEYS, required=("base_config", "seeds"))
-    base = Path(data["base_config"])
-    if not base.is_absolute() and not base.exists():
-        base = package_path("configs", str(base))
-    if not base.exists():
-        raise ValueError(f"base_config {data['base_config']!r} is neither a file nor one of the package's configs")
+    base = _base_config(Path(path), Path(data["base_config"]))
     seeds = data["seeds"]
     if not isinstance(seeds, list) or not seeds or len(set(seeds)) != len(seeds):
         raise ValueError(f"seeds must be a non-empty list of distinct integers, got {seeds!r}")
@@ -218,6 +227,38 @@ def check_seeds_disjoint(spec: SweepSpec) -> None:
             )
 
 
+def trial_folder(out: Path, configuration: str, seed: int) -> Path:
+    """The run folder of the trial of ``configuration`` (its label) with training seed ``seed``."""
+    return Path(out) / "runs" / f"{slug(configuration)}_s{seed}"
+
+
+def check_kept_trial(run: Path, recipe: Recipe, seed: int) -> None:
+    """A finished trial's folder (e.g. restored from kept records) must hold a run of the recipe and seed the
+    sweep trains now; otherwise ``ValueError`` names the first difference, so that no result of another
+    config is reported as this one's."""
+    if not ((run / RECIPE_RECORD).exists() or (run / CONFIG).exists()):
+        return
+    kept, kept_seed = recipe_of_run(run)
+    difference = f"training seed {kept_seed} there, {seed} here" if kept_seed != seed else recipe.difference(kept)
+    if difference is not None:
+        raise ValueError(
+            f"the finished trial {run} was trained with another config than the sweep's ({difference}): move it "
+            "(or its kept records) out of the way, or choose another --out and --records"
+        )
+
+
+def check_kept_trials(spec: SweepSpec, out: Path) -> None:
+    """:func:`check_kept_trial` for every finished trial of the sweep's variants and grid (a random search's
+    trials are checked as they start)."""
+    for variant, overrides in spec.variants.items():
+        for combo in itertools.product(*spec.grid.values()):
+            searched = dict(zip(spec.grid, combo, strict=True))
+            for seed in spec.seeds:
+                run = trial_folder(out, label(variant, searched), seed)
+                if (run / FINAL_EVAL).exists():
+                    check_kept_trial(run, trial_config(spec, overrides, searched), seed)
+
+
 def _report_evaluation(record: Any) -> None:
     from ray import tune
 
@@ -233,9 +274,11 @@ def run_trial(config: dict[str, Any], spec: dict[str, Any], out: str) -> None:
     sweep = _spec_from_dict(spec)
     searched = dict(config.get("grid", {}), **config.get("random", {}))
     name = label(config["variant"], searched)
-    run = Path(out) / "runs" / f"{slug(name)}_s{config['seed']}"
+    run = trial_folder(Path(out), name, config["seed"])
     recipe = trial_config(sweep, sweep.variants[config["variant"]], searched)
     final = run / FINAL_EVAL
+    if final.exists():
+        check_kept_trial(run, recipe, config["seed"])
     run.mkdir(parents=True, exist_ok=True)
     (run / TRIAL_RECORD).write_text(yaml.safe_dump({"configuration": name, "seed": config["seed"]}))
     if not final.exists():
@@ -360,6 +403,7 @@ def main(argv: list[str] | None = None) -> int:
         restored = restore_records(args.records, args.out.resolve())
         print(f"restored {len(restored)} finished trial(s) from {args.records}: {', '.join(restored) or 'none'}")
     try:
+        check_kept_trials(spec, args.out.resolve())
         results = run_sweep(spec, args.out, args.address, args.resume)
     except ValueError as exc:
         parser.error(str(exc))

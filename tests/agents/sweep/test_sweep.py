@@ -16,7 +16,15 @@ from pathlib import Path
 
 import pytest
 import yaml
-from pps_agents.sweep.driver import load_sweep, run_sweep, run_trial, trained_robot, trial_config, unfinished_trials
+from pps_agents.sweep.driver import (
+    check_kept_trials,
+    load_sweep,
+    run_sweep,
+    run_trial,
+    trained_robot,
+    trial_config,
+    unfinished_trials,
+)
 from pps_agents.sweep.records import restore_records, save_records
 from pps_agents.sweep.report import write_summary
 from pps_agents.tasks import task
@@ -33,6 +41,7 @@ TINY = REPO / "configs" / "sweeps" / "tiny.yaml"
         ({"evaluation": {"episodes": 10, "seed": 900_000}}, "overlap the training evaluation seeds"),
         ({"baseline": "nope"}, r"baseline 'nope' is not one of the configurations \['default'\]"),
         ({"cpus_per_trial": 0}, r"cpus_per_trial must be an integer in \[1, 1024\]"),
+        ({"base_config": "nope.yaml"}, r"base_config 'nope.yaml' is neither a file"),
         ({"grid": {"hyperparameters.learning_rate": [2.0]}}, r"learning_rate must be a number in \(0, 1\]"),
         ({"random": {"x": {"normal": [0, 1]}}}, "random.x must be one of"),
         ({"variants": {"a": {}, "b": {"env_kwargs.design": {"gamma": 1.2}}}}, "must train on one robot"),
@@ -44,6 +53,15 @@ def test_bad_sweep_files_name_the_key(tmp_path, change, match):
     path.write_text(yaml.safe_dump(data))
     with pytest.raises(ValueError, match=match):
         load_sweep(path)
+
+
+def test_a_base_config_beside_the_sweep_file_is_found_from_anywhere(tmp_path, monkeypatch):
+    study = tmp_path / "study"
+    study.mkdir()
+    shutil.copyfile(REPO / "configs" / "ppo_insert.yaml", study / "mine.yaml")
+    (study / "sweep.yaml").write_text(yaml.safe_dump({**yaml.safe_load(TINY.read_text()), "base_config": "mine.yaml"}))
+    monkeypatch.chdir(tmp_path)
+    assert Path(load_sweep(study / "sweep.yaml").base_config) == study / "mine.yaml"
 
 
 def test_a_sweeps_robot_is_the_design_its_variants_train_on(tmp_path):
@@ -109,6 +127,11 @@ def test_embedded_sweep_retries_a_failed_trial_reports_resumes_and_summarises(tm
     assert save_records(out, kept) == ["default_s0", "default_s1"]
     assert not list(kept.rglob("*.zip")) and (kept / "summary.md").exists()
     assert restore_records(kept, elsewhere) == ["default_s0", "default_s1"]
+    check_kept_trials(spec, elsewhere)
+    changed = replace(spec, variants={"default": {"hyperparameters.learning_rate": 5e-4}})
+    lr = trial_config(spec, {}, {}).stages[0].config.hyperparameters["learning_rate"]
+    with pytest.raises(ValueError, match=rf"hyperparameters.learning_rate=0.0005 here, {lr!r} there"):
+        check_kept_trials(changed, elsewhere)  # another config's records are not reported as this one's
     moved = run_sweep(spec, elsewhere)
     assert not moved.errors and all(r.metrics["phase"] == "final" for r in moved)
     assert not list((elsewhere / "runs").rglob("model.zip"))  # the kept trials trained nothing
