@@ -477,6 +477,27 @@ def _publish(run: Path, last: Path) -> None:
         (run / INIT_RECORD).write_text(yaml.safe_dump(record, sort_keys=False))
 
 
+class _StageClock:
+    """A stage's wall time in its ``recipe.yaml`` entry (``seconds``, over every resume), also written at each
+    of its evaluations, so that a trial killed from outside (as a stopped sweep's is) keeps the time up to its
+    last evaluation, which is also where its checkpoints are."""
+
+    def __init__(
+        self, run: Path, record: dict[str, Any], entry: dict[str, Any], on_evaluation: Callable[[Any], None] | None
+    ) -> None:
+        self.run, self.record, self.entry, self.on_evaluation = run, record, entry, on_evaluation
+        self.before, self.t0 = float(entry.get("seconds", 0.0)), time.perf_counter()
+
+    def stop(self) -> None:
+        self.entry["seconds"] = round(self.before + time.perf_counter() - self.t0, 1)
+        _write_recipe_record(self.run, self.record)
+
+    def evaluated(self, evaluation: Any) -> None:
+        self.stop()
+        if self.on_evaluation is not None:
+            self.on_evaluation(evaluation)
+
+
 def _train_stage(
     cfg: TrainConfig, folder: Path, seed: int, progress_bar: bool, on_evaluation: Callable[[Any], None] | None
 ) -> bool:
@@ -516,9 +537,9 @@ def train_recipe(
         folder = run / entry["folder"]
         cfg = stage.config if previous is None else replace(stage.config, init_from=str(previous))
         if not entry.get("finished"):
-            t0 = time.perf_counter()
-            finished = _train_stage(cfg, folder, seed, progress_bar, on_evaluation)
-            entry["seconds"] = round(entry.get("seconds", 0.0) + time.perf_counter() - t0, 1)
+            clock = _StageClock(run, record, entry, on_evaluation)
+            finished = _train_stage(cfg, folder, seed, progress_bar, clock.evaluated)
+            clock.stop()
             entry["finished"] = finished
             entry["env_steps"] = source_env_steps(str(folder))
             _write_recipe_record(run, record)

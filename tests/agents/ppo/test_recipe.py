@@ -1,6 +1,7 @@
 """Staged recipes: the shipped recipe's stages, what a stage may change, and a staged run end to end
 (stage folders, the recipe record, the published policy, resuming, the sweep's trial of a recipe)."""
 
+import dataclasses
 import textwrap
 
 import pytest
@@ -36,7 +37,10 @@ def test_the_shipped_recipe_is_its_three_fine_tunes_within_the_budget():
     recipe = load_recipe(SHIPPED_RECIPE)
     assert recipe.staged and recipe.names == ["warm_start", "friction", "patient_critic"]
     first, friction, critic = (s.config for s in recipe.stages)
-    assert first == load_train_config(DEFAULT_CONFIG)  # the first stage is the Insert config as it is
+    prices = {"reward_weights": {"free_shape": 0.1, "peak": 8.0}}
+    insert = load_train_config(DEFAULT_CONFIG)
+    assert first == dataclasses.replace(insert, env_kwargs=prices)  # the Insert config with both prices
+    assert all(s.config.env_kwargs["reward_weights"] == prices["reward_weights"] for s in recipe.stages)  # inherited
     assert first.pretrain is not None and friction.pretrain is None and critic.pretrain is None
     assert all(s.config.init_from is None for s in recipe.stages)  # the runner names the stage before
     assert friction.env_kwargs["randomisation"] == {"friction": [0.2, 1.0]}
@@ -144,6 +148,27 @@ def test_an_interrupted_stage_stops_the_recipe_and_resume_goes_on_from_it(tmp_pa
     assert train_main(["--resume", str(run), "--no-progress"]) == 0
     record = yaml.safe_load((run / "recipe.yaml").read_text())
     assert [s["finished"] for s in record["stages"]] == [True, True] and (run / "model.zip").exists()
+
+
+class Killed(Exception):
+    """What stops a trial from outside, past every handler of the run (a stopped sweep kills its actors)."""
+
+
+def test_a_stage_killed_from_outside_keeps_its_wall_time_up_to_its_last_evaluation(tmp_path):
+    recipe = _tiny_recipe(tmp_path)
+    run = tmp_path / "run"
+
+    def killed_in_the_second_stage(evaluation):
+        if (run / "stages" / "2_friction" / "eval_log.csv").exists():
+            raise Killed
+
+    with pytest.raises(Killed):
+        train_recipe(recipe, run, 0, progress_bar=False, on_evaluation=killed_in_the_second_stage)
+    first, second = yaml.safe_load((run / "recipe.yaml").read_text())["stages"]
+    assert first["finished"] and not second.get("finished") and second["seconds"] > 0
+    train_recipe(recipe, run, 0, resume=True, progress_bar=False)
+    resumed = yaml.safe_load((run / "recipe.yaml").read_text())["stages"][1]
+    assert resumed["finished"] and resumed["seconds"] > second["seconds"]  # the time before the kill is kept
 
 
 def test_a_sweep_over_a_staged_recipe_keeps_its_stages_budgets(tmp_path):
