@@ -30,6 +30,7 @@ PPS-Insert-v0:
       - 1.0
     reward_weights:
       peak: 8.0
+      free_shape: 0.1
     critic_observation: true
   vec_env: pinned
   eval_freq: 50000

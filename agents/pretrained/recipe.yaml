@@ -28,7 +28,10 @@ stages:
       ent_coef: 0.0
       max_grad_norm: 0.5
       target_kl: 0.02
-    env_kwargs: {}
+    env_kwargs:
+      reward_weights:
+        free_shape: 0.1
+        peak: 8.0
     vec_env: pinned
     eval_freq: 50000
     eval_episodes: 20
@@ -47,7 +50,7 @@ stages:
     curriculum: null
     residual: null
     critic_warmup: null
-  seconds: 2635.9
+  seconds: 1618.6
   finished: true
   env_steps: 1001643
 - name: friction
@@ -82,6 +85,9 @@ stages:
         friction:
         - 0.2
         - 1.0
+      reward_weights:
+        free_shape: 0.1
+        peak: 8.0
     vec_env: pinned
     eval_freq: 50000
     eval_episodes: 20
@@ -96,7 +102,7 @@ stages:
     curriculum: null
     residual: null
     critic_warmup: null
-  seconds: 841.4
+  seconds: 864.0
   finished: true
   env_steps: 1503403
 - name: patient_critic
@@ -133,6 +139,7 @@ stages:
         - 1.0
       reward_weights:
         peak: 8.0
+        free_shape: 0.1
       critic_observation: true
     vec_env: pinned
     eval_freq: 50000
@@ -148,6 +155,6 @@ stages:
     curriculum: null
     residual: null
     critic_warmup: 50000
-  seconds: 823.6
+  seconds: 864.0
   finished: true
   env_steps: 1953963

@@ -125,7 +125,7 @@ def _base_config(sweep: Path, base: Path) -> Path:
     candidates = [base] if base.is_absolute() else [sweep.parent / base, base, package_path("configs", str(base))]
     for candidate in candidates:
         if candidate.exists():
-            return candidate
+            return candidate.resolve()  # trials run in other working directories
     raise ValueError(
         f"base_config {str(base)!r} is neither a file (beside the sweep file or from here) nor one of the "
         "package's configs"

@@ -61,7 +61,8 @@ def test_a_base_config_beside_the_sweep_file_is_found_from_anywhere(tmp_path, mo
     shutil.copyfile(REPO / "configs" / "ppo_insert.yaml", study / "mine.yaml")
     (study / "sweep.yaml").write_text(yaml.safe_dump({**yaml.safe_load(TINY.read_text()), "base_config": "mine.yaml"}))
     monkeypatch.chdir(tmp_path)
-    assert Path(load_sweep(study / "sweep.yaml").base_config) == study / "mine.yaml"
+    base = Path(load_sweep(Path("study") / "sweep.yaml").base_config)
+    assert base.is_absolute() and base == (study / "mine.yaml").resolve()  # trials run elsewhere
 
 
 def test_a_sweeps_robot_is_the_design_its_variants_train_on(tmp_path):
@@ -128,8 +129,8 @@ def test_embedded_sweep_retries_a_failed_trial_reports_resumes_and_summarises(tm
     assert not list(kept.rglob("*.zip")) and (kept / "summary.md").exists()
     assert restore_records(kept, elsewhere) == ["default_s0", "default_s1"]
     check_kept_trials(spec, elsewhere)
-    changed = replace(spec, variants={"default": {"hyperparameters.learning_rate": 5e-4}})
-    lr = trial_config(spec, {}, {}).stages[0].config.hyperparameters["learning_rate"]
+    changed = replace(spec, variants={"default": {**spec.variants["default"], "hyperparameters.learning_rate": 5e-4}})
+    lr = trial_config(spec, spec.variants["default"], {}).stages[0].config.hyperparameters["learning_rate"]
     with pytest.raises(ValueError, match=rf"hyperparameters.learning_rate=0.0005 here, {lr!r} there"):
         check_kept_trials(changed, elsewhere)  # another config's records are not reported as this one's
     moved = run_sweep(spec, elsewhere)

@@ -1,2 +1,0 @@
-configuration: free_shape_and_peak
-seed: 1
