@@ -43,17 +43,30 @@ def test_the_suffix_names_a_trained_policy_only():
         env.close()
 
 
+def _state_with_both_kinds(env, policy: TrainedPolicy, std: np.ndarray, seed: int = 5):
+    """The first state of a seeded episode, acted deterministically, where the policy's mean is beyond a bound
+    in some dimension and far inside the action space in another; with its mean action."""
+    obs, _ = env.reset(seed=seed)
+    start_episode(policy, obs, seed)
+    for _ in range(env.spec.max_episode_steps):
+        mean = policy(obs)  # SB3's deterministic action, clipped
+        if (np.abs(mean) == 1.0).any() and (np.abs(mean) + 3 * std < 1).any():
+            return obs, mean
+        obs, _, terminated, truncated, _ = env.step(mean)
+        if terminated or truncated:
+            break
+    pytest.fail(f"no state of episode {seed} has the mean both at a bound and inside the action space")
+
+
 def test_samples_follow_the_policys_gaussian_clipped_to_the_action_space(env):
     policy = TrainedPolicy(find_run("pretrained"), env, stochastic=True)
-    obs, _ = env.reset(seed=5)
-    mean = TrainedPolicy(find_run("pretrained"), env)(obs)  # SB3's deterministic action, clipped
     std = policy.model.policy.log_std.exp().detach().numpy()
+    obs, mean = _state_with_both_kinds(env, TrainedPolicy(find_run("pretrained"), env), std)
     samples = np.array([policy(obs) for _ in range(2000)])
     assert samples.shape == (2000, 4) and samples.dtype == np.float32
     assert np.all(np.abs(samples) <= 1.0)
     inside = np.abs(mean) + 3 * std < 1  # dimensions that the clipping hardly reaches (0.1 % of samples)
     bound = np.abs(mean) == 1.0  # dimensions whose mean is beyond a bound (clipped to it)
-    assert inside.any() and bound.any(), (mean, std)  # this state has both kinds
     np.testing.assert_allclose(samples.mean(axis=0)[inside], mean[inside], atol=4 * std.max() / np.sqrt(2000))
     np.testing.assert_allclose(samples.std(axis=0)[inside], std[inside], rtol=0.1)
     assert np.all(np.mean(samples[:, bound] == mean[bound], axis=0) > 0.5)  # most samples clipped to the bound
