@@ -8,6 +8,8 @@ start, so that PPO's collection and updates dominate) and a short final evaluati
 
 from __future__ import annotations
 
+import contextlib
+import io
 import tempfile
 import time
 from dataclasses import replace
@@ -44,7 +46,8 @@ def sweep_seconds(concurrent: bool) -> float:
         try:
             tuner = _tuner(spec, Path(tmp), resume=False, trainable=run_trial)
             start = time.perf_counter()
-            results = tuner.fit()
+            with contextlib.redirect_stdout(io.StringIO()):  # Tune's progress tables stay out of the report
+                results = tuner.fit()
             seconds = time.perf_counter() - start
         finally:
             ray.shutdown()
