@@ -93,14 +93,15 @@ class SweepSpec:
     #: the env's robot kwargs (design, tool_length) every trial trains on, and the scripted policies run on
     robot: dict[str, Any] = field(default_factory=dict)
 
+    def configurations(self) -> list[tuple[str, dict[str, Any]]]:
+        """Each variant's name with each point of the grid (the searched keys and their values; random draws
+        are added per trial)."""
+        points = [dict(zip(self.grid, combo, strict=True)) for combo in itertools.product(*self.grid.values())]
+        return [(name, point) for name in self.variants for point in points]
+
     def labels(self) -> list[str]:
-        """The configurations' labels: variant names, with the grid's values (random draws are added
-        per trial)."""
-        out = []
-        for name in self.variants:
-            for combo in itertools.product(*self.grid.values()):
-                out.append(label(name, dict(zip(self.grid, combo, strict=True))))
-        return out
+        """The configurations' labels: variant names, with the grid's values."""
+        return [label(name, searched) for name, searched in self.configurations()]
 
 
 def label(variant: str, values: dict[str, Any]) -> str:
@@ -250,13 +251,11 @@ def check_kept_trial(run: Path, recipe: Recipe, seed: int) -> None:
 def check_kept_trials(spec: SweepSpec, out: Path) -> None:
     """:func:`check_kept_trial` for every finished trial of the sweep's variants and grid (a random search's
     trials are checked as they start)."""
-    for variant, overrides in spec.variants.items():
-        for combo in itertools.product(*spec.grid.values()):
-            searched = dict(zip(spec.grid, combo, strict=True))
-            for seed in spec.seeds:
-                run = trial_folder(out, label(variant, searched), seed)
-                if (run / FINAL_EVAL).exists():
-                    check_kept_trial(run, trial_config(spec, overrides, searched), seed)
+    for variant, searched in spec.configurations():
+        for seed in spec.seeds:
+            run = trial_folder(out, label(variant, searched), seed)
+            if (run / FINAL_EVAL).exists():
+                check_kept_trial(run, trial_config(spec, spec.variants[variant], searched), seed)
 
 
 def _report_evaluation(record: Any) -> None:
