@@ -78,3 +78,47 @@ def test_the_free_shape_study_tables_come_from_its_committed_episodes(capsys):
     assert "| default_s1 | 200 | 100.0%" in out and "34.5 / 2.9" in out
     # the priced recipe's seed 0 on the held-out block, beside stiff's peak (the 51 % of the README)
     assert "| free_shape_s0 | 200 | 100.0%" in out and "56.7 / 16.1" in out and "| stiff | 200 | 82.0%" in out
+
+
+def _load_script(path: Path):
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location(path.stem, path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_the_two_stage_study_starts_from_a_finished_first_stage_of_the_same_config(tmp_path):
+    """Its runs reuse the shipped recipe's first stage: only a finished one, trained with the same config, is
+    taken, and the new run's record is the two-stage recipe's."""
+    from pps_agents.ppo.train import recipe_of_run
+
+    seed_run = _load_script(EXPERIMENTS / "recipe_two_stages" / "from_first_stage.py").seed_run
+    shipped = load_recipe(EXPERIMENTS.parent / "configs" / "ppo_insert_recipe.yaml")
+    two = load_recipe(EXPERIMENTS / "recipe_two_stages" / "ppo_insert_recipe_two_stages.yaml")
+
+    def source(name: str, first_config: dict, finished: bool = True) -> Path:
+        run = tmp_path / name
+        (run / "stages" / "1_warm_start").mkdir(parents=True)
+        (run / "stages" / "1_warm_start" / "model.zip").write_bytes(b"model")
+        stages = [
+            {"name": s.name, "folder": f"stages/{i}_{s.name}", "config": s.config.as_dict()}
+            for i, s in enumerate(shipped.stages, 1)
+        ]
+        stages[0].update(config=first_config, finished=finished, seconds=12.5, env_steps=1000)
+        (run / "recipe.yaml").write_text(yaml.safe_dump({"env_id": shipped.env_id, "seed": 3, "stages": stages}))
+        return run
+
+    first = shipped.stages[0].config.as_dict()
+    seed_run(source("ok", {**first, "torch_threads": 1}), tmp_path / "new")  # how it ran is not what it trains
+    recipe, seed = recipe_of_run(tmp_path / "new")
+    assert seed == 3 and recipe.difference(two) is None
+    record = yaml.safe_load((tmp_path / "new" / "recipe.yaml").read_text())
+    assert record["stages"][0]["finished"] and record["stages"][0]["seconds"] == 12.5
+    assert not record["stages"][1].get("finished")
+    assert (tmp_path / "new" / "stages" / "1_warm_start" / "model.zip").read_bytes() == b"model"
+    with pytest.raises(ValueError, match="n_timesteps"):
+        seed_run(source("other", {**first, "n_timesteps": 5}), tmp_path / "new2")
+    with pytest.raises(ValueError, match="not finished"):
+        seed_run(source("unfinished", first, finished=False), tmp_path / "new3")
