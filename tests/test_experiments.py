@@ -13,6 +13,15 @@ EXPERIMENTS = Path(__file__).resolve().parents[1] / "experiments"
 YAMLS = sorted(p for p in EXPERIMENTS.rglob("*.yaml") if "results" not in p.relative_to(EXPERIMENTS).parts)
 
 
+def _load_script(path: Path):
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location(path.stem, path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
 def test_there_are_studies():
     assert (EXPERIMENTS / "README.md").exists() and YAMLS
 
@@ -30,11 +39,7 @@ def test_every_config_and_sweep_of_a_study_loads(path):
 
 
 def test_the_pooled_judgement_runs_on_its_committed_episodes(capsys):
-    import importlib.util
-
-    spec = importlib.util.spec_from_file_location("pooled", EXPERIMENTS / "shipped_evaluations" / "pooled.py")
-    pooled = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(pooled)
+    pooled = _load_script(EXPERIMENTS / "shipped_evaluations" / "pooled.py")
     pooled.main(["--results", "critic", "--blocks", "5300000", "5400000", "5500000"])
     out = capsys.readouterr().out
     committed = (EXPERIMENTS / "shipped_evaluations/results/critic_5300000/pooled.txt").read_text()
@@ -64,12 +69,7 @@ def test_the_sweeps_of_the_60_deg_config_still_start_at_60_deg():
 
 
 def test_the_free_shape_study_tables_come_from_its_committed_episodes(capsys):
-    import importlib.util
-
-    path = EXPERIMENTS / "recipe_free_shape" / "tables.py"
-    spec = importlib.util.spec_from_file_location("free_shape_tables", path)
-    tables = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(tables)
+    tables = _load_script(EXPERIMENTS / "recipe_free_shape" / "tables.py")
     tables.main([])
     out = capsys.readouterr().out
     # seed 1's free-space delta at each stage, then with the last stage priced (the README's figures)
@@ -80,19 +80,10 @@ def test_the_free_shape_study_tables_come_from_its_committed_episodes(capsys):
     assert "| free_shape_s0 | 200 | 100.0%" in out and "56.7 / 16.1" in out and "| stiff | 200 | 82.0%" in out
 
 
-def _load_script(path: Path):
-    import importlib.util
-
-    spec = importlib.util.spec_from_file_location(path.stem, path)
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
-
-
 def test_the_two_stage_study_starts_from_a_finished_first_stage_of_the_same_config(tmp_path):
     """Its runs reuse the shipped recipe's first stage: only a finished one, trained with the same config, is
     taken, and the new run's record is the two-stage recipe's."""
-    from pps_agents.ppo.train import recipe_of_run
+    from pps_agents.ppo.train import recipe_of_run, stage_folder
 
     seed_run = _load_script(EXPERIMENTS / "recipe_two_stages" / "from_first_stage.py").seed_run
     shipped = load_recipe(EXPERIMENTS.parent / "configs" / "ppo_insert_recipe.yaml")
@@ -100,10 +91,10 @@ def test_the_two_stage_study_starts_from_a_finished_first_stage_of_the_same_conf
 
     def source(name: str, first_config: dict, finished: bool = True) -> Path:
         run = tmp_path / name
-        (run / "stages" / "1_warm_start").mkdir(parents=True)
-        (run / "stages" / "1_warm_start" / "model.zip").write_bytes(b"model")
+        stage_folder(run, 1, "warm_start").mkdir(parents=True)
+        (stage_folder(run, 1, "warm_start") / "model.zip").write_bytes(b"model")
         stages = [
-            {"name": s.name, "folder": f"stages/{i}_{s.name}", "config": s.config.as_dict()}
+            {"name": s.name, "folder": str(stage_folder(Path(), i, s.name)), "config": s.config.as_dict()}
             for i, s in enumerate(shipped.stages, 1)
         ]
         stages[0].update(config=first_config, finished=finished, seconds=12.5, env_steps=1000)
@@ -117,7 +108,7 @@ def test_the_two_stage_study_starts_from_a_finished_first_stage_of_the_same_conf
     record = yaml.safe_load((tmp_path / "new" / "recipe.yaml").read_text())
     assert record["stages"][0]["finished"] and record["stages"][0]["seconds"] == 12.5
     assert not record["stages"][1].get("finished")
-    assert (tmp_path / "new" / "stages" / "1_warm_start" / "model.zip").read_bytes() == b"model"
+    assert (stage_folder(tmp_path / "new", 1, "warm_start") / "model.zip").read_bytes() == b"model"
     with pytest.raises(ValueError, match="n_timesteps"):
         seed_run(source("other", {**first, "n_timesteps": 5}), tmp_path / "new2")
     with pytest.raises(ValueError, match="not finished"):

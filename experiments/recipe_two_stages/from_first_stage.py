@@ -16,7 +16,7 @@ from pathlib import Path
 
 import yaml
 from pps_agents.ppo.config import load_recipe
-from pps_agents.ppo.train import recipe_of_run
+from pps_agents.ppo.train import recipe_of_run, stage_folder
 from pps_agents.runs import RECIPE_RECORD
 
 RECIPE = Path(__file__).with_name("ppo_insert_recipe_two_stages.yaml")
@@ -40,7 +40,7 @@ def seed_run(source: Path, dest: Path) -> None:
     if dest.exists():
         raise ValueError(f"{dest} exists already")
     stages = [{**first, "config": mine}] + [
-        {"name": s.name, "folder": f"stages/{i}_{s.name}", "config": s.config.as_dict()}
+        {"name": s.name, "folder": str(stage_folder(Path(), i, s.name)), "config": s.config.as_dict()}
         for i, s in enumerate(recipe.stages[1:], 2)
     ]
     shutil.copytree(source / first["folder"], dest / first["folder"], ignore=shutil.ignore_patterns("checkpoints"))
