@@ -113,3 +113,47 @@ def test_the_two_stage_study_starts_from_a_finished_first_stage_of_the_same_conf
         seed_run(source("other", {**first, "n_timesteps": 5}), tmp_path / "new2")
     with pytest.raises(ValueError, match="not finished"):
         seed_run(source("unfinished", first, finished=False), tmp_path / "new3")
+
+
+def test_the_short_first_stage_starts_from_a_checkpoint_of_the_shipped_first_stage(tmp_path):
+    """A candidate with a shorter first stage starts from that stage's checkpoint: the checkpoint and the training
+    evaluations up to it are kept, nothing trained after it, and the stage is left for pps-train --resume to end."""
+    from pps_agents.ppo.train import recipe_of_run, stage_folder
+    from pps_agents.runs import checkpoints, demo_steps
+
+    script = _load_script(EXPERIMENTS / "recipe_two_stages" / "from_first_stage.py")
+    shipped = load_recipe(EXPERIMENTS.parent / "configs" / "ppo_insert_recipe.yaml")
+    short_file = EXPERIMENTS / "recipe_two_stages" / "ppo_insert_recipe_short_first_stage.yaml"
+    short = load_recipe(short_file)
+    source = tmp_path / "shipped"
+    first = stage_folder(source, 1, "warm_start")
+    (first / "checkpoints").mkdir(parents=True)
+    for steps in (250, 500):
+        (first / "checkpoints" / f"ppo_{steps}_steps.zip").write_bytes(b"model %d" % steps)
+        (first / "checkpoints" / f"ppo_vecnormalize_{steps}_steps.pkl").write_bytes(b"stats %d" % steps)
+    (first / "model.zip").write_bytes(b"the 1 M policy")
+    (first / "pretrain.yaml").write_text("demo_steps: 20\n")
+    (first / "eval_log.csv").write_text("timesteps,success_rate\n250,0.5\n500,0.9\n750,1.0\n")
+    stages = [
+        {"name": s.name, "folder": str(stage_folder(Path(), i, s.name)), "config": s.config.as_dict()}
+        for i, s in enumerate(shipped.stages, 1)
+    ]
+    stages[0].update(finished=True, seconds=12.5, env_steps=1000)
+    (source / "recipe.yaml").write_text(yaml.safe_dump({"env_id": shipped.env_id, "seed": 4, "stages": stages}))
+
+    script.seed_run(source, tmp_path / "new", short_file, checkpoint=500)
+    recipe, seed = recipe_of_run(tmp_path / "new")
+    assert seed == 4 and recipe.difference(short) is None
+    record = yaml.safe_load((tmp_path / "new" / "recipe.yaml").read_text())
+    assert not record["stages"][0].get("finished") and "seconds" not in record["stages"][0]
+    kept = stage_folder(tmp_path / "new", 1, "warm_start")
+    assert sorted(checkpoints(kept)) == [500] and not (kept / "model.zip").exists()
+    assert (kept / "checkpoints" / "ppo_500_steps.zip").read_bytes() == b"model 500"
+    assert (kept / "eval_log.csv").read_text().split() == ["timesteps,success_rate", "250,0.5", "500,0.9"]
+    assert demo_steps(kept) == 20
+    with pytest.raises(ValueError, match=r"checkpoint must be one of .*\[250, 500\]"):
+        script.seed_run(source, tmp_path / "new2", short_file, checkpoint=400)
+    with pytest.raises(ValueError, match="n_timesteps"):  # without a checkpoint the budgets must agree
+        script.seed_run(source, tmp_path / "new3", short_file)
+    assert not script._budget_free({**stages[0]["config"], "hyperparameters": {"learning_rate": "lin_3e-4"}})
+    assert not script._budget_free({**stages[0]["config"], "curriculum": {"start": 0.0}})
