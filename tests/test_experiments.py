@@ -22,6 +22,21 @@ def _load_script(path: Path):
     return module
 
 
+def _write_shipped_record(run: Path, seed: int, **first_stage) -> dict:
+    """A ``recipe.yaml`` in ``run`` of the shipped recipe trained with ``seed``, its first stage's entry updated
+    with ``first_stage`` (finished, seconds, ...); returns that first entry."""
+    from pps_agents.ppo.train import stage_folder
+
+    shipped = load_recipe(EXPERIMENTS.parent / "configs" / "ppo_insert_recipe.yaml")
+    stages = [
+        {"name": s.name, "folder": str(stage_folder(Path(), i, s.name)), "config": s.config.as_dict()}
+        for i, s in enumerate(shipped.stages, 1)
+    ]
+    stages[0].update(first_stage)
+    (run / "recipe.yaml").write_text(yaml.safe_dump({"env_id": shipped.env_id, "seed": seed, "stages": stages}))
+    return stages[0]
+
+
 def test_there_are_studies():
     assert (EXPERIMENTS / "README.md").exists() and YAMLS
 
@@ -93,12 +108,7 @@ def test_the_two_stage_study_starts_from_a_finished_first_stage_of_the_same_conf
         run = tmp_path / name
         stage_folder(run, 1, "warm_start").mkdir(parents=True)
         (stage_folder(run, 1, "warm_start") / "model.zip").write_bytes(b"model")
-        stages = [
-            {"name": s.name, "folder": str(stage_folder(Path(), i, s.name)), "config": s.config.as_dict()}
-            for i, s in enumerate(shipped.stages, 1)
-        ]
-        stages[0].update(config=first_config, finished=finished, seconds=12.5, env_steps=1000)
-        (run / "recipe.yaml").write_text(yaml.safe_dump({"env_id": shipped.env_id, "seed": 3, "stages": stages}))
+        _write_shipped_record(run, 3, config=first_config, finished=finished, seconds=12.5, env_steps=1000)
         return run
 
     first = shipped.stages[0].config.as_dict()
@@ -122,7 +132,6 @@ def test_the_short_first_stage_starts_from_a_checkpoint_of_the_shipped_first_sta
     from pps_agents.runs import checkpoints, demo_steps
 
     script = _load_script(EXPERIMENTS / "recipe_two_stages" / "from_first_stage.py")
-    shipped = load_recipe(EXPERIMENTS.parent / "configs" / "ppo_insert_recipe.yaml")
     short_file = EXPERIMENTS / "recipe_two_stages" / "ppo_insert_recipe_short_first_stage.yaml"
     short = load_recipe(short_file)
     source = tmp_path / "shipped"
@@ -134,12 +143,7 @@ def test_the_short_first_stage_starts_from_a_checkpoint_of_the_shipped_first_sta
     (first / "model.zip").write_bytes(b"the 1 M policy")
     (first / "pretrain.yaml").write_text("demo_steps: 20\n")
     (first / "eval_log.csv").write_text("timesteps,success_rate\n250,0.5\n500,0.9\n750,1.0\n")
-    stages = [
-        {"name": s.name, "folder": str(stage_folder(Path(), i, s.name)), "config": s.config.as_dict()}
-        for i, s in enumerate(shipped.stages, 1)
-    ]
-    stages[0].update(finished=True, seconds=12.5, env_steps=1000)
-    (source / "recipe.yaml").write_text(yaml.safe_dump({"env_id": shipped.env_id, "seed": 4, "stages": stages}))
+    first_entry = _write_shipped_record(source, 4, finished=True, seconds=12.5, env_steps=1000)
 
     script.seed_run(source, tmp_path / "new", short_file, checkpoint=500)
     recipe, seed = recipe_of_run(tmp_path / "new")
@@ -155,5 +159,5 @@ def test_the_short_first_stage_starts_from_a_checkpoint_of_the_shipped_first_sta
         script.seed_run(source, tmp_path / "new2", short_file, checkpoint=400)
     with pytest.raises(ValueError, match="n_timesteps"):  # without a checkpoint the budgets must agree
         script.seed_run(source, tmp_path / "new3", short_file)
-    assert not script._budget_free({**stages[0]["config"], "hyperparameters": {"learning_rate": "lin_3e-4"}})
-    assert not script._budget_free({**stages[0]["config"], "curriculum": {"start": 0.0}})
+    assert not script._budget_free({**first_entry["config"], "hyperparameters": {"learning_rate": "lin_3e-4"}})
+    assert not script._budget_free({**first_entry["config"], "curriculum": {"start": 0.0}})
