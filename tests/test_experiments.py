@@ -15,9 +15,12 @@ YAMLS = sorted(p for p in EXPERIMENTS.rglob("*.yaml") if "results" not in p.rela
 
 def _load_script(path: Path):
     import importlib.util
+    import sys
 
-    spec = importlib.util.spec_from_file_location(path.stem, path)
+    name = f"experiments.{path.parent.name}.{path.stem}"
+    spec = importlib.util.spec_from_file_location(name, path)
     module = importlib.util.module_from_spec(spec)
+    sys.modules[name] = module  # dataclasses look their module up while the class is made
     spec.loader.exec_module(module)
     return module
 
@@ -161,3 +164,28 @@ def test_the_short_first_stage_starts_from_a_checkpoint_of_the_shipped_first_sta
         script.seed_run(source, tmp_path / "new3", short_file)
     assert not script._budget_free({**first_entry["config"], "hyperparameters": {"learning_rate": "lin_3e-4"}})
     assert not script._budget_free({**first_entry["config"], "curriculum": {"start": 0.0}})
+
+
+def test_the_learned_comparison_of_a_design_with_itself_has_no_gap(tmp_path, capsys):
+    """The comparison script on the task-optimal tilt's committed records against themselves: every gap is zero
+    with an interval around it, a seed beats another as often as it loses, and designs evaluated on other
+    episodes are refused."""
+    learned = _load_script(EXPERIMENTS / "design_study" / "learned.py")
+    records = EXPERIMENTS / "recipe_seeds" / "results"
+    out = tmp_path / "comparison.md"
+    learned.main(["--task-optimal", str(records), "--index-optimal", str(records), "--out", str(out)])
+    text = out.read_text()
+    assert text.startswith("# Learned policies at two designs") and text.endswith(capsys.readouterr().out)
+    assert "| learned (IQM over seeds) | 0.998 [0.995, 1] / 4.97 [4.67, 5.14] | 0.998 [0.995, 1] / 4.97" in text
+    assert "| switch (scripted) | 0.980 [0.950, 0.992] / 12.1 | 0.980 [0.950, 0.992] / 12.1 |" in text
+    assert "| learned | +0.0 [-0.3, +0.3] | +0.00 [-0.32, +0.32] | 0.5 [" in text
+    assert "| stiff (scripted) | +0.0 [+0.0, +0.0] | +0.00 [+0.00, +0.00] | - |" in text
+    assert "IQM trims none" in text
+
+    other = tmp_path / "other"
+    other.mkdir()
+    (other / "trials.csv").write_text((records / "trials.csv").read_text())
+    rows = (records / "scripted_eval.csv").read_text().splitlines()
+    (other / "scripted_eval.csv").write_text("\n".join(rows[:-1]) + "\n")  # one episode fewer
+    with pytest.raises(ValueError, match="different episode seeds"):
+        learned.comparison(learned.load_design("a", records), learned.load_design("b", other))
