@@ -14,18 +14,30 @@ from typing import Any
 import numpy as np
 from stable_baselines3.common.callbacks import BaseCallback, EvalCallback
 
+from pps_gym.envs.robot import SHAPE_ACTION
+
 from ..tasks import has_touched, shape_by_phase
 from .config import Curriculum
 
-__all__ = ["EVAL_LOG_COLUMNS", "CriticWarmup", "Curriculum", "CurriculumCallback", "EvalRecord", "TaskEvalCallback"]
+__all__ = [
+    "EVAL_LOG_COLUMNS",
+    "CriticWarmup",
+    "Curriculum",
+    "CurriculumCallback",
+    "EvalRecord",
+    "TaskEvalCallback",
+    "shape_action_std",
+]
 
 
 @dataclass(frozen=True)
 class EvalRecord:
     """One evaluation during training: env steps, mean episode reward, success rate, mean peak contact
-    force (N) of the evaluation episodes, the wall time the evaluation took (s), and the episodes' mean shape
+    force (N) of the evaluation episodes, the wall time the evaluation took (s), the episodes' mean shape
     delta (deg) before the first contact and from it on (each episode's mean, averaged over the episodes that
-    have such steps; NaN when none has), which shows when a policy learns to switch its shape."""
+    have such steps; NaN when none has), which shows when a policy learns to switch its shape, and the
+    policy's exploration noise on the shape action (the standard deviation of its Gaussian, in action units;
+    NaN for a policy without a state-independent one), which shows whether it still tries other shapes."""
 
     timesteps: int
     mean_reward: float
@@ -34,6 +46,7 @@ class EvalRecord:
     eval_seconds: float
     mean_delta_free: float = float("nan")
     mean_delta_contact: float = float("nan")
+    shape_action_std: float = float("nan")
 
 
 #: Columns of a run's ``eval_log.csv``: the fields of :class:`EvalRecord`.
@@ -63,6 +76,15 @@ class _EpisodeShapes:
         free = float(np.mean(self.free)) if self.free else float("nan")
         contact = float(np.mean(self.contact)) if self.contact else float("nan")
         return free, contact
+
+
+def shape_action_std(policy: Any) -> float:
+    """The standard deviation of ``policy``'s Gaussian on the shape action (``SHAPE_ACTION``), from its
+    ``log_std`` parameter; NaN when it has none (a state-dependent or a deterministic policy)."""
+    log_std = getattr(policy, "log_std", None)
+    if log_std is None or log_std.numel() <= SHAPE_ACTION:
+        return float("nan")
+    return float(log_std.detach()[SHAPE_ACTION].exp())
 
 
 class TaskEvalCallback(EvalCallback):
@@ -118,7 +140,14 @@ class TaskEvalCallback(EvalCallback):
         self.logger.record("eval/mean_peak_contact_force", force)
         free, contact = self._shapes.means()
         record = EvalRecord(
-            self.num_timesteps, float(self.last_mean_reward), success, force, round(seconds, 3), free, contact
+            self.num_timesteps,
+            float(self.last_mean_reward),
+            success,
+            force,
+            round(seconds, 3),
+            free,
+            contact,
+            shape_action_std(self.model.policy),
         )
         new = not self.log_csv.exists()
         with open(self.log_csv, "a", newline="") as fh:

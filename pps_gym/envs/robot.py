@@ -26,6 +26,7 @@ __all__ = [
     "CONTROL_PERIOD",
     "POSE_STEP",
     "SHAPE_RANGE",
+    "SHAPE_ACTION",
     "SHAPE_ACTIONS",
     "SHAPE_SPEED",
     "Health",
@@ -41,6 +42,8 @@ SHAPE_RANGE = (math.radians(2.0), math.radians(90.0))  # rad, reachable by the s
 #: what action 3 means: "rate" moves the shape target by up to SHAPE_SPEED; "target" names the shape to
 #: reach (-1 -> SHAPE_RANGE[0], +1 -> SHAPE_RANGE[1]), approached at up to SHAPE_SPEED
 SHAPE_ACTIONS = ("rate", "target")
+#: Index of the shape action in an action (entries 0-2 move the actuators or the pose)
+SHAPE_ACTION = 3
 POSE_STEP = np.array([0.02, 0.1, 0.1])  # m/s, rad/s, rad/s at action +-1 (pose mode)
 FT_FILTER = 0.5  # first-order low-pass weight of the newest F/T sample per control step
 FT_CLIP = np.array([100.0, 100.0, 100.0, 10.0, 10.0, 10.0])  # N, N m
@@ -215,7 +218,7 @@ class PPSRobot:
         self.l_cmd = np.clip(self.l_cmd, lo + 0.01, hi - 0.01)
         self.sim.set_actuator_targets(self.l_cmd)
         if self.fixed_shape is None:
-            self.delta_cmd = self._shape_command(float(action[3]))
+            self.delta_cmd = self._shape_command(float(action[SHAPE_ACTION]))
             self.sim.set_shape(self.delta_cmd)
 
     def _shape_command(self, a: float) -> float:

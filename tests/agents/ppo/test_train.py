@@ -61,6 +61,13 @@ def test_train_resume_evaluate_end_to_end(tmp_path):
     log = np.genfromtxt(run / "eval_log.csv", delimiter=",", names=True)
     assert log.dtype.names == EVAL_LOG_COLUMNS and list(log["timesteps"]) == [512, 1024, 1536]
     assert np.isnan(log["mean_delta_free"][:2]).all() and np.isfinite(log["mean_delta_free"][2])
+    # the shape action's exploration noise, as the policy checkpointed at the same step had it
+    from stable_baselines3 import PPO
+
+    policy = PPO.load(run / "checkpoints" / "ppo_1536_steps.zip", device="cpu").policy
+    checkpointed = float(policy.log_std.detach().exp()[3])  # entry 3 of an action is the shape
+    assert np.isnan(log["shape_action_std"][:2]).all() and log["shape_action_std"][2] == pytest.approx(checkpointed)
+    assert 0.0 < checkpointed < 1.0  # log_std_init -1.5 after two short updates
 
     rows = evaluate("PPS-Insert-v0", ["stiff", str(run)], episodes=2, seed=123, workers=1)
     assert [r["policy"] for r in rows] == ["stiff", "stiff", str(run), str(run)]
