@@ -189,3 +189,38 @@ def test_the_learned_comparison_of_a_design_with_itself_has_no_gap(tmp_path, cap
     (other / "scripted_eval.csv").write_text("\n".join(rows[:-1]) + "\n")  # one episode fewer
     with pytest.raises(ValueError, match="different episode seeds"):
         learned.comparison(learned.load_design("a", records), learned.load_design("b", other))
+
+
+def _early_fixture(tmp_path: Path, seeds: tuple[int, ...]) -> Path:
+    """A sweep record with the from-scratch start-shape study's committed logs of ``seeds`` (eval logs written
+    before the shape columns existed, curriculum logs) under the layout ``pps-sweep --records`` keeps."""
+    source = EXPERIMENTS / "scratch" / "results" / "scratch_start_shape_fix"
+    sweep = tmp_path / "sweep_1m"
+    lines = ["configuration,seed,episodes,success,switches"]
+    for seed in seeds:
+        run = sweep / "runs" / f"default_s{seed}"
+        run.mkdir(parents=True)
+        (run / "eval_log.csv").write_text((source / f"eval_log_s{seed}.csv").read_text())
+        (run / "curriculum.csv").write_text((source / f"curriculum_s{seed}.csv").read_text())
+        lines.append(f"default,{seed},200,1.0,True")
+    (sweep / "trials.csv").write_text("\n".join(lines) + "\n")
+    return sweep
+
+
+def test_the_early_steps_table_reads_each_trials_logs(tmp_path):
+    early = _load_script(EXPERIMENTS / "scratch_over_seeds" / "early.py")
+    sweep = _early_fixture(tmp_path, (1, 2))
+    out = tmp_path / "early.md"
+    early.main(["--sweeps", str(sweep), "--until", "150000", "--out", str(out)])
+    text = out.read_text()
+    assert "| seed | held-out success, switching | 50,000 steps | 100,000 steps | 150,000 steps |" in text
+    # seed 1's log: 54 % at 50 000 steps with the curriculum at 0.2 (its raise to 0.3 came at 52 256), 0.8 at
+    # 100 000 (0.9 at 106 752), 1.0 from 116 880 on; a log of that time has no shape columns
+    row = "| 1 | 100.0 %, switches | 54 % / -, - deg / - / 0.2 | 78 % / -, - deg / - / 0.8 | 94 % / -, - deg / - / 1.0"
+    assert row in text
+    steps = [{"timesteps": "0", "difficulty": "0"}, {"timesteps": "10", "difficulty": "0.1"}]
+    assert (early.difficulty_at(steps, 9.0), early.difficulty_at(steps, 10.0)) == (0.0, 0.1)
+
+    (sweep / "runs" / "default_s2" / "eval_log.csv").write_text("timesteps,success_rate\n60000,0.5\n")
+    with pytest.raises(ValueError, match=r"training evaluations at \[60000\], the sweep's first trial at"):
+        early.report((sweep,), 150000)
