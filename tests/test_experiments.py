@@ -1,6 +1,7 @@
 """The studies under experiments/ (not installed): every training config, sweep and study file there still loads and
 validates against today's library, and every analysis script runs on its committed data."""
 
+import shutil
 from pathlib import Path
 
 import pytest
@@ -176,15 +177,16 @@ def test_the_learned_comparison_of_a_design_with_itself_has_no_gap(tmp_path, cap
     learned.main(["--task-optimal", str(records), "--index-optimal", str(records), "--out", str(out)])
     text = out.read_text()
     assert text.startswith("# Learned policies at two designs") and text.endswith(capsys.readouterr().out)
-    assert "| learned (IQM over seeds) | 0.998 [0.995, 1] / 4.97 [4.67, 5.14] | 0.998 [0.995, 1] / 4.97" in text
-    assert "| switch (scripted) | 0.980 [0.950, 0.992] / 12.1 | 0.980 [0.950, 0.992] / 12.1 |" in text
+    learned_cell = "0.998 [0.995, 1] / 4.97 [4.67, 5.14] / stuck 1 (of 600)"  # episode 6100134 of seed 1
+    assert f"| learned (IQM over seeds) | {learned_cell} | {learned_cell} |" in text
+    switch_cell = "0.980 [0.950, 0.992] / 12.1 / damage 3, stuck 1"
+    assert f"| switch (scripted) | {switch_cell} | {switch_cell} |" in text
     assert "| learned | +0.0 [-0.3, +0.3] | +0.00 [-0.32, +0.32] | 0.5 [" in text
     assert "| stiff (scripted) | +0.0 [+0.0, +0.0] | +0.00 [+0.00, +0.00] | - |" in text
     assert "IQM trims none" in text
 
     other = tmp_path / "other"
-    other.mkdir()
-    (other / "trials.csv").write_text((records / "trials.csv").read_text())
+    shutil.copytree(records, other)
     rows = (records / "scripted_eval.csv").read_text().splitlines()
     (other / "scripted_eval.csv").write_text("\n".join(rows[:-1]) + "\n")  # one episode fewer
     with pytest.raises(ValueError, match="different episode seeds"):

@@ -3,7 +3,8 @@
 The shipped recipe trained at the paper's index-optimal tilt (gamma 90 deg, ``results/learned``, from
 ``learned.yaml``) and at the study's task-optimal one (gamma 60 deg, the default design, ``../recipe_seeds/results``),
 each over its training seeds and on the same held-out episodes, beside the scripted policies run on each robot
-over those episodes. Writes ``results/learned_comparison.md``::
+over those episodes, with how the failed episodes ended (a physics fault, a damaging force, stuck). Writes
+``results/learned_comparison.md``::
 
     python experiments/design_study/learned.py
 
@@ -18,12 +19,14 @@ from __future__ import annotations
 import argparse
 import csv
 import sys
+from collections import Counter
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 from pps_agents.evaluation.report import wilson_interval
-from pps_agents.evaluation.rollouts import read_episodes
+from pps_agents.evaluation.rollouts import OUTCOMES, read_episodes
+from pps_agents.runs import FINAL_EVAL
 from pps_agents.stats import MIN_RUNS_TO_TRIM, Estimate, improvement_estimate, iqm, iqm_estimate
 from scipy import stats
 
@@ -47,6 +50,7 @@ class Design:
     episodes: int
     first_episode: int
     scripted: dict[str, list[dict]]  # policy -> its episodes, ordered by episode seed
+    learned_outcomes: Counter[str]  # how the trained policies' episodes ended, over all seeds
 
 
 def load_design(label: str, folder: Path) -> Design:
@@ -65,6 +69,11 @@ def load_design(label: str, folder: Path) -> Design:
     for rows in scripted.values():
         rows.sort(key=lambda r: r["seed"])
     first = int(min(r["seed"] for rows in scripted.values() for r in rows))
+    outcomes: Counter[str] = Counter()
+    for t in trials:
+        outcomes.update(
+            r["outcome"] for r in read_episodes(folder / "runs" / f"{t['configuration']}_s{t['seed']}" / FINAL_EVAL)
+        )
     return Design(
         label=label,
         folder=folder,
@@ -74,6 +83,7 @@ def load_design(label: str, folder: Path) -> Design:
         episodes=episodes.pop(),
         first_episode=first,
         scripted=scripted,
+        learned_outcomes=outcomes,
     )
 
 
@@ -107,11 +117,19 @@ def _iqm_gap(a: np.ndarray, b: np.ndarray, seed: int = 0) -> Estimate:
     return Estimate(value, float(result.confidence_interval.low), float(result.confidence_interval.high))
 
 
+def _failures(outcomes: Counter[str]) -> str:
+    """How the failed episodes ended (``OUTCOMES`` after the success), e.g. "physics 11, damage 31"; "-" for none."""
+    counts = [f"{o} {outcomes[o]}" for o in OUTCOMES[1:] if outcomes[o]]
+    return ", ".join(counts) if counts else "-"
+
+
 def _scripted_cell(rows: list[dict]) -> str:
     k = sum(r["success"] for r in rows)
     low, high = wilson_interval(k, len(rows))
     force = np.mean([r["peak_force"] for r in rows])
-    return f"{k / len(rows):.3f} [{low:.3f}, {high:.3f}] / {force:.1f}"
+    return (
+        f"{k / len(rows):.3f} [{low:.3f}, {high:.3f}] / {force:.1f} / {_failures(Counter(r['outcome'] for r in rows))}"
+    )
 
 
 def _plain(e: Estimate) -> str:
@@ -143,12 +161,15 @@ def comparison(task: Design, index: Design) -> str:
         f"(training seeds {' '.join(map(str, index.seeds))}); every policy on the held-out episodes "
         f"{task.first_episode}-{task.first_episode + task.episodes - 1}, the scripted ones on each robot.",
         "",
-        f"| policy | {task.label}: success / mean peak force (N) | {index.label}: success / mean peak force (N) |",
+        f"| policy | {task.label}: success / mean peak force (N) / failed episodes | {index.label}: the same |",
         "|---|---|---|",
     ]
     task_success, task_force = iqm_estimate(task.success), iqm_estimate(task.peak_force)
     index_success, index_force = iqm_estimate(index.success), iqm_estimate(index.peak_force)
-    cells = [f"{_plain(s)} / {_plain(f)}" for s, f in ((task_success, task_force), (index_success, index_force))]
+    cells = [
+        f"{_plain(s)} / {_plain(f)} / {_failures(d.learned_outcomes)} (of {len(d.seeds) * d.episodes})"
+        for d, s, f in ((task, task_success, task_force), (index, index_success, index_force))
+    ]
     lines.append(f"| learned (IQM over seeds) | {cells[0]} | {cells[1]} |")
     lines += [
         f"| {p} (scripted) | {_scripted_cell(task.scripted[p])} | {_scripted_cell(index.scripted[p])} |"
