@@ -23,7 +23,9 @@ __all__ = [
     "Estimate",
     "improvement_estimate",
     "iqm",
+    "iqm_difference_estimate",
     "iqm_estimate",
+    "paired_difference_estimate",
     "probability_of_improvement",
     "stratified_iqm_estimate",
 ]
@@ -77,6 +79,23 @@ def iqm_estimate(scores: np.ndarray, seed: int = 0) -> Estimate:
     x = np.asarray(scores, dtype=float).ravel()
     estimate = _bootstrap((x,), lambda s, axis=-1: iqm(s, axis=axis), float(iqm(x)), seed)
     return _noted(estimate, len(x))
+
+
+def iqm_difference_estimate(x: np.ndarray, y: np.ndarray, seed: int = 0) -> Estimate:
+    """IQM of X's runs minus IQM of Y's (two independent configurations) with a 95 % percentile-bootstrap interval
+    that resamples each configuration's runs on its own."""
+    a, b = (np.asarray(v, dtype=float).ravel() for v in (x, y))
+    return _bootstrap((a, b), lambda s, t, axis=-1: iqm(s, axis=axis) - iqm(t, axis=axis), float(iqm(a) - iqm(b)), seed)
+
+
+def paired_difference_estimate(x: np.ndarray, y: np.ndarray, seed: int = 0) -> Estimate:
+    """Mean of X - Y over paired samples (e.g. the same seeded episodes run two ways) with a 95 %
+    percentile-bootstrap interval that resamples the pairs."""
+    a, b = (np.asarray(v, dtype=float).ravel() for v in (x, y))
+    if a.shape != b.shape:
+        raise ValueError(f"x and y must pair up: {a.size} samples against {b.size}")
+    d = a - b
+    return _bootstrap((d,), lambda s, axis=-1: np.mean(s, axis=axis), float(d.mean()), seed)
 
 
 def _noted(estimate: Estimate, runs: int) -> Estimate:

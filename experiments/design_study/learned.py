@@ -20,21 +20,26 @@ import argparse
 import csv
 import sys
 from collections import Counter
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
 from pps_agents.evaluation.report import wilson_interval
 from pps_agents.evaluation.rollouts import OUTCOMES, read_episodes
 from pps_agents.runs import FINAL_EVAL
-from pps_agents.stats import MIN_RUNS_TO_TRIM, Estimate, improvement_estimate, iqm, iqm_estimate
-from scipy import stats
+from pps_agents.stats import (
+    MIN_RUNS_TO_TRIM,
+    Estimate,
+    improvement_estimate,
+    iqm_difference_estimate,
+    iqm_estimate,
+    paired_difference_estimate,
+)
 
 HERE = Path(__file__).resolve().parent
 INDEX_OPTIMAL = HERE / "results" / "learned"
 TASK_OPTIMAL = HERE.parent / "recipe_seeds" / "results"
 OUT = HERE / "results" / "learned_comparison.md"
-REPS = 2000
 
 
 @dataclass(frozen=True)
@@ -43,7 +48,6 @@ class Design:
     policies' episodes on its robot."""
 
     label: str
-    folder: Path
     seeds: tuple[int, ...]
     success: np.ndarray  # per training seed, fraction
     peak_force: np.ndarray  # per training seed, mean over the episodes, N
@@ -76,7 +80,6 @@ def load_design(label: str, folder: Path) -> Design:
         )
     return Design(
         label=label,
-        folder=folder,
         seeds=tuple(int(t["seed"]) for t in trials),
         success=np.array([float(t["success"]) for t in trials]),
         peak_force=np.array([float(t["peak_force"]) for t in trials]),
@@ -85,36 +88,6 @@ def load_design(label: str, folder: Path) -> Design:
         scripted=scripted,
         learned_outcomes=outcomes,
     )
-
-
-def _paired_gap(a: np.ndarray, b: np.ndarray, seed: int = 0) -> Estimate:
-    """Mean of ``a - b`` over paired episodes with a 95 % percentile-bootstrap interval."""
-    diff = a - b
-    if np.ptp(diff) == 0:
-        return Estimate(float(diff.mean()), float(diff.mean()), float(diff.mean()))
-    result = stats.bootstrap(
-        (diff,), np.mean, n_resamples=REPS, method="percentile", random_state=np.random.default_rng(seed)
-    )
-    return Estimate(float(diff.mean()), float(result.confidence_interval.low), float(result.confidence_interval.high))
-
-
-def _iqm_gap(a: np.ndarray, b: np.ndarray, seed: int = 0) -> Estimate:
-    """IQM of ``a`` minus IQM of ``b`` (independent runs) with a 95 % percentile-bootstrap interval that resamples
-    each side's runs on its own."""
-    value = float(iqm(a) - iqm(b))
-    if min(len(a), len(b)) < 2:
-        return Estimate(value, float("nan"), float("nan"))
-    if np.ptp(a) == 0 and np.ptp(b) == 0:
-        return Estimate(value, value, value)
-    result = stats.bootstrap(
-        (a, b),
-        lambda x, y, axis=-1: iqm(x, axis=axis) - iqm(y, axis=axis),
-        n_resamples=REPS,
-        method="percentile",
-        vectorized=True,
-        random_state=np.random.default_rng(seed),
-    )
-    return Estimate(value, float(result.confidence_interval.low), float(result.confidence_interval.high))
 
 
 def _failures(outcomes: Counter[str]) -> str:
@@ -133,7 +106,8 @@ def _scripted_cell(rows: list[dict]) -> str:
 
 
 def _plain(e: Estimate) -> str:
-    return str(Estimate(e.value, e.low, e.high))
+    """``e`` without its note (the table says once that an IQM of few seeds is their mean)."""
+    return str(replace(e, note=""))
 
 
 def _pct(e: Estimate) -> str:
@@ -186,15 +160,15 @@ def comparison(task: Design, index: Design) -> str:
         "| policy | success gap [95 % CI] | peak force gap [95 % CI] | P(a seed at "
         f"{task.label} beats one at {index.label}): success / force |",
         "|---|---|---|---|",
-        f"| learned | {_pct(_iqm_gap(task.success, index.success))} "
-        f"| {_newton(_iqm_gap(task.peak_force, index.peak_force))} "
+        f"| learned | {_pct(iqm_difference_estimate(task.success, index.success))} "
+        f"| {_newton(iqm_difference_estimate(task.peak_force, index.peak_force))} "
         f"| {improvement_estimate(task.success, index.success)} "
         f"/ {improvement_estimate(task.peak_force, index.peak_force, higher_is_better=False)} |",
     ]
     for p in policies:
         a, b = task.scripted[p], index.scripted[p]
-        success = _paired_gap(*(np.array([float(r["success"]) for r in rows]) for rows in (a, b)))
-        force = _paired_gap(*(np.array([r["peak_force"] for r in rows]) for rows in (a, b)))
+        success = paired_difference_estimate(*(np.array([float(r["success"]) for r in rows]) for rows in (a, b)))
+        force = paired_difference_estimate(*(np.array([r["peak_force"] for r in rows]) for rows in (a, b)))
         lines.append(f"| {p} (scripted) | {_pct(success)} | {_newton(force)} | - |")
     return "\n".join(lines) + "\n"
 

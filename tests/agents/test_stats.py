@@ -7,7 +7,9 @@ from pps_agents.stats import (
     MIN_RUNS_TO_TRIM,
     improvement_estimate,
     iqm,
+    iqm_difference_estimate,
     iqm_estimate,
+    paired_difference_estimate,
     probability_of_improvement,
     stratified_iqm_estimate,
 )
@@ -73,3 +75,23 @@ def test_scores_pooled_over_tasks_are_resampled_within_each_task():
     uneven = [rng.normal(0.2, 0.05, 10), rng.normal(0.9, 0.05, 3)]
     estimate = stratified_iqm_estimate(uneven, seed=1)
     assert estimate.low < estimate.value < estimate.high and estimate.note == ""
+
+
+def test_an_iqm_difference_trims_each_configuration_on_its_own():
+    x = np.array([0.0, 0.0, 0.0, 0.0, 1.0, 1.0, 10.0, 100.0])  # IQM 0.5 (mean 14)
+    y = np.array([1.0, 1.0, 1.0, 1.0, 2.0, 2.0, 2.0, 50.0])  # IQM 1.5 (mean 7.5)
+    gap = iqm_difference_estimate(x, y)
+    assert gap.value == pytest.approx(-1.0) and gap.low < gap.value < gap.high
+    back = iqm_difference_estimate(y, x)
+    assert back.value == pytest.approx(1.0)
+    assert iqm_difference_estimate(np.ones(3), np.zeros(3)) == iqm_difference_estimate(np.ones(5), np.zeros(2))
+
+
+def test_a_paired_difference_resamples_the_pairs():
+    x = np.array([1.0, 2.0, 3.0, 10.0])
+    assert paired_difference_estimate(x, x - 0.5) == paired_difference_estimate(x + 2.0, x + 1.5)  # constant 0.5
+    assert paired_difference_estimate(x, x - 0.5).value == 0.5
+    shifted = paired_difference_estimate(x, np.array([0.0, 2.0, 3.0, 6.0]))  # differences 1, 0, 0, 4
+    assert shifted.value == pytest.approx(1.25) and 0.0 <= shifted.low < 1.25 < shifted.high <= 4.0
+    with pytest.raises(ValueError, match="x and y must pair up: 4 samples against 3"):
+        paired_difference_estimate(x, x[:3])
