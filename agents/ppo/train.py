@@ -461,19 +461,21 @@ def _new_recipe_record(recipe: Recipe, run: Path, seed: int) -> dict[str, Any]:
     return {"env_id": recipe.env_id, "seed": seed, "stages": stages}
 
 
-def _publish(run: Path, last: Path) -> None:
+def _publish(run: Path, last: Path, before: Path | None) -> None:
     """Copy the last stage's policy and records to the run folder, which then names the recipe's policy
-    (pps-eval, ``make ship``); its ``init_from.yaml`` names the stage before relative to the run folder."""
+    (pps-eval, ``make ship``); its ``init_from.yaml`` names the stage ``before`` it relative to the run folder
+    (the stage's own records hold the path of the machine it started on, which a resumed run may not be)."""
     for name in (MODEL, VECNORMALIZE, EVAL_LOG):
         if (last / name).exists():
             shutil.copyfile(last / name, run / name)
     env_id, config, seed = read_run_config(last / CONFIG)
-    if config.get("init_from"):  # the stage before, named relative to the run: no machine's path
-        config["init_from"] = str(Path(config["init_from"]).relative_to(run))
+    source = None if before is None else str(before.relative_to(run))
+    if config.get("init_from"):
+        config["init_from"] = source
     write_run_config(run, env_id, config, int(seed or 0))
     if (last / INIT_RECORD).exists():
         record = yaml.safe_load((last / INIT_RECORD).read_text())
-        record["init_from"] = str(Path(record["init_from"]).relative_to(run))
+        record["init_from"] = source
         (run / INIT_RECORD).write_text(yaml.safe_dump(record, sort_keys=False))
 
 
@@ -533,6 +535,7 @@ def train_recipe(
     record = _read_recipe_record(run) if resume else _new_recipe_record(recipe, run, seed)
     _write_recipe_record(run, record)
     previous: Path | None = None
+    before: Path | None = None
     for entry, stage in zip(record["stages"], recipe.stages, strict=True):
         folder = run / entry["folder"]
         cfg = stage.config if previous is None else replace(stage.config, init_from=str(previous))
@@ -545,9 +548,9 @@ def train_recipe(
             _write_recipe_record(run, record)
             if not finished:
                 return folder / MODEL
-        previous = folder
+        before, previous = previous, folder
     assert previous is not None
-    _publish(run, previous)
+    _publish(run, previous, before)
     return run / MODEL
 
 

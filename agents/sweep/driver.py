@@ -11,9 +11,10 @@ final evaluation of its policy on the held-out seeds (``final_eval.csv``). The d
 (Tune, state in ``DIR/tune``), evaluates the scripted policies once on the same seeds (as a Ray task)
 and aggregates (:mod:`pps_agents.sweep.report`: ``DIR/summary.md``, ``summary.csv``, plots).
 
-``--records KEPT`` lets a sweep span machines: the finished trials' records kept in ``KEPT`` (a few small files
-each, :mod:`pps_agents.sweep.records`) go into ``DIR`` first, where those trials report their kept final
-evaluation and train nothing, and every finished trial's records and the summary are copied to ``KEPT``
+``--records KEPT`` lets a sweep span machines: the trials' records kept in ``KEPT``
+(:mod:`pps_agents.sweep.records`: a few small files for a finished trial, and for an unfinished one also the
+policy it goes on from) go into ``DIR`` first, where a finished trial reports its kept final evaluation and
+trains nothing and an unfinished one resumes; every trial's records and the summary are copied to ``KEPT``
 after.
 
 Without ``--address`` (or ``RAY_ADDRESS``) Ray starts embedded on this machine; with it, the trials go
@@ -234,8 +235,8 @@ def trial_folder(out: Path, configuration: str, seed: int) -> Path:
 
 
 def check_kept_trial(run: Path, recipe: Recipe, seed: int) -> None:
-    """A finished trial's folder (e.g. restored from kept records) must hold a run of the recipe and seed the
-    sweep trains now; otherwise ``ValueError`` names the first difference, so that no result of another
+    """A trial's folder, finished or not (e.g. restored from kept records), must hold a run of the recipe and
+    seed the sweep trains now; otherwise ``ValueError`` names the first difference, so that no result of another
     config is reported as this one's."""
     if not ((run / RECIPE_RECORD).exists() or (run / CONFIG).exists()):
         return
@@ -243,18 +244,18 @@ def check_kept_trial(run: Path, recipe: Recipe, seed: int) -> None:
     difference = f"training seed {kept_seed} there, {seed} here" if kept_seed != seed else recipe.difference(kept)
     if difference is not None:
         raise ValueError(
-            f"the finished trial {run} was trained with another config than the sweep's ({difference}): move it "
+            f"the trial {run} was trained with another config than the sweep's ({difference}): move it "
             "(or its kept records) out of the way, or choose another --out and --records"
         )
 
 
 def check_kept_trials(spec: SweepSpec, out: Path) -> None:
-    """:func:`check_kept_trial` for every finished trial of the sweep's variants and grid (a random search's
-    trials are checked as they start)."""
+    """:func:`check_kept_trial` for every kept or unfinished trial of the sweep's variants and grid (a random
+    search's trials are checked as they start)."""
     for variant, searched in spec.configurations():
         for seed in spec.seeds:
             run = trial_folder(out, label(variant, searched), seed)
-            if (run / FINAL_EVAL).exists():
+            if run.exists():
                 check_kept_trial(run, trial_config(spec, spec.variants[variant], searched), seed)
 
 
@@ -276,8 +277,7 @@ def run_trial(config: dict[str, Any], spec: dict[str, Any], out: str) -> None:
     run = trial_folder(Path(out), name, config["seed"])
     recipe = trial_config(sweep, sweep.variants[config["variant"]], searched)
     final = run / FINAL_EVAL
-    if final.exists():
-        check_kept_trial(run, recipe, config["seed"])
+    check_kept_trial(run, recipe, config["seed"])  # a kept or resumed run must be of this trial's recipe
     run.mkdir(parents=True, exist_ok=True)
     (run / TRIAL_RECORD).write_text(yaml.safe_dump({"configuration": name, "seed": config["seed"]}))
     if not final.exists():
@@ -390,8 +390,9 @@ def main(argv: list[str] | None = None) -> int:
         "--records",
         type=Path,
         metavar="KEPT",
-        help="kept records of finished trials (pps_agents.sweep.records): restored into --out first, so those "
-        "trials train nothing; every finished trial's records and the summary are copied there after",
+        help="kept records of the trials (pps_agents.sweep.records): restored into --out first, so that finished "
+        "trials train nothing and unfinished ones resume; every trial's records and the summary are copied "
+        "there after",
     )
     args = parser.parse_args(argv)
     try:
@@ -400,7 +401,7 @@ def main(argv: list[str] | None = None) -> int:
         parser.error(str(exc))
     if args.records is not None:
         restored = restore_records(args.records, args.out.resolve())
-        print(f"restored {len(restored)} finished trial(s) from {args.records}: {', '.join(restored) or 'none'}")
+        print(f"restored {len(restored)} trial(s) from {args.records}: {', '.join(restored) or 'none'}")
     try:
         check_kept_trials(spec, args.out.resolve())
         results = run_sweep(spec, args.out, args.address, args.resume)
