@@ -14,20 +14,7 @@ from pps_agents.runs import checkpoints
 from pps_agents.sweep.driver import check_kept_trial
 from pps_agents.sweep.records import UNFINISHED, restore_records, resume_policy, save_records
 
-SMALL = [
-    "n_envs=2",
-    "vec_env=dummy",
-    "eval_freq=256",
-    "eval_episodes=1",
-    "checkpoint_freq=256",
-    "hyperparameters.n_steps=128",
-    "hyperparameters.batch_size=128",
-    "hyperparameters.n_epochs=1",
-]
-
-
-class Killed(Exception):
-    """What stops a trial from outside (a stopped sweep kills its actors)."""
+from ..ppo.test_recipe import SMALL, Killed
 
 
 def _recipe(tmp_path: Path, learning_rate: float = 3e-4):
