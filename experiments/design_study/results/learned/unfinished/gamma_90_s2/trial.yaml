@@ -1,0 +1,2 @@
+configuration: gamma_90
+seed: 2
