@@ -470,12 +470,12 @@ def _publish(run: Path, last: Path, before: Path | None) -> None:
             shutil.copyfile(last / name, run / name)
     env_id, config, seed = read_run_config(last / CONFIG)
     source = None if before is None else str(before.relative_to(run))
-    if config.get("init_from"):
+    if source is not None:  # a one-stage recipe's init_from is the policy its config names, kept as it is
         config["init_from"] = source
     write_run_config(run, env_id, config, int(seed or 0))
     if (last / INIT_RECORD).exists():
         record = yaml.safe_load((last / INIT_RECORD).read_text())
-        record["init_from"] = source
+        record["init_from"] = source or record["init_from"]
         (run / INIT_RECORD).write_text(yaml.safe_dump(record, sort_keys=False))
 
 

@@ -189,3 +189,15 @@ def test_a_sweep_over_a_staged_recipe_keeps_its_stages_budgets(tmp_path):
     sweep.write_text(sweep.read_text() + "n_timesteps: 1000\n")
     with pytest.raises(ValueError, match="n_timesteps cannot be overridden in a staged recipe"):
         load_sweep(sweep)
+
+
+def test_a_one_stage_recipe_keeps_the_policy_it_was_fine_tuned_from(tmp_path):
+    source = tmp_path / "source"
+    train_recipe(_tiny_recipe(tmp_path), source, 0, progress_bar=False)
+    path = _recipe_file(
+        tmp_path, "- name: fine_tune\n  n_timesteps: 256\n", first=f"init_from: {source}\npretrain: null\n"
+    )
+    run = tmp_path / "run"
+    assert train_recipe(load_recipe(path).with_overrides(SMALL), run, 0, progress_bar=False) == run / "model.zip"
+    assert yaml.safe_load((run / "config.yaml").read_text())["PPS-Insert-v0"]["init_from"] == str(source)
+    assert yaml.safe_load((run / "init_from.yaml").read_text())["init_from"] == str(source)
