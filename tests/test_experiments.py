@@ -193,6 +193,18 @@ def test_the_learned_comparison_of_a_design_with_itself_has_no_gap(tmp_path, cap
         learned.comparison(learned.load_design("a", records), learned.load_design("b", other))
 
 
+def test_the_committed_learned_comparison_comes_from_the_committed_records(tmp_path, capsys):
+    """results/learned_comparison.md is what learned.py makes of the two designs' committed sweep records (the
+    three seeds at gamma 90 deg beside the recipe's seeds at gamma 60 deg), so a changed record or script shows."""
+    learned = _load_script(EXPERIMENTS / "design_study" / "learned.py")
+    out = tmp_path / "comparison.md"
+    learned.main(["--out", str(out)])
+    capsys.readouterr()
+    committed = EXPERIMENTS / "design_study" / "results" / "learned_comparison.md"
+    assert out.read_text() == committed.read_text()
+    assert "training seeds 0 1 2) and at gamma 90 deg (training seeds 0 1 2)" in committed.read_text()
+
+
 def _early_fixture(tmp_path: Path, seeds: tuple[int, ...]) -> Path:
     """A sweep record with the from-scratch start-shape study's committed logs of ``seeds`` (eval logs written
     before the shape columns existed, curriculum logs) under the layout ``pps-sweep --records`` keeps."""

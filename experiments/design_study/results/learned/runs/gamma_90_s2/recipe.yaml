@@ -102,7 +102,9 @@ stages:
     curriculum: null
     residual: null
     critic_warmup: null
-  seconds: 1161.0
+  seconds: 1950.8
+  finished: true
+  env_steps: 1502462
 - name: patient_critic
   folder: stages/3_patient_critic
   config:
@@ -153,3 +155,6 @@ stages:
     curriculum: null
     residual: null
     critic_warmup: 50000
+  seconds: 1090.3
+  finished: true
+  env_steps: 1953022

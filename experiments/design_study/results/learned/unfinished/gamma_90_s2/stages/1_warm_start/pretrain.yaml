@@ -1,9 +1,0 @@
-epochs: 40
-learning_rate: 0.001
-policy: switch
-episodes: 300
-demo_steps: 24510
-demo_success_rate: 0.78
-actor_mse: 0.0022409649926603678
-critic_mse: 0.08995987091415612
-seconds: 293.6
