@@ -9,9 +9,9 @@ the zoo's folder layout so that ``rl_zoo3.enjoy`` plays it with its normalisatio
     python -m rl_zoo3.enjoy --algo ppo --env PPS-Insert-v0 --gym-packages pps_gym -f logs --exp-id <N>
 
 A residual run (``residual``) becomes the zoo's ``env_wrapper``. What the zoo's format cannot express:
-the behaviour-cloning warm start (``pretrain``), the critic's warm-up (``critic_warmup``), the pinned
-vector env (``vec_env``, ``vec_env_kwargs``, ``torch_threads``) and the held-out evaluation seeds
-(``eval_*``); see the docs' training page.
+the behaviour-cloning warm start (``pretrain``), the critic's warm-up (``critic_warmup``), the floor of the
+``lin_<x>`` schedules (``schedule_min_timesteps``), the pinned vector env (``vec_env``, ``vec_env_kwargs``,
+``torch_threads``) and the held-out evaluation seeds (``eval_*``); see the docs' training page.
 """
 
 from __future__ import annotations

@@ -6,12 +6,15 @@
 # episodes succeed; evaluation always runs the full task. Every training episode starts at one of nine
 # shapes from 2 to 90 deg, drawn uniformly (env_kwargs.start_shapes, rad: 2, 5, 10, 20, 30, 45, 60, 75,
 # 90 deg), so that every seed meets contact at compliant shapes early; the training evaluations start at
-# 60 deg, as the task does. The learning rate decays linearly to 0 (rl-zoo3's lin_3e-4); the training
-# evaluations (50 episodes) pick nothing. How it does over training seeds: experiments/scratch/ and
-# experiments/scratch_over_seeds/.
+# 60 deg, as the task does. The learning rate decays linearly to 0 (rl-zoo3's lin_3e-4) over at least
+# 1 M env steps (schedule_min_timesteps): a shorter --n-timesteps trains the first part of the 1 M schedule
+# instead of decaying faster, which left runs of 409 600 steps too little learning after the curriculum to
+# switch (experiments/scratch_over_seeds/). The training evaluations (50 episodes) pick nothing. How it does over
+# training seeds: experiments/scratch/ and experiments/scratch_over_seeds/.
 PPS-Insert-v0:
   n_envs: 16
   n_timesteps: 1000000
+  schedule_min_timesteps: 1000000
   policy: MlpPolicy
   policy_kwargs:
     net_arch: [128, 128]

@@ -1,6 +1,7 @@
 """The studies under experiments/ (not installed): every training config, sweep and study file there still loads and
 validates against today's library, and every analysis script runs on its committed data."""
 
+import math
 import shutil
 from pathlib import Path
 
@@ -227,14 +228,43 @@ def test_the_early_steps_table_reads_each_trials_logs(tmp_path):
     out = tmp_path / "early.md"
     early.main(["--sweeps", str(sweep), "--until", "150000", "--out", str(out)])
     text = out.read_text()
-    assert "| seed | held-out success, switching | 50,000 steps | 100,000 steps | 150,000 steps |" in text
+    header = "| configuration | seed | held-out success, switching | 50,000 steps | 100,000 steps | 150,000 steps |"
+    assert header in text
     # seed 1's log: 54 % at 50 000 steps with the curriculum at 0.2 (its raise to 0.3 came at 52 256), 0.8 at
     # 100 000 (0.9 at 106 752), 1.0 from 116 880 on; a log of that time has no shape columns
     row = "| 1 | 100.0 %, switches | 54 % / -, - deg / - / 0.2 | 78 % / -, - deg / - / 0.8 | 94 % / -, - deg / - / 1.0"
+    row = f"| default {row}"
     assert row in text
     steps = [{"timesteps": "0", "difficulty": "0"}, {"timesteps": "10", "difficulty": "0.1"}]
     assert (early.difficulty_at(steps, 9.0), early.difficulty_at(steps, 10.0)) == (0.0, 0.1)
 
+    # no config.yaml in these records: the learning columns are left empty
+    assert "| default | 1 | 100.0 %, switches | 117 k | - | - | - |" in text
+
+
+def test_the_learning_after_the_curriculum_follows_each_trials_schedule(tmp_path):
+    early = _load_script(EXPERIMENTS / "scratch_over_seeds" / "early.py")
+    # the 1 M schedule from 100 k to 400 k: 300 k - (400 k^2 - 100 k^2) / 2 M = 225 k; a constant rate: 300 k
+    assert early.full_rate_steps(100e3, 400e3, 1e6) == pytest.approx(225e3)
+    assert early.full_rate_steps(100e3, 400e3, math.inf) == 300e3
+    assert early.full_rate_steps(100e3, 500e3, 400e3) == pytest.approx(300e3 - (400e3**2 - 100e3**2) / 800e3)
+    sweep = _early_fixture(tmp_path, (1,))
+    run = sweep / "runs" / "default_s1"
+    config = {"n_timesteps": 409600, "hyperparameters": {"learning_rate": "lin_3e-4"}}
+    for floor, horizon in ((None, 409600.0), (100, 409600.0), (1000000, 1000000.0)):  # the last one stays
+        (run / "config.yaml").write_text(yaml.safe_dump({"PPS-Insert-v0": {**config, "schedule_min_timesteps": floor}}))
+        assert early.schedule_of(run) == (409600, horizon)
+    (run / "eval_log.csv").write_text("timesteps,success_rate,mean_delta_contact\n50000,0.5,40\n150000,0.9,12\n")
+    row = next(line for line in early.schedule_lines(sweep) if line.startswith("| default | 1 |"))
+    # curriculum at 1.0 from 116 880; switching first at 150 000; the floored (1 M) schedule after 116 880
+    to_switch = early.full_rate_steps(116880, 150000, 1e6) / 1000
+    to_end = early.full_rate_steps(116880, 409600, 1e6) / 1000
+    assert row == f"| default | 1 | 100.0 %, switches | 117 k | 150 k | {to_switch:,.0f} k | {to_end:,.0f} k |"
+
+
+def test_the_early_steps_table_refuses_trials_evaluated_at_other_steps(tmp_path):
+    early = _load_script(EXPERIMENTS / "scratch_over_seeds" / "early.py")
+    sweep = _early_fixture(tmp_path, (1, 2))
     (sweep / "runs" / "default_s2" / "eval_log.csv").write_text("timesteps,success_rate\n60000,0.5\n")
     with pytest.raises(ValueError, match=r"training evaluations at \[60000\], the sweep's first trial at"):
         early.report((sweep,), 150000)

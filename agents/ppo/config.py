@@ -209,6 +209,9 @@ KEY_DOCS: dict[str, str] = {
     "residual": "a residual policy ``{policy, scale}``: the action is ``clip(base + scale * correction)`` of a "
     "scripted ``policy``; null: the policy acts alone",
     "critic_warmup": "env steps at the start in which only the critic learns (the actor stays as it started)",
+    "schedule_min_timesteps": "the fewest env steps over which a ``lin_<x>`` hyperparameter falls to 0: a run with "
+    "a smaller budget trains the first part of that schedule (cutting the budget then does not speed up the "
+    "decay), a longer one falls over its own budget; null: over the run's budget (rl-zoo3's ``lin_<x>``)",
 }
 #: the key of a config section that makes it a staged recipe (documented beside the keys)
 STAGES_DOC = (
@@ -243,6 +246,7 @@ class TrainConfig:
     curriculum: Curriculum | None = None
     residual: ResidualSpec | None = None
     critic_warmup: int | None = None
+    schedule_min_timesteps: int | None = None
 
     @classmethod
     def parse(cls, data: Mapping[str, Any], env_id: str, source: str | Path | None = None) -> TrainConfig:
@@ -317,6 +321,12 @@ def validate_train_config(cfg: dict[str, Any], env_id: str) -> dict[str, Any]:
         raise ValueError(
             f"critic_warmup must be null or an integer in [0, 1000000000] (env steps in which only the critic "
             f"learns), got {warmup!r}"
+        )
+    floor = cfg.get("schedule_min_timesteps")
+    if floor is not None and (isinstance(floor, bool) or not isinstance(floor, int) or not 1 <= floor <= 10**9):
+        raise ValueError(
+            f"schedule_min_timesteps must be null (lin_<x> falls to 0 over the run's budget) or an integer in "
+            f"[1, 1000000000] (the fewest env steps it falls over), got {floor!r}"
         )
     threads = cfg.get("torch_threads")
     if threads is not None and (isinstance(threads, bool) or not isinstance(threads, int) or not 1 <= threads <= 64):
@@ -624,7 +634,7 @@ class Recipe:
         if self.names != other.names:
             return f"the stages are {self.names} here, {other.names} there"
         for mine, theirs in zip(self.stages, other.stages, strict=True):
-            here, there = _flatten(mine.config.as_dict()), _flatten(theirs.config.as_dict())
+            here, there = _flatten(_as_trained(mine.config)), _flatten(_as_trained(theirs.config))
             for key in sorted(set(here) | set(there)):
                 value, other_value = here.get(key, "unset"), there.get(key, "unset")
                 if value != other_value:
@@ -636,6 +646,17 @@ class Recipe:
         """The staged recipe :meth:`as_dict` wrote."""
         stages = tuple(Stage(s["name"], TrainConfig.parse(s["config"], env_id)) for s in data["stages"])
         return cls(env_id, stages, staged=True)
+
+
+def _as_trained(cfg: TrainConfig) -> dict[str, Any]:
+    """``cfg.as_dict()`` with settings that train the same written the same: a ``schedule_min_timesteps`` that
+    the budget reaches, or that has no ``lin_<x>`` hyperparameter to act on, is null."""
+    out = cfg.as_dict()
+    floor = cfg.schedule_min_timesteps
+    scheduled = any(isinstance(cfg.hyperparameters.get(k), str) for k in SCHEDULABLE)
+    if floor is not None and (floor <= cfg.n_timesteps or not scheduled):
+        out["schedule_min_timesteps"] = None
+    return out
 
 
 def _flatten(data: Mapping[str, Any], prefix: str = "") -> dict[str, Any]:

@@ -199,21 +199,39 @@ def _vec_envs(cfg: TrainConfig, seed: int, env_wrapper: Callable[[Any], Any] | N
     return VecNormalize(venv, **norm), VecNormalize(eval_env, training=False, norm_reward=False, **eval_norm)
 
 
-def linear_schedule(start: float) -> Callable[[float], float]:
-    """SB3 schedule falling linearly from ``start`` (at progress_remaining 1) to 0 (at the run's end)."""
+@dataclass
+class LinearSchedule:
+    """SB3 schedule of rl-zoo3's ``lin_<start>``: ``start`` at the run's first step, falling linearly to 0 at
+    ``stretch`` times the run's PPO steps (1: at the run's end, rl-zoo3's; above 1 it ends at
+    ``start * (1 - 1 / stretch)``: the run is the first part of a longer schedule).
 
-    def schedule(progress_remaining: float) -> float:
-        return progress_remaining * start
+    Mutable so that :func:`prepare` can stretch it once a warm start's demonstration steps are known (the
+    model holds this very object); a checkpoint pickles it, so a resumed run goes on along the same line."""
 
-    return schedule
+    start: float
+    stretch: float = 1.0
+
+    def __call__(self, progress_remaining: float) -> float:
+        if self.stretch == 1.0:  # exactly rl-zoo3's value (1 - (1 - p) is not always p in floating point)
+            return progress_remaining * self.start
+        return self.start * (1.0 - (1.0 - progress_remaining) / self.stretch)
+
+
+def schedule_stretch(n_timesteps: int, min_timesteps: int | None, demo_steps: int) -> float:
+    """How much longer than the run a ``lin_<x>`` schedule falls: over ``max(n_timesteps, min_timesteps)`` env
+    steps of the budget instead of ``n_timesteps`` (``schedule_min_timesteps``; None: 1). The schedule counts
+    PPO's steps, which are the budget less the warm start's ``demo_steps``."""
+    if min_timesteps is None or min_timesteps <= n_timesteps or demo_steps >= n_timesteps:
+        return 1.0
+    return (min_timesteps - demo_steps) / (n_timesteps - demo_steps)
 
 
 def hyperparameters(hp: Mapping[str, Any]) -> dict[str, Any]:
-    """PPO's keyword arguments: ``lin_<x>`` strings become :func:`linear_schedule` (x)."""
+    """PPO's keyword arguments: ``lin_<x>`` strings become a :class:`LinearSchedule` (x)."""
     out = dict(hp)
     for name in SCHEDULABLE:
         if isinstance(out.get(name), str):
-            out[name] = linear_schedule(linear_schedule_start(out[name]))
+            out[name] = LinearSchedule(linear_schedule_start(out[name]))
     return out
 
 
@@ -385,6 +403,7 @@ def prepare(
     else:
         write_run_config(run, env_id, cfg.as_dict(), seed)
         policy, policy_kwargs = _policy(cfg)
+        hp = hyperparameters(cfg.hyperparameters)
         model = PPO(
             policy,
             venv,
@@ -393,10 +412,13 @@ def prepare(
             tensorboard_log=str(run / TENSORBOARD),
             verbose=0,
             device="cpu",
-            **hyperparameters(cfg.hyperparameters),
+            **hp,
         )
         if cfg.pretrain is not None:
             _pretrain(model, venv, cfg, cfg.pretrain, run, seed)
+        stretch = schedule_stretch(cfg.n_timesteps, cfg.schedule_min_timesteps, demo_steps(run))
+        for schedule in (v for v in hp.values() if isinstance(v, LinearSchedule)):
+            schedule.stretch = stretch
         if init_run is not None and cfg.init_from is not None:
             _init_from(model, venv, cfg.init_from, init_run, run)
     remaining = max(cfg.n_timesteps - demo_steps(run) - model.num_timesteps, 0)
@@ -554,6 +576,25 @@ def train_recipe(
     return run / MODEL
 
 
+def schedule_notes(recipe: Recipe) -> list[str]:
+    """A line for each stage whose ``lin_<x>`` schedules fall over more env steps than its budget
+    (``schedule_min_timesteps``): what the run trains of them."""
+    notes = []
+    for stage in recipe.stages:
+        cfg = stage.config
+        scheduled = [k for k in SCHEDULABLE if isinstance(cfg.hyperparameters.get(k), str)]
+        if scheduled and cfg.schedule_min_timesteps is not None and cfg.schedule_min_timesteps > cfg.n_timesteps:
+            where = f"stage {stage.name}: " if recipe.staged else ""
+            share = cfg.n_timesteps / cfg.schedule_min_timesteps
+            verb = "falls" if len(scheduled) == 1 else "fall"
+            notes.append(
+                f"{where}{' and '.join(scheduled)} {verb} to 0 over {cfg.schedule_min_timesteps} env steps "
+                f"(schedule_min_timesteps): this run of {cfg.n_timesteps} trains the first {100 * share:.0f} % of "
+                "that schedule"
+            )
+    return notes
+
+
 def recipe_of_run(run: Path) -> tuple[Recipe, int]:
     """The recipe and seed of a run folder, from its ``recipe.yaml`` (staged) or ``config.yaml``."""
     if (run / RECIPE_RECORD).exists():
@@ -595,6 +636,8 @@ def main(argv: list[str] | None = None) -> int:
         parser.error(str(exc))
     if args.resume and not recipe.staged:
         write_run_config(run, recipe.env_id, recipe.stages[0].config.as_dict(), seed)
+    for note in schedule_notes(recipe):
+        print(note)
     t0 = time.perf_counter()
     try:
         path = train_recipe(recipe, run, seed, resume=bool(args.resume), progress_bar=not args.no_progress)

@@ -73,3 +73,23 @@ def test_an_override_may_open_an_env_section_the_config_leaves_at_its_defaults()
     assert changed.env_kwargs["reward_weights"] == {"free_shape": 0.2}
     with pytest.raises(ValueError, match=r"'n_envs' is not a section of the config"):
         apply_overrides(cfg, ["n_envs.x=1"])  # a top-level key that is no section stays an error
+
+
+def test_a_schedule_floor_the_budget_reaches_trains_the_same_as_none():
+    from pps_agents.ppo.config import Recipe
+
+    scratch = load_train_config(package_path("configs", "ppo_insert_scratch.yaml"))
+    none = apply_overrides(scratch, ["n_timesteps=1000000", "schedule_min_timesteps=null"])
+    reached = apply_overrides(none, ["schedule_min_timesteps=1000000"])
+    assert Recipe.single(none).difference(Recipe.single(reached)) is None  # 1 M steps either way
+    short, short_floor = (apply_overrides(c, ["n_timesteps=409600"]) for c in (none, reached))
+    assert "schedule_min_timesteps=None here, 1000000 there" in Recipe.single(short).difference(
+        Recipe.single(short_floor)
+    )
+    constant = ["hyperparameters.learning_rate=0.0003"]  # no lin_ schedule for the floor to stretch
+    assert (
+        Recipe.single(apply_overrides(short, constant)).difference(
+            Recipe.single(apply_overrides(short_floor, constant))
+        )
+        is None
+    )

@@ -129,6 +129,8 @@ def test_same_seed_same_training(tmp_path):
         ("init_from=pretrained", "init_from and pretrain are both warm starts"),
         ("init_from=3", r"init_from must be null or a saved policy"),
         ("critic_warmup=-1", r"critic_warmup must be null or an integer in \[0, 1000000000\]"),
+        ("schedule_min_timesteps=0", r"schedule_min_timesteps must be null .* or an integer in \[1, 1000000000\]"),
+        ("schedule_min_timesteps=lin", r"schedule_min_timesteps must be null .*, got 'lin'"),
         ("residual={policy: switch, scale: 0.3}", "residual and pretrain do not combine"),
         ("residual={policy: switch, scale: 2}", r"residual.scale must be a number in \(0, 1\], got 2"),
     ],
@@ -147,6 +149,58 @@ def test_linear_schedules_decay_from_their_start_to_zero():
     assert hp["learning_rate"](1.0) == pytest.approx(3e-4) and hp["learning_rate"](0.25) == pytest.approx(7.5e-5)
     assert hp["clip_range"] == 0.2
     assert cfg.hyperparameters["learning_rate"] == "lin_3e-4"  # the saved config keeps the text
+
+
+def test_a_schedule_floor_makes_a_short_run_the_first_part_of_the_longer_schedule():
+    from pps_agents.ppo.train import LinearSchedule, schedule_stretch
+
+    # a 409 600-step run under a 1 M floor: at every env step t its rate is the 1 M run's at t
+    short, full = LinearSchedule(3e-4, schedule_stretch(409_600, 1_000_000, 0)), LinearSchedule(3e-4)
+    for t in (0, 100_000, 204_800, 409_600):
+        assert short(1 - t / 409_600) == pytest.approx(full(1 - t / 1_000_000), rel=1e-12)
+    assert short(0.0) == pytest.approx(3e-4 * (1 - 0.4096))  # it ends where the 1 M schedule is at 409 600
+    # no floor, or one the budget reaches: rl-zoo3's lin_ exactly (bit for bit, so 1 M runs are unchanged)
+    assert schedule_stretch(1_000_000, 1_000_000, 0) == schedule_stretch(409_600, None, 0) == 1.0
+    assert schedule_stretch(2_000_000, 1_000_000, 0) == 1.0
+    assert all(full(p) == p * 3e-4 for p in np.linspace(0, 1, 101))
+    # the schedule counts PPO's steps: the budget less the warm start's demonstrations
+    assert schedule_stretch(1_000, 2_000, 200) == pytest.approx(1_800 / 800)
+
+
+def test_pps_train_says_what_part_of_a_floored_schedule_a_short_run_trains():
+    from pps_agents.ppo.config import Recipe
+    from pps_agents.ppo.train import schedule_notes
+
+    base = apply_overrides(load_train_config(DEFAULT_CONFIG), ["hyperparameters.learning_rate=lin_3e-4"])
+    short = apply_overrides(base, ["n_timesteps=250000", "schedule_min_timesteps=1000000"])
+    assert schedule_notes(Recipe.single(short)) == [
+        "learning_rate falls to 0 over 1000000 env steps (schedule_min_timesteps): this run of 250000 trains the "
+        "first 25 % of that schedule"
+    ]
+    reached = apply_overrides(short, ["n_timesteps=1000000"])
+    constant = apply_overrides(short, ["hyperparameters.learning_rate=0.0003"])
+    assert schedule_notes(Recipe.single(reached)) == schedule_notes(Recipe.single(constant)) == []
+
+
+def test_a_run_under_a_schedule_floor_ends_at_the_floors_rate(tmp_path):
+    from pps_agents.ppo.train import learn, prepare
+    from pps_agents.runs import demo_steps
+
+    lin = ["hyperparameters.learning_rate=lin_3e-4", "hyperparameters.clip_range=lin_0.2", "n_timesteps=1024"]
+    rates = {}
+    for name, floor in (("own", "null"), ("floor", "4096")):
+        cfg = apply_overrides(load_train_config(DEFAULT_CONFIG), [*SMALL, *lin, f"schedule_min_timesteps={floor}"])
+        prepared = prepare(cfg, tmp_path / name, 0)
+        learn(prepared, progress_bar=False)
+        model, demos = prepared.model, demo_steps(tmp_path / name)
+        assert 0 < demos < 1024
+        horizon = (4096 if floor != "null" else 1024) - demos  # PPO's steps over which lin_ falls to 0
+        rates[name] = model.policy.optimizer.param_groups[0]["lr"]
+        assert rates[name] == pytest.approx(3e-4 * (1 - model.num_timesteps / horizon), abs=1e-12)
+        assert model.clip_range(model._current_progress_remaining) == pytest.approx(
+            0.2 * (1 - model.num_timesteps / horizon), abs=1e-12
+        )
+    assert rates["own"] <= 1e-12 < 1e-4 < rates["floor"]
 
 
 def test_config_accepts_no_pretrain():

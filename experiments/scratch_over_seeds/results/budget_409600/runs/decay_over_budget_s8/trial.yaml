@@ -1,0 +1,2 @@
+configuration: decay_over_budget
+seed: 8
