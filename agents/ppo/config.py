@@ -267,6 +267,17 @@ class TrainConfig:
     def __post_init__(self) -> None:
         validate_train_config(self.as_dict(), self.env_id)  # a config built by hand is checked too
 
+    @property
+    def scheduled(self) -> list[str]:
+        """The hyperparameters given as a ``lin_<x>`` schedule."""
+        return [name for name in SCHEDULABLE if isinstance(self.hyperparameters.get(name), str)]
+
+    @property
+    def schedule_floored(self) -> bool:
+        """Whether ``schedule_min_timesteps`` stretches a ``lin_<x>`` schedule past this config's budget."""
+        floor = self.schedule_min_timesteps
+        return bool(self.scheduled) and floor is not None and floor > self.n_timesteps
+
     def as_dict(self) -> dict[str, Any]:
         """The config as the mapping of its YAML section (without the env id, which keys it)."""
         out = {f.name: getattr(self, f.name) for f in fields(self) if f.name != "env_id"}
@@ -652,9 +663,7 @@ def _as_trained(cfg: TrainConfig) -> dict[str, Any]:
     """``cfg.as_dict()`` with settings that train the same written the same: a ``schedule_min_timesteps`` that
     the budget reaches, or that has no ``lin_<x>`` hyperparameter to act on, is null."""
     out = cfg.as_dict()
-    floor = cfg.schedule_min_timesteps
-    scheduled = any(isinstance(cfg.hyperparameters.get(k), str) for k in SCHEDULABLE)
-    if floor is not None and (floor <= cfg.n_timesteps or not scheduled):
+    if not cfg.schedule_floored:
         out["schedule_min_timesteps"] = None
     return out
 

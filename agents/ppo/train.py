@@ -582,13 +582,12 @@ def schedule_notes(recipe: Recipe) -> list[str]:
     notes = []
     for stage in recipe.stages:
         cfg = stage.config
-        scheduled = [k for k in SCHEDULABLE if isinstance(cfg.hyperparameters.get(k), str)]
-        if scheduled and cfg.schedule_min_timesteps is not None and cfg.schedule_min_timesteps > cfg.n_timesteps:
+        if cfg.schedule_floored and cfg.schedule_min_timesteps is not None:
             where = f"stage {stage.name}: " if recipe.staged else ""
             share = cfg.n_timesteps / cfg.schedule_min_timesteps
-            verb = "falls" if len(scheduled) == 1 else "fall"
+            verb = "falls" if len(cfg.scheduled) == 1 else "fall"
             notes.append(
-                f"{where}{' and '.join(scheduled)} {verb} to 0 over {cfg.schedule_min_timesteps} env steps "
+                f"{where}{' and '.join(cfg.scheduled)} {verb} to 0 over {cfg.schedule_min_timesteps} env steps "
                 f"(schedule_min_timesteps): this run of {cfg.n_timesteps} trains the first {100 * share:.0f} % of "
                 "that schedule"
             )
