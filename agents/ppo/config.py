@@ -289,6 +289,16 @@ class TrainConfig:
         return copy.deepcopy({k: dict(v) if isinstance(v, Mapping) else v for k, v in out.items()})
 
 
+def _check_null_or_int(
+    cfg: dict[str, Any], key: str, low: int, high: int, null_means: str = "", int_means: str = ""
+) -> None:
+    """``cfg[key]`` (absent: null) is null or an integer in [low, high]; the error says what each means."""
+    value = cfg.get(key)
+    if value is None or (isinstance(value, int) and not isinstance(value, bool) and low <= value <= high):
+        return
+    raise ValueError(f"{key} must be null{null_means} or an integer in [{low}, {high}]{int_means}, got {value!r}")
+
+
 def validate_train_config(cfg: dict[str, Any], env_id: str) -> dict[str, Any]:
     """Check every key and value of a training config of ``env_id``; raise ``ValueError`` naming the key and
     the allowed values."""
@@ -327,24 +337,16 @@ def validate_train_config(cfg: dict[str, Any], env_id: str) -> dict[str, Any]:
             f"vec_env_kwargs must be a mapping with keys from {sorted(allowed_kwargs)} for vec_env "
             f"{cfg['vec_env']!r}, got {kwargs!r}"
         )
-    warmup = cfg.get("critic_warmup")
-    if warmup is not None and (isinstance(warmup, bool) or not isinstance(warmup, int) or not 0 <= warmup <= 10**9):
-        raise ValueError(
-            f"critic_warmup must be null or an integer in [0, 1000000000] (env steps in which only the critic "
-            f"learns), got {warmup!r}"
-        )
-    floor = cfg.get("schedule_min_timesteps")
-    if floor is not None and (isinstance(floor, bool) or not isinstance(floor, int) or not 1 <= floor <= 10**9):
-        raise ValueError(
-            f"schedule_min_timesteps must be null (lin_<x> falls to 0 over the run's budget) or an integer in "
-            f"[1, 1000000000] (the fewest env steps it falls over), got {floor!r}"
-        )
-    threads = cfg.get("torch_threads")
-    if threads is not None and (isinstance(threads, bool) or not isinstance(threads, int) or not 1 <= threads <= 64):
-        raise ValueError(
-            f"torch_threads must be null (the CPUs the workers leave free, at least 1) or an integer in [1, 64], "
-            f"got {threads!r}"
-        )
+    _check_null_or_int(cfg, "critic_warmup", 0, 10**9, int_means=" (env steps in which only the critic learns)")
+    _check_null_or_int(
+        cfg,
+        "schedule_min_timesteps",
+        1,
+        10**9,
+        null_means=" (lin_<x> falls to 0 over the run's budget)",
+        int_means=" (the fewest env steps it falls over)",
+    )
+    _check_null_or_int(cfg, "torch_threads", 1, 64, null_means=" (the CPUs the workers leave free, at least 1)")
     hp = cfg["hyperparameters"]
     for name in ("learning_rate", "gamma", "gae_lambda", "clip_range"):
         if name not in hp:
