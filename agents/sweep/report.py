@@ -63,7 +63,7 @@ def _read_csv(path: Path) -> list[dict[str, str]]:
 
 
 def collect(out: Path) -> list[TrialResult]:
-    """Every trial of the sweep in ``out`` that finished its final evaluation."""
+    """Every trial of the sweep in ``out`` that finished its final evaluation, by configuration and seed."""
     results = []
     for trial in sorted((out / "runs").glob(f"*/{TRIAL_RECORD}")):
         run = trial.parent
@@ -88,7 +88,7 @@ def collect(out: Path) -> list[TrialResult]:
                 _train_seconds(run),
             )
         )
-    return results
+    return sorted(results, key=lambda t: (t.configuration, t.seed))  # seed 10 after 9, not after 1
 
 
 def _train_seconds(run: Path) -> float:

@@ -25,3 +25,15 @@ def test_the_per_trial_table_gives_each_seeds_result_and_its_training_wall_time(
     shutil.copytree(KEPT / "runs" / "default_s0", bare, ignore=shutil.ignore_patterns("recipe.yaml", "*.zip", "*.pkl"))
     (only,) = collect(tmp_path)
     assert np.isnan(only.train_seconds) and _trial_lines([only])[5].endswith("| - |")
+
+
+def test_trials_come_by_configuration_and_then_by_seed_as_a_number(tmp_path):
+    for name in ("default_s10", "default_s9", "another_s2"):
+        shutil.copytree(
+            KEPT / "runs" / "default_s0", tmp_path / "runs" / name, ignore=shutil.ignore_patterns("*.zip", "*.pkl")
+        )
+        meta = yaml.safe_load((tmp_path / "runs" / name / "trial.yaml").read_text())
+        configuration, seed = name.rsplit("_s", 1)
+        meta.update(configuration=configuration, seed=int(seed))
+        (tmp_path / "runs" / name / "trial.yaml").write_text(yaml.safe_dump(meta))
+    assert [(t.configuration, t.seed) for t in collect(tmp_path)] == [("another", 2), ("default", 9), ("default", 10)]
