@@ -9,8 +9,9 @@
 # 60 deg, as the task does. The learning rate decays linearly to 0 (rl-zoo3's lin_3e-4) over at least
 # 1 M env steps (schedule_min_timesteps): a shorter --n-timesteps trains the first part of the 1 M schedule
 # instead of decaying faster, which at 409 600 steps left one seed of six too little learning after the
-# curriculum to switch (mean peak force IQM 13.5 N over seeds, 12.0 N with the floor); 409 600 is about the
-# shortest budget at which every seed so far switches under the 1 M schedule (experiments/scratch_over_seeds/).
+# curriculum to switch (mean peak force IQM 13.5 N over seeds 3-8; with the floor 6 of 6 switch, 11.7 N).
+# 409 600 is about the shortest budget at which every seed tried switches, with no margin; at the config's
+# 1 M steps 8 of 8 switch (9.47 N) (experiments/scratch_over_seeds/).
 # The training evaluations (50 episodes) pick nothing. How it does over training seeds: experiments/scratch/,
 # experiments/scratch_over_seeds/.
 PPS-Insert-v0:
