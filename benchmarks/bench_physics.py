@@ -5,11 +5,10 @@ Two tables, each measured in interleaved rounds (every variant once per round, m
 the ratios to the full model hold on a shared machine:
 
 - **structure**, the mechanism at rest at home (delta = 60 deg, the env's tool, no fixtures): the full model,
-  then one feature removed at a time: a loop-closure constraint, the driver bodies (the spring then pulls
-  the carriage straight to the servo target), the constraint-compliance bodies along n, the shape arms
-  (limbs 2 and 3 on the base at the design's shape), the springs, the servo motors, the passive sliders'
-  dampers moved from PyBullet's PD plugin to Bullet's own joint damping, and the solver's iterations and
-  residual threshold;
+  then one feature removed at a time: a loop-closure constraint, the constraint-compliance bodies along n,
+  the shape arms (limbs 2 and 3 on the base at the design's shape), the springs, the shape motors, the
+  passive sliders' dampers moved from PyBullet's PD plugin to Bullet's own joint damping, and the solver's
+  iterations and residual threshold;
 - **task**, the physics of whole ``PPS-Insert-v0`` episodes under the scripted ``switch`` policy (free
   space and contact), with the solver's iterations changed and with the peg's contacts off.
 
@@ -45,7 +44,7 @@ HOME = (0.3, 0.0, 0.0)
 class Variant:
     """One way of building the mechanism: ``drop`` removes links by name (their children hang from the
     removed link's parent), ``loops`` the limbs whose loop is closed, ``config`` the physics settings;
-    ``springs`` and ``servos`` say whether the PD springs and the servo motors act, ``one_tree`` whether
+    ``springs`` and ``shape_motors`` say whether the PD springs and the shape motors act, ``one_tree`` whether
     limbs 2 and 3 are branches of the main body instead of multibodies of their own."""
 
     name: str
@@ -53,7 +52,7 @@ class Variant:
     loops: tuple[int, ...] = (2, 3)
     config: SimConfig = dataclasses.field(default_factory=SimConfig)
     springs: bool = True
-    servos: bool = True
+    shape_motors: bool = True
     one_tree: bool = False  # limbs 2 and 3 as branches of the main body (the earlier model), not bodies
     engine_damping: bool = False  # the passive sliders' dampers as Bullet's joint damping, out of PD_CONTROL
 
@@ -126,8 +125,7 @@ class Probe:
         pose = np.asarray(complete_pose(DESIGN, *HOME), dtype=float)
         self.inputs, slide = joint_coordinates(DESIGN, pose)
         for k in (1, 2, 3):
-            servo = f"driver_{k}" if self._has(f"driver_{k}") else f"carriage_{k}"
-            c.resetJointState(*m.ref(servo), float(self.inputs[k - 1]))
+            c.resetJointState(*m.ref(f"carriage_{k}"), float(self.inputs[k - 1]))
             c.resetJointState(*m.ref(f"slider_{k}"), float(slide[k - 1]))
         for k, sign in ((2, -1.0), (3, 1.0)):
             if self._has(f"arm_{k}"):
@@ -143,9 +141,8 @@ class Probe:
                                        positionGain=0.0, velocityGain=0.0, force=[0.0] * 3)  # fmt: skip
         springs = []
         for k in (1, 2, 3):
-            anchored = not self._has(f"driver_{k}")  # the carriage's spring pulls to the servo target
-            springs.append((f"carriage_{k}", float(self.inputs[k - 1]) if anchored else 0.0, cfg.k_actuator,
-                            cfg.actuator_damping))  # fmt: skip
+            # the actuator spring pulls the carriage to the servo's position, as in PPSSim
+            springs.append((f"carriage_{k}", float(self.inputs[k - 1]), cfg.k_actuator, cfg.actuator_damping))
             if self._has(f"constraint_{k}"):
                 springs.append((f"constraint_{k}", 0.0, cfg.k_constraint, cfg.constraint_damping))
             if variant.engine_damping:
@@ -159,13 +156,8 @@ class Probe:
                 targetVelocities=[0.0] * len(springs), positionGains=[k for *_, k, _ in springs],
                 velocityGains=[d for *_, d in springs], forces=[1e7] * len(springs),
             )  # fmt: skip
-        if not variant.servos:
+        if not variant.shape_motors:
             return
-        for k in (1, 2, 3):
-            if self._has(f"driver_{k}"):
-                c.setJointMotorControl2(*m.ref(f"driver_{k}"), pybullet.POSITION_CONTROL,
-                                        targetPosition=float(self.inputs[k - 1]), positionGain=1.0, velocityGain=1.0,
-                                        maxVelocity=cfg.actuator_speed_limit, force=cfg.actuator_max_force)  # fmt: skip
         for k, sign in ((2, -1.0), (3, 1.0)):
             if self._has(f"arm_{k}"):
                 c.setJointMotorControl2(*m.ref(f"arm_{k}"), pybullet.POSITION_CONTROL,
@@ -191,13 +183,10 @@ def structure_variants() -> list[Variant]:
         Variant("one tree (limbs 2, 3 as branches)", one_tree=True),
         Variant("without the loop of limb 3", loops=(2,)),
         Variant("without both loops", loops=()),
-        Variant("without the 3 driver bodies", drop=("driver_1", "driver_2", "driver_3")),
         Variant("without the 3 constraint bodies", drop=("constraint_1", "constraint_2", "constraint_3")),
         Variant("without the 2 shape arms", drop=("arm_2", "arm_3")),
-        Variant("without drivers and constraint bodies",
-                drop=("driver_1", "driver_2", "driver_3", "constraint_1", "constraint_2", "constraint_3")),
         Variant("springs off (no PD forces)", springs=False),
-        Variant("servo motors off", servos=False),
+        Variant("shape motors off", shape_motors=False),
         Variant("passive dampers as joint damping", engine_damping=True),
         Variant("5 solver iterations", config=dataclasses.replace(base, solver_iterations=5)),
         Variant("30 solver iterations", config=dataclasses.replace(base, solver_iterations=30)),

@@ -108,6 +108,7 @@ class PyBullet:
         self.gui = gui
         self.bodies: dict[str, int] = {}
         self._state: int | None = None
+        self._pd_plugin: int | None = None
         c = self.client
         c.resetSimulation()
         c.setPhysicsEngineParameter(
@@ -123,6 +124,27 @@ class PyBullet:
         if gui:
             c.configureDebugVisualizer(pybullet.COV_ENABLE_GUI, 0)
             c.configureDebugVisualizer(pybullet.COV_ENABLE_SHADOWS, 0)
+
+    def update_pd(
+        self,
+        refs: list[tuple[int, int]],
+        positions: list[float],
+        velocities: list[float],
+        kp: float,
+        kd: float,
+        max_force: float,
+    ) -> None:
+        """Move the targets of PD joints (force kp (q* - q) + kd (dq* - dq), capped at ``max_force``) by
+        commanding PyBullet's PD plugin directly: ``setJointMotorControl2(..., PD_CONTROL)`` sends the
+        same command to the same plugin but first synchronises every body with the plugin (about 0.3 ms
+        a call here), this call about 2 us. The joints must have been put under ``PD_CONTROL`` once
+        after the latest reset (that loads the plugin)."""
+        c = self.client
+        if self._pd_plugin is None:
+            self._pd_plugin = int(c.loadPlugin("pdControlPlugin"))  # already loaded: returns its id
+        execute, plugin = c.executePluginCommand, self._pd_plugin
+        for (body, joint), q, dq in zip(refs, positions, velocities, strict=True):
+            execute(plugin, "", [1, body, joint], [q, dq, kd, kp, max_force])  # 1: set, 2: remove
 
     def save(self) -> None:
         """Save the current world as the state that :meth:`restore` returns to."""

@@ -1,12 +1,13 @@
 """Build the 3-PPS multibodies from a core Design, so the simulated geometry cannot drift from the model.
 
 Three multibodies, each on a fixed base at the base centroid:
-  the main body, limb 1 and the MP: base -P(f_1)-> driver_1 -P(f_1)-> carriage_1 -P(n_1)-> constraint_1
-                    -P(g_1)-> slider_1 -S-> platform (-fixed-> peg)
-  limb k in {2, 3}: base -R(z at B_k)-> arm_k -P(f)-> driver_k -P(f)-> carriage_k -P(n)-> constraint_k
-                    -P(g)-> slider_k
-Each actuator is a stiff position servo (driver) in series with the actuator spring k_a (driver to
-carriage): a series-elastic actuator whose input is l_i = driver + spring joint positions.
+  the main body, limb 1 and the MP: base -P(f_1 at B_1)-> carriage_1 -P(n_1)-> constraint_1 -P(g_1)-> slider_1
+                    -S-> platform (-fixed-> peg)
+  limb k in {2, 3}: base -R(z at B_k)-> arm_k -P(f)-> carriage_k -P(n)-> constraint_k -P(g)-> slider_k
+The carriage joint's position is the actuator input l_i. Each actuator is a position servo in series with
+the actuator spring k_a: the spring is that joint's PD force towards the servo's position and speed, a
+spring to a moving anchor (:class:`~pps_gym.sim.pps_sim.PPSSim` moves the anchor), so the servo needs no
+body of its own.
 The loops of limbs 2 and 3 are closed by point-to-point constraints slider_k <-> platform at A_k
 (spherical joints). Limbs 2 and 3 are multibodies of their own rather than branches of one tree: each row
 of a constraint then involves only the two bodies it joins, which made a physics step at rest about a
@@ -32,7 +33,7 @@ __all__ = ["Joints", "Link", "Mechanism", "body_parts", "build_mechanism", "crea
 
 LIMBS = (1, 2, 3)
 #: the links of limbs 2 and 3, each its own multibody
-LIMB_LINKS = ("arm", "driver", "carriage", "constraint", "slider")
+LIMB_LINKS = ("arm", "carriage", "constraint", "slider")
 
 
 class Joints:
@@ -81,7 +82,6 @@ class Mechanism:
     bodies: dict[str, int]  # body id of each link
     loop_constraints: dict[int, int]
     platform_points: np.ndarray  # a'_i (3, 3), MP frame (m)
-    driver: Joints = field(default_factory=lambda: Joints([]))
     active: Joints = field(default_factory=lambda: Joints([]))
     constraint: Joints = field(default_factory=lambda: Joints([]))
     passive: Joints = field(default_factory=lambda: Joints([]))
@@ -133,15 +133,23 @@ def _collision_shapes(c: Any, design: Design, peg: ToolSpec | None) -> dict[str,
     return shapes
 
 
-def _limb(k: int, axes: tuple[np.ndarray, ...], config: SimConfig, vis: dict[str, int], shape: int) -> list[Link]:
-    """driver_k -P(f)-> carriage_k -P(n)-> constraint_k -P(g)-> slider_k (the driver's parent added by
-    the caller's table: the base for limb 1, arm_k for limbs 2 and 3)."""
+def _limb(
+    k: int,
+    parent: str | None,
+    origin: np.ndarray,
+    axes: tuple[np.ndarray, ...],
+    config: SimConfig,
+    vis: dict[str, int],
+    shape: int,
+) -> list[Link]:
+    """carriage_k -P(f)-> constraint_k -P(n)-> slider_k -P(g), the carriage's joint at ``origin`` in
+    ``parent``'s frame (the base for limb 1, arm_k for limbs 2 and 3)."""
     f, g, n = axes
     zero3 = np.zeros(3)
     prismatic = pybullet.JOINT_PRISMATIC
     slider = vis["slider_1"] if k == 1 else vis["slider_23"]
     return [
-        Link(f"carriage_{k}", f"driver_{k}", config.carriage_mass, vis["carriage"], zero3, prismatic, f, shape),
+        Link(f"carriage_{k}", parent, config.carriage_mass, vis["carriage"], origin, prismatic, f, shape),
         Link(
             f"constraint_{k}",
             f"carriage_{k}",
@@ -164,9 +172,8 @@ def link_table(
     f1, g1, n1 = (v[0] for v in limb_axes(design.delta, design.gamma))
     f0, g0, n0 = (v[1] for v in limb_axes(0.0, design.gamma))  # limbs 2 and 3 in their arm frames
     zero3, z_axis = np.zeros(3), np.array([0.0, 0.0, 1.0])
-    prismatic, small = pybullet.JOINT_PRISMATIC, shapes["small"]
-    links = [Link("driver_1", None, config.carriage_mass, -1, b_pts[0], prismatic, f1, small)]
-    links += _limb(1, (f1, g1, n1), config, vis, small)
+    small = shapes["small"]
+    links = _limb(1, None, b_pts[0], (f1, g1, n1), config, vis, small)
     x, y, z = (float(v) for v in -a_pts[0])
     centre = (x, y, z)  # the MP's COM, at its centre
     links.append(
@@ -183,8 +190,7 @@ def link_table(
             Link(f"arm_{k}", None, config.arm_mass, vis["arm"], b_pts[k - 1], pybullet.JOINT_REVOLUTE, z_axis,
                  shapes["arm"])
         )  # fmt: skip
-        links.append(Link(f"driver_{k}", f"arm_{k}", config.carriage_mass, -1, zero3, prismatic, f0, small))
-        links += _limb(k, (f0, g0, n0), config, vis, small)
+        links += _limb(k, f"arm_{k}", zero3, (f0, g0, n0), config, vis, small)
     return links
 
 
@@ -282,14 +288,10 @@ def build_mechanism(
     vis = mechanism_visuals(c, design, peg, scenery)
     table = link_table(design, config, peg, vis, _collision_shapes(c, design, peg))
     mech = create_bodies(c, body_parts(table), vis["base"], peg, a_pts)
-    mech.driver = mech.joints(*(f"driver_{k}" for k in LIMBS))
     mech.active = mech.joints(*(f"carriage_{k}" for k in LIMBS))
     mech.constraint = mech.joints(*(f"constraint_{k}" for k in LIMBS))
     mech.passive = mech.joints(*(f"slider_{k}" for k in LIMBS))
     mech.shape = mech.joints("arm_2", "arm_3")
-    lo, hi = config.actuator_range
-    for body, j in mech.driver.refs:
-        c.changeDynamics(body, j, jointLowerLimit=lo, jointUpperLimit=hi)
     if np.isfinite(design.passive_stroke):
         stroke = design.passive_stroke
         for body, j in mech.passive.refs:

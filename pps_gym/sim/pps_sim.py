@@ -19,6 +19,7 @@ from .mechanism import Joints, Mechanism, build_mechanism
 __all__ = ["PPSSim", "PhysicsHealth", "StartState"]
 
 _POINT_UPDATE = 10  # physics steps between updates of an external force's world application point
+_UNCAPPED = 1e7  # N: the force cap of the constraint and passive springs, far above any force they reach
 
 Array = NDArray[np.float64]
 
@@ -57,6 +58,36 @@ class PhysicsHealth:
     tilt: float
 
 
+class _Servo:
+    """The three actuators' position servos: each moves towards its target at no more than ``speed_limit``
+    (m/s) and lands on it exactly. Their positions and speeds are the anchors of the actuator springs."""
+
+    def __init__(self, speed_limit: float, dt: float) -> None:
+        self.step_limit = speed_limit * dt  # m per physics step
+        self.dt = dt
+        self.reset(np.zeros(3))
+
+    def reset(self, positions: Array) -> None:
+        """Stand still at ``positions`` (m), which are also the targets."""
+        self.positions = [float(v) for v in positions]
+        self.targets = list(self.positions)
+        self.speeds = [0.0, 0.0, 0.0]
+        self.moving = False
+
+    def set_targets(self, targets: Array) -> None:
+        self.targets = [float(v) for v in targets]
+        self.moving = self.targets != self.positions or any(self.speeds)
+
+    def advance(self) -> None:
+        """One physics step of motion; a servo that has arrived reports speed 0 (one step later)."""
+        limit = self.step_limit
+        for i, (q, target) in enumerate(zip(self.positions, self.targets, strict=True)):
+            move = min(max(target - q, -limit), limit)
+            self.positions[i] = target if abs(target - q) <= limit else q + move
+            self.speeds[i] = move / self.dt
+        self.moving = self.targets != self.positions or any(self.speeds)
+
+
 class PPSSim:
     """The 3-PPS in its own PyBullet client.
 
@@ -73,10 +104,13 @@ class PPSSim:
     Each actuator is a position servo (speed limit ``config.actuator_speed_limit``) driving the
     target of :meth:`set_actuator_targets`, in series with the actuator spring ``config.k_actuator``;
     the limb-plane constraint compliance is a spring ``config.k_constraint`` along each n_i. The
-    springs are explicit PD forces: PyBullet's ``PD_CONTROL`` computes k (q* - q) + c (dq* - dq) from
-    the state at the start of every physics step and applies it as the joint force, so they are set
-    once per reset and cost nothing per step. The shape actuator R is position controlled, moving at
-    most ``config.shape_speed_limit`` rad/s towards the target of :meth:`set_shape`.
+    springs are explicit PD forces: PyBullet's PD plugin (``PD_CONTROL``) computes k (q* - q) +
+    c (dq* - dq) from the state at the start of every physics step and applies it as the joint force.
+    The actuator spring acts on the actuator's own joint (its position is the input l) towards the
+    servo's position and speed: the servo is a moving anchor, advanced here after every physics step
+    while it moves and sent to the plugin directly (:meth:`PyBullet.update_pd`). The shape actuator R
+    is position controlled, moving at most ``config.shape_speed_limit`` rad/s towards the target of
+    :meth:`set_shape`.
     """
 
     def __init__(
@@ -112,9 +146,9 @@ class PPSSim:
             self.home_pose = np.asarray(pose_delta0(design, *home), dtype=float)
         else:
             self.home_pose = np.asarray(complete_pose(design, *home), dtype=float)
+        self._servo = _Servo(self.config.actuator_speed_limit, self.config.dt)
         self.home_inputs = self._write_joint_state(self.home_pose, design.delta)
-        self._joints = self.mech.active + self.mech.constraint + self.mech.passive + self.mech.shape + self.mech.driver
-        self._inputs = self.mech.driver + self.mech.active  # an input is its servo position plus its spring's
+        self._joints = self.mech.active + self.mech.constraint + self.mech.passive + self.mech.shape
         self._build_extras()
         self._wrench: tuple[Array, Array, Array] | None = None
         self._settle_steps = settle_steps
@@ -132,14 +166,14 @@ class PPSSim:
         c, m = self._pb.client, self.mech
         l, d = joint_coordinates(self.design.with_shape(delta=delta), pose)
         for i in range(3):
-            c.resetJointState(*m.driver.refs[i], float(l[i]))
-            c.resetJointState(*m.active.refs[i], 0.0)
+            c.resetJointState(*m.active.refs[i], float(l[i]))
             c.resetJointState(*m.constraint.refs[i], 0.0)
             c.resetJointState(*m.passive.refs[i], float(d[i]))
         c.resetJointState(*m.shape.refs[0], -delta)
         c.resetJointState(*m.shape.refs[1], delta)
         quat = c.getQuaternionFromEuler([float(pose[3]), float(pose[4]), float(pose[5])])
         c.resetJointStateMultiDof(m.body, m.links["platform"], targetValue=list(quat))
+        self._servo.reset(l)
         return l
 
     def _send_commands(self) -> None:
@@ -155,21 +189,47 @@ class PPSSim:
             velocityGain=0.0,
             force=[0.0, 0.0, 0.0],
         )
-        big = 1e7
-        springs = m.active + m.constraint + m.passive
+        springs = m.constraint + m.passive  # the actuator springs' anchors move: _send_actuator_springs
         springs.control(
             c,
             pybullet.PD_CONTROL,
-            targetPositions=[0.0] * 9,
-            targetVelocities=[0.0] * 9,
-            positionGains=[cfg.k_actuator] * 3 + [cfg.k_constraint] * 3 + [0.0] * 3,
-            velocityGains=[cfg.actuator_damping] * 3 + [cfg.constraint_damping] * 3 + [cfg.passive_damping] * 3,
-            forces=[big] * 9,
+            targetPositions=[0.0] * 6,
+            targetVelocities=[0.0] * 6,
+            positionGains=[cfg.k_constraint] * 3 + [0.0] * 3,
+            velocityGains=[cfg.constraint_damping] * 3 + [cfg.passive_damping] * 3,
+            forces=[_UNCAPPED] * 6,
         )
-        self._send_actuators()
+        self._send_actuator_springs()
         self._send_shape()
 
-    def _servo(self, joints: Joints, targets: list[float], speed: float, force: float, kp: float, kd: float) -> None:
+    def _send_actuator_springs(self) -> None:
+        """Put the actuator springs under ``PD_CONTROL`` with the servos as anchors (after every reset)."""
+        cfg = self.config
+        self.mech.active.control(
+            self._pb.client,
+            pybullet.PD_CONTROL,
+            targetPositions=self._servo.positions,
+            targetVelocities=self._servo.speeds,
+            positionGains=[cfg.k_actuator] * 3,
+            velocityGains=[cfg.actuator_damping] * 3,
+            forces=[cfg.actuator_max_force] * 3,
+        )
+
+    def _move_actuator_springs(self) -> None:
+        """Send the servos' new positions and speeds to the actuator springs."""
+        cfg = self.config
+        self._pb.update_pd(
+            self.mech.active.refs,
+            self._servo.positions,
+            self._servo.speeds,
+            cfg.k_actuator,
+            cfg.actuator_damping,
+            cfg.actuator_max_force,
+        )
+
+    def _position_motor(
+        self, joints: Joints, targets: list[float], speed: float, force: float, kp: float, kd: float
+    ) -> None:
         """Position-controlled joints (PyBullet motor constraints) with a speed and force limit."""
         c = self._pb.client
         for (body, joint), target in zip(joints.refs, targets, strict=True):
@@ -185,15 +245,9 @@ class PPSSim:
                 force=force,
             )
 
-    def _send_actuators(self) -> None:
-        cfg = self.config
-        self._servo(
-            self.mech.driver, self._l_target.tolist(), cfg.actuator_speed_limit, cfg.actuator_max_force, 1.0, 1.0
-        )
-
     def _send_shape(self) -> None:
         cfg = self.config
-        self._servo(
+        self._position_motor(
             self.mech.shape,
             [-self._delta_target, self._delta_target],
             cfg.shape_speed_limit,
@@ -207,6 +261,7 @@ class PPSSim:
         """Command the actuator ``inputs`` (m) and shape ``delta`` (rad), no external wrench, and run the
         settle steps: how home and every start state come to rest before they are saved."""
         self._l_target, self._delta_target, self._wrench = inputs.copy(), delta, None
+        self._servo.reset(inputs)
         self._send_commands()
         self.step(self._settle_steps)
 
@@ -234,6 +289,7 @@ class PPSSim:
             self._pb.restore(state)
             self._l_target, self._delta_target = saved.inputs.copy(), saved.delta
         self._wrench = None
+        self._servo.reset(self._l_target)  # the saved states are settled: the servos stand at their targets
         self._send_commands()
 
     def set_actuator_targets(self, l: ArrayLike) -> None:
@@ -246,7 +302,7 @@ class PPSSim:
         if np.any(target < lo) or np.any(target > hi):
             raise ValueError(f"l must be within actuator_range [{lo:g}, {hi:g}] m, got {target}")
         self._l_target = target.copy()
-        self._send_actuators()
+        self._servo.set_targets(target)
 
     def set_shape(self, delta: float) -> None:
         """Target of the shape actuator R: limbs 2 and 3 turn to -delta and +delta (radians, [0, pi/2])."""
@@ -285,9 +341,13 @@ class PPSSim:
         c, body = self._pb.client, self.mech.body
         mp = self.mech.links["peg" if self.tool is not None else "platform"]
         step = c.stepSimulation  # bound once: BulletClient builds a new partial on every attribute access
+        servo = self._servo
         if self._wrench is None:
             for _ in range(n):
                 step()
+                if servo.moving:
+                    servo.advance()
+                    self._move_actuator_springs()
             return
         f, t, local = self._wrench
         flist, tlist, torque = f.tolist(), t.tolist(), bool(np.any(t))
@@ -301,6 +361,9 @@ class PPSSim:
             if torque:
                 apply_torque(body, mp, tlist, pybullet.WORLD_FRAME)
             step()
+            if servo.moving:
+                servo.advance()
+                self._move_actuator_springs()
 
     @property
     def control_dt(self) -> float:
@@ -323,20 +386,17 @@ class PPSSim:
         return np.concatenate([centre, euler_from_matrix(rot)])
 
     def actuator_positions(self) -> Array:
-        """Measured actuator inputs l_i (3,), metres: servo position plus spring deflection."""
+        """Measured actuator inputs l_i (3,), metres: the actuator joints (servo position plus spring deflection)."""
         return self.actuator_state()[0]
 
     def servo_positions(self) -> Array:
         """Positions of the three position servos (3,), m: the actuator inputs with unloaded springs."""
-        return self.mech.driver.positions(self._pb.client)
+        return np.array(self._servo.positions)
 
     def actuator_state(self) -> tuple[Array, Array]:
         """Measured actuator inputs (3,), m, and speeds (3,), m/s, from one joint-state query."""
-        states = self._inputs.states(self._pb.client)
-        return (
-            np.array([states[i][0] + states[i + 3][0] for i in range(3)]),
-            np.array([states[i][1] + states[i + 3][1] for i in range(3)]),
-        )
+        states = self.mech.active.states(self._pb.client)
+        return np.array([s[0] for s in states]), np.array([s[1] for s in states])
 
     def shape_angle(self) -> float:
         """Current base shape delta (rad): the mean of the two mirrored R joint angles."""
@@ -356,7 +416,9 @@ class PPSSim:
         loop_force = max(
             math.sqrt(sum(v * v for v in c.getConstraintState(cid))) for cid in m.loop_constraints.values()
         )
-        spring_a, spring_c, servo = q[:3], q[3:6], q[11:14]
+        servo = self._servo.positions
+        spring_a = [a - b for a, b in zip(servo, q[:3], strict=True)]
+        spring_c = q[3:6]
         spring = max(max(map(abs, spring_a)) * cfg.k_actuator, max(map(abs, spring_c)) * cfg.k_constraint)
         lo, hi = cfg.actuator_range
         margin = cfg.limit_margin
