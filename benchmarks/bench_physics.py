@@ -7,7 +7,7 @@ the ratios to the full model hold on a shared machine:
 - **structure**, the mechanism at rest at home (delta = 60 deg, the env's tool, no fixtures): the full model,
   then one feature removed at a time: a loop-closure constraint, the constraint-compliance bodies along n,
   the shape arms (limbs 2 and 3 on the base at the design's shape), the springs, the shape motors, the
-  passive sliders' dampers moved from PyBullet's PD plugin to Bullet's own joint damping, and the solver's
+  passive sliders' dampers in PyBullet's PD plugin instead of Bullet's own joint damping, and the solver's
   iterations and residual threshold;
 - **task**, the physics of whole ``PPS-Insert-v0`` episodes under the scripted ``switch`` policy (free
   space and contact), with the solver's iterations changed and with the peg's contacts off.
@@ -54,7 +54,7 @@ class Variant:
     springs: bool = True
     shape_motors: bool = True
     one_tree: bool = False  # limbs 2 and 3 as branches of the main body (the earlier model), not bodies
-    engine_damping: bool = False  # the passive sliders' dampers as Bullet's joint damping, out of PD_CONTROL
+    plugin_damping: bool = False  # the passive sliders' dampers in PD_CONTROL, not Bullet's joint damping
 
 
 def _rz(angle: float) -> np.ndarray:
@@ -145,10 +145,10 @@ class Probe:
             springs.append((f"carriage_{k}", float(self.inputs[k - 1]), cfg.k_actuator, cfg.actuator_damping))
             if self._has(f"constraint_{k}"):
                 springs.append((f"constraint_{k}", 0.0, cfg.k_constraint, cfg.constraint_damping))
-            if variant.engine_damping:
-                c.changeDynamics(*m.ref(f"slider_{k}"), jointDamping=cfg.passive_damping)
-            else:
+            if variant.plugin_damping:
                 springs.append((f"slider_{k}", 0.0, 0.0, cfg.passive_damping))
+            else:
+                c.changeDynamics(*m.ref(f"slider_{k}"), jointDamping=cfg.passive_damping)
         self.pd_joints = [name for name, *_ in springs] if variant.springs else []
         if variant.springs:
             m.joints(*self.pd_joints).control(
@@ -187,7 +187,7 @@ def structure_variants() -> list[Variant]:
         Variant("without the 2 shape arms", drop=("arm_2", "arm_3")),
         Variant("springs off (no PD forces)", springs=False),
         Variant("shape motors off", shape_motors=False),
-        Variant("passive dampers as joint damping", engine_damping=True),
+        Variant("passive dampers in the PD plugin", plugin_damping=True),
         Variant("5 solver iterations", config=dataclasses.replace(base, solver_iterations=5)),
         Variant("30 solver iterations", config=dataclasses.replace(base, solver_iterations=30)),
         Variant("residual threshold 1e-7", config=dataclasses.replace(base, solver_residual_threshold=1e-7)),

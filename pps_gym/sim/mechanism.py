@@ -292,6 +292,8 @@ def build_mechanism(
     mech.constraint = mech.joints(*(f"constraint_{k}" for k in LIMBS))
     mech.passive = mech.joints(*(f"slider_{k}" for k in LIMBS))
     mech.shape = mech.joints("arm_2", "arm_3")
+    for body, j in mech.passive.refs:  # explicit -c dq like a PD force, without the PD plugin's cost
+        c.changeDynamics(body, j, jointDamping=config.passive_damping)
     if np.isfinite(design.passive_stroke):
         stroke = design.passive_stroke
         for body, j in mech.passive.refs:

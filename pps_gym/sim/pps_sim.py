@@ -19,7 +19,7 @@ from .mechanism import Joints, Mechanism, build_mechanism
 __all__ = ["PPSSim", "PhysicsHealth", "StartState"]
 
 _POINT_UPDATE = 10  # physics steps between updates of an external force's world application point
-_UNCAPPED = 1e7  # N: the force cap of the constraint and passive springs, far above any force they reach
+_UNCAPPED = 1e7  # N: the force cap of the constraint springs, far above any force they reach
 
 Array = NDArray[np.float64]
 
@@ -106,6 +106,8 @@ class PPSSim:
     the limb-plane constraint compliance is a spring ``config.k_constraint`` along each n_i. The
     springs are explicit PD forces: PyBullet's PD plugin (``PD_CONTROL``) computes k (q* - q) +
     c (dq* - dq) from the state at the start of every physics step and applies it as the joint force.
+    The passive sliders' dampers ``config.passive_damping`` are Bullet's joint damping, the same
+    explicit force -c dq: each joint in the PD plugin costs the plugin a state request per step.
     The actuator spring acts on the actuator's own joint (its position is the input l) towards the
     servo's position and speed: the servo is a moving anchor, advanced here after every physics step
     while it moves and sent to the plugin directly (:meth:`PyBullet.update_pd`). The shape actuator R
@@ -189,15 +191,14 @@ class PPSSim:
             velocityGain=0.0,
             force=[0.0, 0.0, 0.0],
         )
-        springs = m.constraint + m.passive  # the actuator springs' anchors move: _send_actuator_springs
-        springs.control(
+        m.constraint.control(  # the actuator springs' anchors move: _send_actuator_springs
             c,
             pybullet.PD_CONTROL,
-            targetPositions=[0.0] * 6,
-            targetVelocities=[0.0] * 6,
-            positionGains=[cfg.k_constraint] * 3 + [0.0] * 3,
-            velocityGains=[cfg.constraint_damping] * 3 + [cfg.passive_damping] * 3,
-            forces=[_UNCAPPED] * 6,
+            targetPositions=[0.0] * 3,
+            targetVelocities=[0.0] * 3,
+            positionGains=[cfg.k_constraint] * 3,
+            velocityGains=[cfg.constraint_damping] * 3,
+            forces=[_UNCAPPED] * 3,
         )
         self._send_actuator_springs()
         self._send_shape()
