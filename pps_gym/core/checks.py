@@ -25,5 +25,7 @@ def check_finite(name: str, value: object) -> None:
     import numpy as np
 
     arr = np.asarray(value, dtype=float)
-    if not np.all(np.isfinite(arr)):
+    # a short array (a control loop's 3- and 6-vectors) is checked faster in floats than by two NumPy calls
+    finite = all(map(math.isfinite, arr.ravel().tolist())) if arr.size <= 16 else bool(np.isfinite(arr).all())
+    if not finite:
         raise ValueError(f"{name} must be finite, got {value!r}")

@@ -15,6 +15,7 @@ import math
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
+from scipy.linalg import lapack
 
 from .checks import check_range
 from .design import Design, InfeasiblePoseError
@@ -328,17 +329,21 @@ class PoseTracker:
             rows.append((*self._n[i], *_cross(arm, self._n[i])))
         w = np.array(rows)
         k = (w.T * self.k) @ w
-        diag = np.diag(k)
+        diag = k.diagonal()
         c = None
-        if np.all(diag > 0.0):
+        if diag.min() > 0.0:
             scale = 1.0 / np.sqrt(diag)
             ks = k * scale[:, None] * scale[None, :]
-            try:
-                c = np.linalg.inv(ks)
-            except np.linalg.LinAlgError:
-                pass
-        # cartesian_compliance's rank test (eigenvalue ratio 1e-12 of the scaled K) as a condition bound
-        if c is None or not np.all(np.isfinite(c)) or np.abs(ks).sum(0).max() * np.abs(c).sum(0).max() > 1e12:
+            # LAPACK's Cholesky routines directly: NumPy's inv and a norm product cost twice as much here.
+            # rcond: cartesian_compliance's rank test (eigenvalue ratio 1e-12 of the scaled K) as a bound
+            # on the 1-norm condition number
+            chol, info = lapack.dpotrf(ks)
+            if info == 0:
+                rcond, _ = lapack.dpocon(chol, np.abs(ks).sum(0).max())
+                inv, info = lapack.dpotri(chol)
+                if info == 0 and rcond >= 1e-12:
+                    c = inv + np.triu(inv, 1).T  # dpotri fills the upper triangle; the lower one is zero
+        if c is None or not np.isfinite(c).all():
             raise SingularStiffnessError(
                 "the stiffness matrix is singular at this pose (a free twist exists, e.g. delta = 0 or "
                 "gamma = 0): the compliance is unbounded"

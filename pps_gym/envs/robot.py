@@ -159,7 +159,7 @@ class PPSRobot:
             return Health(False, "no rigid pose fits the measured inputs (stale pose estimate)")
         if not free_space:
             return Health(True)
-        error = float(np.linalg.norm(self.tracker.tool_point() - self.sim.tool_tip()[0]))
+        error = math.dist(self.tracker.tool_point().tolist(), self.sim.tool_tip()[0].tolist())
         if error > ESTIMATE_TOLERANCE:
             return Health(
                 False, f"estimated peg tip {error * 1e3:.1f} mm from the simulated one in free space (jammed)"
@@ -224,11 +224,11 @@ class PPSRobot:
     def _shape_command(self, a: float) -> float:
         """The next commanded shape (rad) for the shape action ``a`` in [-1, 1] (see ``SHAPE_ACTIONS``)."""
         step = SHAPE_SPEED * self.dt
-        if self.shape_action == "rate":
-            return float(np.clip(self.delta_cmd + a * step, *SHAPE_RANGE))
         lo, hi = SHAPE_RANGE
+        if self.shape_action == "rate":
+            return min(max(self.delta_cmd + a * step, lo), hi)
         target = lo + 0.5 * (a + 1.0) * (hi - lo)
-        return float(np.clip(self.delta_cmd + np.clip(target - self.delta_cmd, -step, step), lo, hi))
+        return min(max(self.delta_cmd + min(max(target - self.delta_cmd, -step), step), lo), hi)
 
     def sense(self, rng: np.random.Generator, ft_noise: tuple[float, float], stepped: bool = True) -> Measurement:
         """Measurements after a control step (the F/T filter advances by one sample).
@@ -281,9 +281,10 @@ class PPSRobot:
         a = np.asarray(action, dtype=float)
         if a.shape != (4,):
             raise ValueError(f"action must have shape (4,), got {a.shape}")
-        if not np.all(np.isfinite(a)):
+        values = a.tolist()  # four floats: plain Python is faster here than NumPy's small-array calls
+        if not all(map(math.isfinite, values)):
             raise ValueError(f"action must be finite, got {a}")
-        return np.clip(a, -1.0, 1.0)
+        return np.array([min(max(v, -1.0), 1.0) for v in values])
 
     def commanded_tool_points(self, l_meas: Array) -> tuple[Array, Array]:
         """Tip and top of the tool where the rigid model puts them for the commanded inputs.

@@ -74,8 +74,8 @@ class _Servo:
         self.speeds = [0.0, 0.0, 0.0]
         self.moving = False
 
-    def set_targets(self, targets: Array) -> None:
-        self.targets = [float(v) for v in targets]
+    def set_targets(self, targets: list[float]) -> None:
+        self.targets = list(targets)
         self.moving = self.targets != self.positions or any(self.speeds)
 
     def advance(self) -> None:
@@ -149,6 +149,10 @@ class PPSSim:
         else:
             self.home_pose = np.asarray(complete_pose(design, *home), dtype=float)
         self._servo = _Servo(self.config.actuator_speed_limit, self.config.dt)
+        #: what has been read of the current physics state (joint states, the MP frame), cleared whenever
+        #: the state changes: the env's sensing, guard and task read the same state several times a step
+        self._readings: dict[str, object] = {}
+        self._loop_points = [tuple(p) for p in self.mech.platform_points[1:3].tolist()]  # a'_2, a'_3, MP frame
         self.home_inputs = self._write_joint_state(self.home_pose, design.delta)
         self._joints = self.mech.active + self.mech.constraint + self.mech.passive + self.mech.shape
         self._build_extras()
@@ -166,6 +170,7 @@ class PPSSim:
     def _write_joint_state(self, pose: Array, delta: float) -> Array:
         """Put every joint where ``pose`` at shape ``delta`` has it; returns the actuator inputs l (m)."""
         c, m = self._pb.client, self.mech
+        self._readings.clear()
         l, d = joint_coordinates(self.design.with_shape(delta=delta), pose)
         for i in range(3):
             c.resetJointState(*m.active.refs[i], float(l[i]))
@@ -282,6 +287,7 @@ class PPSSim:
     def reset(self, start: int | None = None) -> None:
         """Return to the home pose and shape, or to the start state ``start`` (an index from
         :meth:`add_start_shape`): restores the saved state and resends the commands."""
+        self._readings.clear()
         if start is None:
             self._pb.restore()
             self._l_target, self._delta_target = self.home_inputs.copy(), self.design.delta
@@ -298,12 +304,13 @@ class PPSSim:
         target = np.asarray(l, dtype=float)
         if target.shape != (3,):
             raise ValueError(f"l must have shape (3,) (metres, one per actuator), got shape {target.shape}")
-        check_finite("l", target)
+        values = target.tolist()
         lo, hi = self.config.actuator_range
-        if np.any(target < lo) or np.any(target > hi):
+        if not all(lo <= v <= hi for v in values):  # NaN fails the comparison too
+            check_finite("l", target)
             raise ValueError(f"l must be within actuator_range [{lo:g}, {hi:g}] m, got {target}")
         self._l_target = target.copy()
-        self._servo.set_targets(target)
+        self._servo.set_targets(values)
 
     def set_shape(self, delta: float) -> None:
         """Target of the shape actuator R: limbs 2 and 3 turn to -delta and +delta (radians, [0, pi/2])."""
@@ -339,27 +346,40 @@ class PPSSim:
         """Advance ``n`` physics steps of ``config.dt`` seconds."""
         if not isinstance(n, int | np.integer) or n < 0:
             raise ValueError(f"n must be a non-negative integer number of physics steps, got {n!r}")
+        if n == 0:
+            return
+        try:
+            if self._wrench is None:
+                self._run(n)
+            else:
+                self._run_with_wrench(n, *self._wrench)
+        finally:
+            self._readings.clear()
+
+    def _run(self, n: int) -> None:
+        step = self._pb.client.stepSimulation  # bound once: BulletClient builds a partial per attribute access
+        servo = self._servo
+        for _ in range(n):
+            step()
+            if servo.moving:
+                servo.advance()
+                self._move_actuator_springs()
+
+    def _run_with_wrench(self, n: int, force: Array, torque: Array, local: Array) -> None:
         c, body = self._pb.client, self.mech.body
         mp = self.mech.links["peg" if self.tool is not None else "platform"]
-        step = c.stepSimulation  # bound once: BulletClient builds a new partial on every attribute access
-        servo = self._servo
-        if self._wrench is None:
-            for _ in range(n):
-                step()
-                if servo.moving:
-                    servo.advance()
-                    self._move_actuator_springs()
-            return
-        f, t, local = self._wrench
-        flist, tlist, torque = f.tolist(), t.tolist(), bool(np.any(t))
+        step, servo = c.stepSimulation, self._servo
+        flist, tlist, with_torque = force.tolist(), torque.tolist(), bool(np.any(torque))
         point: list[float] = []
         apply_force, apply_torque = c.applyExternalForce, c.applyExternalTorque
         for k in range(n):
             if k % _POINT_UPDATE == 0:  # the point moves with the MP; micrometres per update
+                if k:
+                    self._readings.clear()  # the state has moved on since the step began
                 centre, rot = self._platform_frame()
                 point = (centre + rot @ local).tolist()
             apply_force(body, mp, flist, point, pybullet.WORLD_FRAME)
-            if torque:
+            if with_torque:
                 apply_torque(body, mp, tlist, pybullet.WORLD_FRAME)
             step()
             if servo.moving:
@@ -376,10 +396,26 @@ class PPSSim:
         self.step(self._pb.substeps)
 
     # ------------------------------------------------------------ sensing
+    def _platform_floats(self) -> tuple[tuple[float, ...], tuple[float, ...]]:
+        """The MP centre (x, y, z), m, and rotation (9 floats, row by row) in the world, as PyBullet gives
+        them, read once per physics state."""
+        frame = self._readings.get("platform_floats")
+        if frame is None:
+            c = self._pb.client
+            state = c.getLinkState(self.mech.body, self.mech.links["platform"], computeForwardKinematics=1)
+            frame = self._readings["platform_floats"] = (state[0], c.getMatrixFromQuaternion(state[1]))
+        return frame  # type: ignore[return-value]
+
     def _platform_frame(self) -> tuple[Array, Array]:
-        state = self._pb.client.getLinkState(self.mech.body, self.mech.links["platform"], computeForwardKinematics=1)
-        rot = np.array(self._pb.client.getMatrixFromQuaternion(state[1])).reshape(3, 3)
-        return np.array(state[0]), rot
+        """The MP centre (3,), m, and rotation (3, 3) in the world, read once per physics state (read-only
+        arrays, shared by every reader of this state)."""
+        frame = self._readings.get("platform")
+        if frame is None:
+            centre_floats, rot_floats = self._platform_floats()
+            centre, rot = np.array(centre_floats), np.array(rot_floats).reshape(3, 3)
+            centre.flags.writeable = rot.flags.writeable = False
+            frame = self._readings["platform"] = (centre, rot)
+        return frame  # type: ignore[return-value]
 
     def platform_pose(self) -> Array:
         """Ground-truth MP pose [x, y, z, psi, theta, phi] (m, rad) in the core's convention."""
@@ -396,24 +432,37 @@ class PPSSim:
 
     def actuator_state(self) -> tuple[Array, Array]:
         """Measured actuator inputs (3,), m, and speeds (3,), m/s, from one joint-state query."""
-        states = self.mech.active.states(self._pb.client)
+        states = self._joint_states()[:3]
         return np.array([s[0] for s in states]), np.array([s[1] for s in states])
 
     def shape_angle(self) -> float:
         """Current base shape delta (rad): the mean of the two mirrored R joint angles."""
-        s2, s3 = self.mech.shape.states(self._pb.client)
+        s2, s3 = self._joint_states()[9:11]
         return 0.5 * (s3[0] - s2[0])
+
+    def _joint_states(self) -> list[tuple[float, ...]]:
+        """PyBullet's states of the actuator, constraint, passive and shape joints (in that order), read
+        once per physics state."""
+        states = self._readings.get("joints")
+        if states is None:
+            states = self._readings["joints"] = self._joints.states(self._pb.client)
+        return states  # type: ignore[return-value]
 
     def health(self) -> PhysicsHealth:
         """Guard for the latest step: loop closure, forces, speeds, limits, finiteness."""
         c, m, cfg = self._pb.client, self.mech, self.config
         # plain floats: a dozen small NumPy calls cost more than the physics queries here
-        states = self._joints.states(c)
+        states = self._joint_states()
         q = [s[0] for s in states]
         qd = [s[1] for s in states]
-        centre, rot = self._platform_frame()
-        sliders = np.array([c.getLinkState(*m.passive.refs[k - 1], computeForwardKinematics=1)[0] for k in (2, 3)])
-        closure = float(np.linalg.norm(sliders - (centre + m.platform_points[1:3] @ rot.T), axis=1).max())
+        centre, rot = self._platform_floats()
+        closure = 0.0
+        for ref, (ax, ay, az) in zip(m.passive.refs[1:], self._loop_points, strict=True):
+            slider = c.getLinkState(*ref, computeForwardKinematics=1)[0]
+            gap = [
+                slider[i] - (centre[i] + rot[3 * i] * ax + rot[3 * i + 1] * ay + rot[3 * i + 2] * az) for i in range(3)
+            ]
+            closure = max(closure, math.sqrt(gap[0] * gap[0] + gap[1] * gap[1] + gap[2] * gap[2]))
         loop_force = max(
             math.sqrt(sum(v * v for v in c.getConstraintState(cid))) for cid in m.loop_constraints.values()
         )
@@ -426,8 +475,8 @@ class PPSSim:
         at_limit = any(v <= lo + margin or v >= hi - margin for v in servo)
         if math.isfinite(self.design.passive_stroke):
             at_limit |= any(abs(v) >= self.design.passive_stroke - margin for v in q[6:9])
-        tilt = math.acos(min(1.0, max(-1.0, float(rot[2, 2]))))
-        finite = all(map(math.isfinite, q)) and all(map(math.isfinite, qd)) and bool(np.all(np.isfinite(centre)))
+        tilt = math.acos(min(1.0, max(-1.0, rot[8])))
+        finite = all(map(math.isfinite, q)) and all(map(math.isfinite, qd)) and all(map(math.isfinite, centre))
         speed = max(map(abs, qd)) if finite else math.inf
         checks = [  # (fault, its message), the message formatted only for the fault reported
             (not finite, lambda: "non-finite state"),

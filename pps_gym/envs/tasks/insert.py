@@ -482,7 +482,9 @@ class InsertTask(Task):
         if not self._touched and self.depth < -FREE_SPACE_HEIGHT:
             tip_cmd, top_cmd = robot.commanded_tool_points(m.l)
             top = self._tip + robot.tool.length * self._peg_axis
-            self.positioning_error = float(max(np.linalg.norm(self._tip - tip_cmd), np.linalg.norm(top - top_cmd)))
+            self.positioning_error = max(
+                math.dist(self._tip.tolist(), tip_cmd.tolist()), math.dist(top.tolist(), top_cmd.tolist())
+            )
         state = StepState(self.lateral, self.depth, self.force, m.delta, action, health.ok)
         success = self.rules.is_success(state)
         failure = self.rules.is_failure(state)
