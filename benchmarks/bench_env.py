@@ -40,24 +40,47 @@ def env_vs_bare(n_steps: int = 300, rounds: int = 5, seed: int = 0) -> dict[str,
 
     The bare physics runs on a second instance of the same world (same substeps, solver and bodies),
     held at the home pose, with the stepping function bound once as the simulator's own loop does.
+    ``own_physics`` is the share of the env's time spent in its own ``stepSimulation`` calls (timed around
+    each call): under random actions the peg moves and touches the hole, which costs more than the bare
+    world at rest.
     """
     env, bare = gym.make(ENV_ID), gym.make(ENV_ID)
     env.reset(seed=seed)
     bare.reset(seed=seed)
+    counter = _StepTimer(env.unwrapped.robot.sim._pb.client)
+    env.unwrapped.robot.sim._pb.client = counter
     sim = bare.unwrapped.robot.sim
     sub = sim.config.substeps
     step = sim._pb.client.stepSimulation
     rng = np.random.default_rng(seed)
-    env_rates, bare_rates = [], []
+    env_rates, bare_rates, own = [], [], []
     for _ in range(rounds):
+        counter.seconds = 0.0
         env_rates.append(single_rate(env, random_actions(rng, n_steps)))
+        own.append(counter.seconds * env_rates[-1] / n_steps)
         t0 = time.perf_counter()
         for _ in range(n_steps * sub):
             step()
         bare_rates.append(n_steps / (time.perf_counter() - t0))
     env.close()
     bare.close()
-    return {"env": env_rates, "bare": bare_rates, "substeps": [float(sub)]}
+    return {"env": env_rates, "bare": bare_rates, "own_physics": own, "substeps": [float(sub)]}
+
+
+class _StepTimer:
+    """A PyBullet client whose ``stepSimulation`` calls are timed (``seconds``, summed)."""
+
+    def __init__(self, client: object) -> None:
+        self._client, self.seconds = client, 0.0
+        self._step = client.stepSimulation  # type: ignore[attr-defined]
+
+    def stepSimulation(self) -> None:
+        t0 = time.perf_counter()
+        self._step()
+        self.seconds += time.perf_counter() - t0
+
+    def __getattr__(self, name: str) -> object:
+        return getattr(self._client, name)
 
 
 def _vec_rate(vec: gym.vector.VectorEnv, actions: np.ndarray) -> float:
@@ -175,6 +198,7 @@ def run(n_steps: int = 300, rounds: int = 9) -> dict[str, float]:
         "env_steps_per_s": float(np.median(a["env"])),
         "bare_equivalent_per_s": float(np.median(a["bare"])),
         "ratio": float(np.median(ratios)),
+        "own_physics_share": float(np.median(a["own_physics"])),
         "single_steps_per_s": float(np.median(w["single"])),
         "async2_default_steps_per_s": float(np.median(w["default"])),
         "scaling_default": float(np.median(scalings["default"])),
@@ -190,6 +214,12 @@ def run(n_steps: int = 300, rounds: int = 9) -> dict[str, float]:
     print(f"  bare physics, same steps: {figures['bare_equivalent_per_s']:,.0f} env-step equivalents/s")
     spread = f"rounds {min(ratios):.2f}-{max(ratios):.2f}"
     print(f"  ratio env / bare time   : {figures['ratio']:.2f}  (target <= 1.25; {spread})")
+    share = figures["own_physics_share"]
+    own = share / figures["env_steps_per_s"] * figures["bare_equivalent_per_s"]
+    print(
+        f"  the env's own physics   : {share:.0%} of its time, {own:.2f}x the bare time (moving, in contact); "
+        f"env / own physics {1 / share:.2f}"
+    )
     print(f"  single process (again)  : {figures['single_steps_per_s']:,.0f} env steps/s")
     vector_rows = (("default", "AsyncVectorEnv, default", ""), ("pps_gym", "pps_gym make_vec", "  (target >= 1.6)"))
     for name, label, target in vector_rows:

@@ -245,10 +245,11 @@ class PPSRobot:
             self.estimate_ok = True
         except InfeasiblePoseError:
             self.estimate_ok = False  # the estimate is the last one; health() reports the fault
-        noise = np.concatenate([rng.normal(0, ft_noise[0], 3), rng.normal(0, ft_noise[1], 3)])
+        force_noise, torque_noise = ft_noise
+        noise = rng.normal(0.0, (force_noise,) * 3 + (torque_noise,) * 3)  # the draws of two 3-vectors, in one call
         raw = sim.ft_raw() if stepped else self.ft_bias
         self.ft = (1 - FT_FILTER) * self.ft + FT_FILTER * (raw - self.ft_bias + noise)
-        self.ft = np.clip(self.ft, -FT_CLIP, FT_CLIP)
+        self.ft = np.minimum(np.maximum(self.ft, -FT_CLIP), FT_CLIP)  # np.clip, without its Python overhead
         comp = tracker.tool_compliance()
         return Measurement(
             l=l,

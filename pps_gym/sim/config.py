@@ -30,17 +30,20 @@ class SimConfig:
     dt : physics time step, s.
     gravity : acceleration along world Z, m/s^2 (0 disables gravity).
     k_actuator, actuator_damping : actuator spring along f_i (the paper's K_p), N/m and N s/m, in
-        series with a stiff position servo (a series-elastic actuator).
+        series with a position servo (a series-elastic actuator; the spring pulls the carriage towards
+        the servo's position).
     actuator_speed_limit : speed limit of the servos, m/s.
-    actuator_max_force : force limit of the servos, N (far above the spring forces).
+    actuator_max_force : cap of the actuator springs' force, N (far above the spring forces).
     k_constraint, constraint_damping : limb-plane spring along n_i that models the constraint
         compliance k_c, N/m and N s/m.
-    passive_damping : viscous damping of the passive prismatic joints along g_i, N s/m.
+    passive_damping : viscous damping of the passive prismatic joints along g_i, N s/m (Bullet's joint
+        damping).
     mp_mass : moving platform mass, kg; its COM is the MP centre.
     carriage_mass, constraint_link_mass, slider_mass, arm_mass : limb link masses, kg
         (carriage after the active joint, constraint link after the n_i spring, slider after the
         passive joint, arm: the link of the shape actuator R of limbs 2 and 3).
-    actuator_range : (min, max) stroke of the active joints, m.
+    actuator_range : (min, max) stroke of the actuators, m: the servos' targets must lie within it, and
+        the guard reports a servo within ``limit_margin`` of either end as at a hard stop.
     substeps : physics steps per control step (:meth:`PPSSim.control_step`).
     shape_speed_limit : speed limit of the shape actuator R, rad/s.
     shape_max_torque : torque limit of R, N m (far above the loop torques).
