@@ -17,7 +17,16 @@ from typing import TextIO
 
 import pybullet
 
-from benchmarks import bench_core, bench_env, bench_physics, bench_sim, bench_sweep, bench_train, mujoco_probe
+from benchmarks import (
+    bench_core,
+    bench_env,
+    bench_physics,
+    bench_sim,
+    bench_sweep,
+    bench_train,
+    mujoco_probe,
+    profile_env,
+)
 
 REPORT = Path("docs/benchmarks/report.txt")
 
@@ -56,7 +65,8 @@ def main(argv: list[str] | None = None) -> None:
     t0 = time.perf_counter()
     with args.out.open("w") as report, contextlib.redirect_stdout(_Tee(sys.stdout, report)):
         print(_header(), end="")
-        for bench in (bench_core, bench_sim, bench_physics, mujoco_probe, bench_env, bench_train, bench_sweep):
+        benches = (bench_core, bench_sim, bench_physics, mujoco_probe, bench_env, profile_env, bench_train, bench_sweep)
+        for bench in benches:
             bench.run()
             print()
         print(f"all benchmarks: {time.perf_counter() - t0:.0f} s")

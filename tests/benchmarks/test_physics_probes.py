@@ -44,13 +44,13 @@ def test_the_mujoco_model_matches_the_compliance_model_and_closes_its_loops():
     assert float(row["closure"]) < 1e-6  # m
 
 
-def test_the_engine_damping_variant_moves_the_slider_dampers_out_of_the_pd_plugin():
-    variant = next(v for v in bench_physics.structure_variants() if v.engine_damping)
-    moved, full = bench_physics.Probe(variant), bench_physics.Probe(bench_physics.Variant("full model"))
+def test_the_plugin_damping_variant_puts_the_slider_dampers_back_in_the_pd_plugin():
+    variant = next(v for v in bench_physics.structure_variants() if v.plugin_damping)
+    plugin, full = bench_physics.Probe(variant), bench_physics.Probe(bench_physics.Variant("full model"))
     try:
         sliders = {"slider_1", "slider_2", "slider_3"}
-        assert sliders <= set(full.pd_joints) and not sliders & set(moved.pd_joints)
-        assert len(moved.pd_joints) == len(full.pd_joints) - 3  # the six springs stay
+        assert sliders <= set(plugin.pd_joints) and not sliders & set(full.pd_joints)
+        assert len(full.pd_joints) == len(plugin.pd_joints) - 3 == 6  # the six springs stay
     finally:
-        moved.close()
+        plugin.close()
         full.close()
