@@ -137,8 +137,10 @@ class PyBullet:
         """Move the targets of PD joints (force kp (q* - q) + kd (dq* - dq), capped at ``max_force``) by
         commanding PyBullet's PD plugin directly: ``setJointMotorControl2(..., PD_CONTROL)`` sends the
         same command to the same plugin but first synchronises every body with the plugin (about 0.3 ms
-        a call here), this call about 2 us. The joints must have been put under ``PD_CONTROL`` once
-        after the latest reset (that loads the plugin)."""
+        a call here), this call about 2 us. The plugin's command arguments are 32-bit floats: a target
+        lands rounded to 24 bits (within 6e-8 of its value, 15 nm at 0.3 m), the gains and the force cap too.
+        The joints must have been put under ``PD_CONTROL`` once after the latest reset (that loads the
+        plugin)."""
         c = self.client
         if self._pd_plugin is None:
             self._pd_plugin = int(c.loadPlugin("pdControlPlugin"))  # already loaded: returns its id
