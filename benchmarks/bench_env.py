@@ -15,6 +15,7 @@ import gymnasium as gym
 import numpy as np
 
 import pps_gym  # noqa: F401
+from benchmarks.bench_physics import StepTimer
 from pps_gym.envs.vector import Worker, make_vec
 
 ENV_ID = "PPS-Insert-v0"
@@ -47,7 +48,7 @@ def env_vs_bare(n_steps: int = 300, rounds: int = 5, seed: int = 0) -> dict[str,
     env, bare = gym.make(ENV_ID), gym.make(ENV_ID)
     env.reset(seed=seed)
     bare.reset(seed=seed)
-    counter = _StepTimer(env.unwrapped.robot.sim._pb.client)
+    counter = StepTimer(env.unwrapped.robot.sim._pb.client)
     env.unwrapped.robot.sim._pb.client = counter
     sim = bare.unwrapped.robot.sim
     sub = sim.config.substeps
@@ -65,22 +66,6 @@ def env_vs_bare(n_steps: int = 300, rounds: int = 5, seed: int = 0) -> dict[str,
     env.close()
     bare.close()
     return {"env": env_rates, "bare": bare_rates, "own_physics": own, "substeps": [float(sub)]}
-
-
-class _StepTimer:
-    """A PyBullet client whose ``stepSimulation`` calls are timed (``seconds``, summed)."""
-
-    def __init__(self, client: object) -> None:
-        self._client, self.seconds = client, 0.0
-        self._step = client.stepSimulation  # type: ignore[attr-defined]
-
-    def stepSimulation(self) -> None:
-        t0 = time.perf_counter()
-        self._step()
-        self.seconds += time.perf_counter() - t0
-
-    def __getattr__(self, name: str) -> object:
-        return getattr(self._client, name)
 
 
 def _vec_rate(vec: gym.vector.VectorEnv, actions: np.ndarray) -> float:

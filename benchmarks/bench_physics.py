@@ -214,8 +214,8 @@ def structure(steps: int = 2000, rounds: int = 7) -> dict[str, float]:
     return result
 
 
-class _Counting:
-    """Wraps a PyBullet client so that the time spent in ``stepSimulation`` is summed."""
+class StepTimer:
+    """Wraps a PyBullet client so that the time spent in ``stepSimulation`` is summed (``seconds``, ``steps``)."""
 
     def __init__(self, client: object) -> None:
         self._client, self.seconds, self.steps = client, 0.0, 0
@@ -239,7 +239,7 @@ def task_physics(sim_config: dict[str, object] | None, contacts: bool, episodes:
     sim = env.unwrapped.robot.sim
     if not contacts:
         sim._pb.client.setCollisionFilterGroupMask(sim.mech.body, sim.mech.links["peg"], 0, 0)
-    counter = _Counting(sim._pb.client)
+    counter = StepTimer(sim._pb.client)
     sim._pb.client = counter
     policy = InsertScriptedPolicy("switch", env.unwrapped)
     offset = [0]

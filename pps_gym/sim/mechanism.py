@@ -61,9 +61,6 @@ class Joints:
                 out[p] = state
         return out
 
-    def positions(self, client: Any) -> np.ndarray:
-        return np.array([s[0] for s in self.states(client)])
-
     def control(self, client: Any, mode: int, **values: Sequence[float]) -> None:
         """``setJointMotorControlArray`` with ``mode`` and per-joint ``values`` (in this order)."""
         for body, indices, positions in self._groups:

@@ -267,8 +267,7 @@ class PPSSim:
         """Command the actuator ``inputs`` (m) and shape ``delta`` (rad), no external wrench, and run the
         settle steps: how home and every start state come to rest before they are saved."""
         self._l_target, self._delta_target, self._wrench = inputs.copy(), delta, None
-        self._servo.reset(inputs)
-        self._send_commands()
+        self._send_commands()  # the servos stand at ``inputs``: _write_joint_state put them there
         self.step(self._settle_steps)
 
     def add_start_shape(self, delta: float) -> StartState:
