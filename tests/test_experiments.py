@@ -173,7 +173,7 @@ def test_the_learned_comparison_of_a_design_with_itself_has_no_gap(tmp_path, cap
     with an interval around it, a seed beats another as often as it loses, and designs evaluated on other
     episodes are refused."""
     learned = _load_script(EXPERIMENTS / "design_study" / "learned.py")
-    records = EXPERIMENTS / "recipe_seeds" / "results"
+    records = EXPERIMENTS / "recipe_seeds" / "previous_model" / "results"
     out = tmp_path / "comparison.md"
     learned.main(["--task-optimal", str(records), "--index-optimal", str(records), "--out", str(out)])
     text = out.read_text()

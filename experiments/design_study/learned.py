@@ -1,7 +1,7 @@
 """Learned policies at two designs, against the scripted policies' gap between the same designs.
 
 The shipped recipe trained at the paper's index-optimal tilt (gamma 90 deg, ``results/learned``, from
-``learned.yaml``) and at the study's task-optimal one (gamma 60 deg, the default design, ``../recipe_seeds/results``),
+``learned.yaml``) and at the study's task-optimal one (gamma 60 deg, the default design, ``../recipe_seeds/previous_model/results``),
 each over its training seeds and on the same held-out episodes, beside the scripted policies run on each robot
 over those episodes, with how the failed episodes ended (a physics fault, a damaging force, stuck). Writes
 ``results/learned_comparison.md``::
@@ -38,7 +38,7 @@ from pps_agents.stats import (
 
 HERE = Path(__file__).resolve().parent
 INDEX_OPTIMAL = HERE / "results" / "learned"
-TASK_OPTIMAL = HERE.parent / "recipe_seeds" / "results"
+TASK_OPTIMAL = HERE.parent / "recipe_seeds" / "previous_model" / "results"
 OUT = HERE / "results" / "learned_comparison.md"
 
 

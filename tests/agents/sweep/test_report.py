@@ -8,7 +8,7 @@ import yaml
 from pps_agents.sweep.report import _trial_lines, collect
 
 REPO = Path(__file__).resolve().parents[3]
-KEPT = REPO / "experiments" / "recipe_seeds" / "results"
+KEPT = REPO / "experiments" / "recipe_seeds" / "previous_model" / "results"
 
 
 def test_the_per_trial_table_gives_each_seeds_result_and_its_training_wall_time(tmp_path):
