@@ -1,5 +1,5 @@
 init_from: pretrained
-model: /work/main/agents/pretrained/model.zip
+model: agents/pretrained/model.zip
 model_sha256: 693a277a0f28da26699b8074bd11489125902d2d9a1a8324ef47513a61bee6e3
 source_env_steps: null
 env_kwargs: {}
