@@ -24,13 +24,13 @@ PPS-Insert-v0:
     max_grad_norm: 0.5
     target_kl: 0.02
   env_kwargs:
+    reward_weights:
+      free_shape: 0.1
+      peak: 8.0
     randomisation:
       friction:
       - 0.2
       - 1.0
-    reward_weights:
-      peak: 8.0
-      free_shape: 0.1
     critic_observation: true
   vec_env: pinned
   eval_freq: 50000
@@ -46,4 +46,5 @@ PPS-Insert-v0:
   curriculum: null
   residual: null
   critic_warmup: 50000
+  schedule_min_timesteps: null
 seed: 0

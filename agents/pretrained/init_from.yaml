@@ -1,5 +1,5 @@
 init_from: stages/2_friction
 model: model.zip
-model_sha256: 9ac7ed9547e2a82b931af26be1cf108f23531ee39cfacb1ec60915356078c99c
-source_env_steps: 1503403
+model_sha256: aeee62c84ab98bef6df77424ce1e857adec58b99a9fa46d9bda51c3884be9a4a
+source_env_steps: 1503692
 env_kwargs: {}

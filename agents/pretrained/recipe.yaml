@@ -50,9 +50,10 @@ stages:
     curriculum: null
     residual: null
     critic_warmup: null
-  seconds: 1618.6
+    schedule_min_timesteps: null
+  seconds: 2229.7
   finished: true
-  env_steps: 1001643
+  env_steps: 1001932
 - name: friction
   folder: stages/2_friction
   config:
@@ -81,13 +82,13 @@ stages:
       max_grad_norm: 0.5
       target_kl: 0.02
     env_kwargs:
+      reward_weights:
+        free_shape: 0.1
+        peak: 8.0
       randomisation:
         friction:
         - 0.2
         - 1.0
-      reward_weights:
-        free_shape: 0.1
-        peak: 8.0
     vec_env: pinned
     eval_freq: 50000
     eval_episodes: 20
@@ -102,9 +103,10 @@ stages:
     curriculum: null
     residual: null
     critic_warmup: null
-  seconds: 864.0
+    schedule_min_timesteps: null
+  seconds: 992.8
   finished: true
-  env_steps: 1503403
+  env_steps: 1503692
 - name: patient_critic
   folder: stages/3_patient_critic
   config:
@@ -133,13 +135,13 @@ stages:
       max_grad_norm: 0.5
       target_kl: 0.02
     env_kwargs:
+      reward_weights:
+        free_shape: 0.1
+        peak: 8.0
       randomisation:
         friction:
         - 0.2
         - 1.0
-      reward_weights:
-        peak: 8.0
-        free_shape: 0.1
       critic_observation: true
     vec_env: pinned
     eval_freq: 50000
@@ -155,6 +157,7 @@ stages:
     curriculum: null
     residual: null
     critic_warmup: 50000
-  seconds: 864.0
+    schedule_min_timesteps: null
+  seconds: 1007.2
   finished: true
-  env_steps: 1953963
+  env_steps: 1954252
