@@ -1,5 +1,5 @@
 env_id: PPS-Insert-v0
-seed: 1
+seed: 2
 stages:
 - name: warm_start
   folder: stages/1_warm_start

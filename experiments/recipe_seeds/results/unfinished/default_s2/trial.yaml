@@ -1,0 +1,2 @@
+configuration: default
+seed: 2
