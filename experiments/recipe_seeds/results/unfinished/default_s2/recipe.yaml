@@ -51,6 +51,7 @@ stages:
     residual: null
     critic_warmup: null
     schedule_min_timesteps: null
+  seconds: 588.8
 - name: friction
   folder: stages/2_friction
   config:
