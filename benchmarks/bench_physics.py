@@ -219,10 +219,12 @@ class StepTimer:
 
     def __init__(self, client: object) -> None:
         self._client, self.seconds, self.steps = client, 0.0, 0
+        # bound once, outside the timed call: BulletClient builds a partial on every attribute access
+        self._step = client.stepSimulation  # type: ignore[attr-defined]
 
     def stepSimulation(self) -> None:
         t0 = time.perf_counter()
-        self._client.stepSimulation()
+        self._step()
         self.seconds += time.perf_counter() - t0
         self.steps += 1
 

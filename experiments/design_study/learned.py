@@ -1,9 +1,10 @@
 """Learned policies at two designs, against the scripted policies' gap between the same designs.
 
 The shipped recipe trained at the paper's index-optimal tilt (gamma 90 deg, ``results/learned``, from
-``learned.yaml``) and at the study's task-optimal one (gamma 60 deg, the default design, ``../recipe_seeds/previous_model/results``),
-each over its training seeds and on the same held-out episodes, beside the scripted policies run on each robot
-over those episodes, with how the failed episodes ended (a physics fault, a damaging force, stuck). Writes
+``learned.yaml``) and at the study's task-optimal one (gamma 60 deg, the default design,
+``../recipe_seeds/previous_model/results``), each over its training seeds and on the same held-out episodes,
+beside the scripted policies run on each robot over those episodes, with how the failed episodes ended (a physics
+fault, a damaging force, stuck). Writes
 ``results/learned_comparison.md``::
 
     python experiments/design_study/learned.py
