@@ -18,6 +18,7 @@ Ctrl-C saves before exiting.
 from __future__ import annotations
 
 import argparse
+import csv
 import functools
 import hashlib
 import pickle
@@ -68,7 +69,7 @@ from ..runs import (
 )
 from ..tasks import task
 from .asymmetric import AsymmetricActorCriticPolicy, actor_inputs, grow_critic_inputs, grow_observation_statistics
-from .callbacks import CriticWarmup, CurriculumCallback, TaskEvalCallback
+from .callbacks import EVAL_LOG_COLUMNS, CriticWarmup, CurriculumCallback, TaskEvalCallback
 from .config import (
     ASYMMETRIC_POLICY,
     GROWABLE_INTERFACE,
@@ -483,13 +484,36 @@ def _new_recipe_record(recipe: Recipe, run: Path, seed: int) -> dict[str, Any]:
     return {"env_id": recipe.env_id, "seed": seed, "stages": stages}
 
 
+def write_recipe_eval_log(run: Path) -> Path:
+    """Write the staged run's ``eval_log.csv``: every stage's evaluations in order, their ``timesteps`` counted
+    from the recipe's start (a stage's own plus the env steps of the stages before it, from ``recipe.yaml``),
+    with the stage's name in a last column ``stage``; returns its path."""
+    record = _read_recipe_record(run)
+    rows, offset = [], 0
+    for entry in record["stages"]:
+        log = run / entry["folder"] / EVAL_LOG
+        if log.exists():
+            with open(log, newline="") as fh:
+                for row in csv.DictReader(fh):
+                    row["timesteps"] = str(int(float(row["timesteps"])) + offset)
+                    rows.append({**row, "stage": entry["name"]})
+        offset = int(entry.get("env_steps") or offset)
+    with open(run / EVAL_LOG, "w", newline="") as fh:
+        writer = csv.DictWriter(fh, fieldnames=[*EVAL_LOG_COLUMNS, "stage"], restval="nan", extrasaction="ignore")
+        writer.writeheader()
+        writer.writerows(rows)
+    return run / EVAL_LOG
+
+
 def _publish(run: Path, last: Path, before: Path | None) -> None:
     """Copy the last stage's policy and records to the run folder, which then names the recipe's policy
-    (pps-eval, ``make ship``); its ``init_from.yaml`` names the stage ``before`` it relative to the run folder
-    (the stage's own records hold the path of the machine it started on, which a resumed run may not be)."""
-    for name in (MODEL, VECNORMALIZE, EVAL_LOG):
+    (pps-eval, ``make ship``), with the whole recipe's evaluations (:func:`write_recipe_eval_log`); its
+    ``init_from.yaml`` names the stage ``before`` it relative to the run folder (the stage's own records hold
+    the path of the machine it started on, which a resumed run may not be)."""
+    for name in (MODEL, VECNORMALIZE):
         if (last / name).exists():
             shutil.copyfile(last / name, run / name)
+    write_recipe_eval_log(run)
     env_id, config, seed = read_run_config(last / CONFIG)
     source = None if before is None else str(before.relative_to(run))
     if source is not None:  # a one-stage recipe's init_from is the policy its config names, kept as it is

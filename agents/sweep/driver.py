@@ -381,8 +381,19 @@ def run_sweep(
     return results
 
 
-def main(argv: list[str] | None = None) -> int:
-    """Console entry point ``pps-sweep``."""
+def continue_command(args: argparse.Namespace) -> str:
+    """The ``pps-sweep`` command that resumes the sweep of ``args``: with its ``--address`` and ``--records``,
+    so that the resumed sweep still keeps its trials' records."""
+    parts = ["pps-sweep", str(args.sweep), "--out", str(args.out)]
+    if args.address:
+        parts += ["--address", args.address]
+    if args.records is not None:
+        parts += ["--records", str(args.records)]
+    return " ".join([*parts, "--resume"])
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The command line of ``pps-sweep``."""
     parser = argparse.ArgumentParser(prog="pps-sweep", description="seed and configuration sweeps on Ray Tune")
     parser.add_argument("sweep", type=Path, help="sweep file, e.g. configs/sweeps/seeds.yaml")
     add_tune_arguments(parser, "sweep", "runs/, tune/, summary.md")
@@ -394,6 +405,12 @@ def main(argv: list[str] | None = None) -> int:
         "trials train nothing and unfinished ones resume; every trial's records and the summary are copied "
         "there after",
     )
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Console entry point ``pps-sweep``."""
+    parser = build_parser()
     args = parser.parse_args(argv)
     try:
         spec = load_sweep(args.sweep)
@@ -414,7 +431,7 @@ def main(argv: list[str] | None = None) -> int:
     if args.records is not None:
         print(f"kept the records of {len(save_records(args.out.resolve(), args.records))} trial(s) in {args.records}")
     if unfinished:
-        print(f"{len(unfinished)} trial(s) did not finish; continue: pps-sweep {args.sweep} --out {args.out} --resume")
+        print(f"{len(unfinished)} trial(s) did not finish; continue: {continue_command(args)}")
         return 1
     return 0
 

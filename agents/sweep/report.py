@@ -42,6 +42,7 @@ class TrialResult:
     delta_free: float = float("nan")
     delta_contact: float = float("nan")
     train_seconds: float = float("nan")  # the training's wall time (a staged recipe's stages together), s
+    stage_starts: tuple[int, ...] = ()  # env steps at which each stage after the first began (a staged recipe)
 
     @property
     def switches(self) -> bool:
@@ -86,6 +87,7 @@ def collect(out: Path) -> list[TrialResult]:
                 _mean_column(rows, "delta_free"),
                 _mean_column(rows, "delta_contact"),
                 _train_seconds(run),
+                _stage_starts(run),
             )
         )
     return sorted(results, key=lambda t: (t.configuration, t.seed))  # seed 10 after 9, not after 1
@@ -97,6 +99,14 @@ def _train_seconds(run: Path) -> float:
         return float("nan")
     stages = yaml.safe_load((run / RECIPE_RECORD).read_text())["stages"]
     return float(sum(stage.get("seconds", float("nan")) for stage in stages))
+
+
+def _stage_starts(run: Path) -> tuple[int, ...]:
+    """A staged run's env steps at which each stage after the first began, from ``recipe.yaml`` (none without it)."""
+    if not (run / RECIPE_RECORD).exists():
+        return ()
+    stages = yaml.safe_load((run / RECIPE_RECORD).read_text())["stages"]
+    return tuple(int(stage["env_steps"]) for stage in stages[:-1] if stage.get("env_steps"))
 
 
 def _budget(spec: Any) -> int:
@@ -223,11 +233,13 @@ def _cell(e: Estimate | None) -> str:
     return "-" if e is None else str(e)
 
 
-def _plot(curves: dict[str, np.ndarray], out: Path) -> None:
+def _plot(curves: dict[str, np.ndarray], out: Path, stage_starts: tuple[int, ...] = ()) -> None:
+    """The curves against env steps (in millions), with a dashed line where each later stage of a recipe began."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    from matplotlib.ticker import FuncFormatter
 
     fig, axes = plt.subplots(1, 2, figsize=(10, 3.8), dpi=100)
     for i, (name, c) in enumerate(curves.items()):
@@ -237,13 +249,23 @@ def _plot(curves: dict[str, np.ndarray], out: Path) -> None:
     axes[0].set_ylabel("evaluation success rate")
     axes[1].set_ylabel("mean peak contact force (N)")
     for ax in axes:
-        ax.set_xlabel("env steps")
+        for start in stage_starts:
+            ax.axvline(start, color="0.5", ls="--", lw=0.8)
+        ax.xaxis.set_major_formatter(FuncFormatter(lambda x, _: f"{x / 1e6:g}"))
+        ax.set_xlabel("env steps (millions)" + ("; dashed: a stage begins" if stage_starts else ""))
         ax.grid(True, lw=0.3)
     axes[0].legend(fontsize=7)
     fig.suptitle("median and interquartile range over seeds", fontsize=9)
     fig.tight_layout()
     fig.savefig(out / "learning_curves.png")
     plt.close(fig)
+
+
+def _curves_note(trials: list[TrialResult]) -> str:
+    note = "Curves: the training's evaluations (`curves.csv`; per trial: `runs/*/eval_log.csv`)"
+    if any(t.stage_starts for t in trials):
+        note += ", each stage's on its own training env, counted in env steps from the recipe's start"
+    return note + "."
 
 
 def write_summary(spec: Any, out: Path, command: str) -> Path:
@@ -289,7 +311,7 @@ def write_summary(spec: Any, out: Path, command: str) -> Path:
         for name, c in curves.items():
             writer.writerows([name, *row] for row in c.tolist())
     if curves:
-        _plot(curves, out)
+        _plot(curves, out, next((t.stage_starts for t in trials if t.stage_starts), ()))
     ev = spec.evaluation
     base = f"`{spec.baseline}`" if spec.baseline else "none named"
     lines = [
@@ -318,7 +340,7 @@ def write_summary(spec: Any, out: Path, command: str) -> Path:
     lines += _scripted_rows(out)
     lines += _trial_lines(trials)
     if curves:
-        lines += ["", "![learning curves](learning_curves.png)", "", "Curves: `curves.csv`; per trial: `runs/*/`."]
+        lines += ["", "![learning curves](learning_curves.png)", "", _curves_note(trials)]
     path = out / "summary.md"
     path.write_text("\n".join(lines) + "\n")
     return path

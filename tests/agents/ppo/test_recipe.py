@@ -1,6 +1,7 @@
 """Staged recipes: the shipped recipe's stages, what a stage may change, and a staged run end to end
 (stage folders, the recipe record, the published policy, resuming, the sweep's trial of a recipe)."""
 
+import csv
 import dataclasses
 import textwrap
 
@@ -100,6 +101,11 @@ def _tiny_recipe(tmp_path):
     return load_recipe(path).with_overrides(SMALL)
 
 
+def _csv_rows(path):
+    with open(path, newline="") as fh:
+        return list(csv.DictReader(fh))
+
+
 def test_a_staged_run_trains_each_stage_from_the_one_before_and_resumes(tmp_path):
     recipe = _tiny_recipe(tmp_path)
     run = tmp_path / "run"
@@ -116,6 +122,14 @@ def test_a_staged_run_trains_each_stage_from_the_one_before_and_resumes(tmp_path
     assert init["init_from"] == "stages/1_warm_start"  # relative to the run: no machine's path
     assert init["source_env_steps"] == source_env_steps(str(first)) == record["stages"][0]["env_steps"]
     assert (run / "model.zip").read_bytes() == (second / "model.zip").read_bytes()
+    whole, own = _csv_rows(run / "eval_log.csv"), [_csv_rows(f / "eval_log.csv") for f in (first, second)]
+    assert len(own[0]) >= 1 and len(own[1]) >= 1 and len(whole) == len(own[0]) + len(own[1])
+    assert [r["stage"] for r in whole] == ["warm_start"] * len(own[0]) + ["friction"] * len(own[1])
+    offsets = [0] * len(own[0]) + [record["stages"][0]["env_steps"]] * len(own[1])
+    assert [int(r["timesteps"]) for r in whole] == [
+        int(float(r["timesteps"])) + o for r, o in zip(own[0] + own[1], offsets, strict=True)
+    ]
+    assert whole[-1]["success_rate"] == own[1][-1]["success_rate"]
     published = yaml.safe_load((run / "config.yaml").read_text())["PPS-Insert-v0"]
     assert published["env_kwargs"]["randomisation"] and published["init_from"] == "stages/1_warm_start"
     demo, ppo = training_steps(str(run))

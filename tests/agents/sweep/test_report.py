@@ -5,7 +5,7 @@ from pathlib import Path
 
 import numpy as np
 import yaml
-from pps_agents.sweep.report import _trial_lines, collect
+from pps_agents.sweep.report import _trial_lines, collect, learning_curves
 
 REPO = Path(__file__).resolve().parents[3]
 KEPT = REPO / "experiments" / "recipe_seeds" / "previous_model" / "results"
@@ -25,6 +25,20 @@ def test_the_per_trial_table_gives_each_seeds_result_and_its_training_wall_time(
     shutil.copytree(KEPT / "runs" / "default_s0", bare, ignore=shutil.ignore_patterns("recipe.yaml", "*.zip", "*.pkl"))
     (only,) = collect(tmp_path)
     assert np.isnan(only.train_seconds) and _trial_lines([only])[5].endswith("| - |")
+    assert only.stage_starts == ()
+
+
+def test_a_recipes_curves_span_its_stages_from_the_kept_records():
+    """Today's records of the recipe: each trial's eval log holds all three stages, counted from the recipe's
+    start, and the curves reach its end."""
+    kept = REPO / "experiments" / "recipe_seeds" / "results"
+    trials = collect(kept)
+    for t in trials:
+        stages = yaml.safe_load((kept / "runs" / f"default_s{t.seed}" / "recipe.yaml").read_text())["stages"]
+        assert t.stage_starts == (stages[0]["env_steps"], stages[1]["env_steps"])
+        assert t.curve[0, 0] < t.stage_starts[0] < t.stage_starts[1] < t.curve[-1, 0] <= stages[2]["env_steps"]
+    (curve,) = learning_curves(trials).values()
+    assert curve[-1, 0] > 1_900_000 and np.all(np.diff(curve[:, 0]) > 0)
 
 
 def test_trials_come_by_configuration_and_then_by_seed_as_a_number(tmp_path):

@@ -17,7 +17,9 @@ from pathlib import Path
 import pytest
 import yaml
 from pps_agents.sweep.driver import (
+    build_parser,
     check_kept_trials,
+    continue_command,
     load_sweep,
     run_sweep,
     run_trial,
@@ -225,6 +227,19 @@ def test_sweep_on_a_two_node_cluster_on_loopback(tmp_path):
         assert (tmp_path / "out" / "summary.md").exists()
     finally:
         subprocess.run([ray, "stop", "--force"], capture_output=True, timeout=120)
+
+
+@pytest.mark.parametrize(
+    ("extra", "expected"),
+    [
+        ([], "pps-sweep s.yaml --out out/s --resume"),
+        (["--records", "kept"], "pps-sweep s.yaml --out out/s --records kept --resume"),
+        (["--address", "h:6379", "--resume"], "pps-sweep s.yaml --out out/s --address h:6379 --resume"),
+    ],
+)
+def test_the_command_to_continue_a_sweep_keeps_its_records_and_cluster(extra, expected):
+    args = build_parser().parse_args(["s.yaml", "--out", "out/s", *extra])
+    assert continue_command(args) == expected
 
 
 def test_spec_round_trips_for_the_trials():

@@ -1,7 +1,7 @@
 PPS-Insert-v0:
   n_envs: 16
-  n_timesteps: 1000000
-  policy: MlpPolicy
+  n_timesteps: 450000
+  policy: AsymmetricMlpPolicy
   policy_kwargs:
     net_arch:
     - 128
@@ -11,13 +11,13 @@ PPS-Insert-v0:
     norm_obs: true
     norm_reward: true
     clip_obs: 10.0
-    gamma: 0.99
+    gamma: 0.999
   hyperparameters:
     learning_rate: 0.0001
     n_steps: 128
     batch_size: 256
     n_epochs: 5
-    gamma: 0.99
+    gamma: 0.999
     gae_lambda: 0.95
     clip_range: 0.1
     ent_coef: 0.0
@@ -27,23 +27,24 @@ PPS-Insert-v0:
     reward_weights:
       free_shape: 0.1
       peak: 8.0
+    randomisation:
+      friction:
+      - 0.2
+      - 1.0
+    critic_observation: true
   vec_env: pinned
   eval_freq: 50000
   eval_episodes: 20
   eval_seed: 900000
   checkpoint_freq: 50000
-  pretrain:
-    epochs: 40
-    learning_rate: 0.001
-    policy: switch
-    episodes: 300
-  init_from: null
+  pretrain: null
+  init_from: stages/2_friction
   torch_threads: 1
   vec_env_kwargs:
     n_workers: 2
     pin_cpus: false
   curriculum: null
   residual: null
-  critic_warmup: null
+  critic_warmup: 50000
   schedule_min_timesteps: null
 seed: 2

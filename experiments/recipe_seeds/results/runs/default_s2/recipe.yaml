@@ -51,7 +51,9 @@ stages:
     residual: null
     critic_warmup: null
     schedule_min_timesteps: null
-  seconds: 588.8
+  seconds: 1707.7
+  finished: true
+  env_steps: 1000968
 - name: friction
   folder: stages/2_friction
   config:
@@ -102,6 +104,9 @@ stages:
     residual: null
     critic_warmup: null
     schedule_min_timesteps: null
+  seconds: 884.1
+  finished: true
+  env_steps: 1502728
 - name: patient_critic
   folder: stages/3_patient_critic
   config:
@@ -153,3 +158,6 @@ stages:
     residual: null
     critic_warmup: 50000
     schedule_min_timesteps: null
+  seconds: 796.5
+  finished: true
+  env_steps: 1953288

@@ -1,9 +1,0 @@
-epochs: 40
-learning_rate: 0.001
-policy: switch
-episodes: 300
-demo_steps: 21032
-demo_success_rate: 0.9666666666666667
-actor_mse: 0.0016718176097887897
-critic_mse: 0.11644775235367257
-seconds: 57.2
