@@ -47,7 +47,7 @@ bench: $(STAMP)
 
 ## profile-train: where the time of a short PPO run goes (env physics, overhead, IPC, updates, ...)
 profile-train: $(STAMP)
-	$(PY) -m benchmarks.profile_train
+	$(PY) -m benchmarks.profile_train --out docs/benchmarks/profile_train.txt
 
 ## validate: the PyBullet model against the analytic core, into docs/validation (about 1 min)
 validate: $(STAMP)

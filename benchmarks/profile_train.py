@@ -21,6 +21,7 @@ process; nothing is sampled. The figures print as a table.
 from __future__ import annotations
 
 import argparse
+import sys
 import tempfile
 import time
 from dataclasses import dataclass
@@ -31,6 +32,8 @@ import gymnasium as gym
 from pps_agents.ppo.config import DEFAULT_CONFIG, apply_overrides, load_train_config
 from pps_agents.ppo.train import learn, prepare
 from stable_baselines3.common.callbacks import BaseCallback
+
+from pps_gym.envs.vector import available_cpus
 
 __all__ = ["PhaseClock", "StepClock", "TrainingProfile", "profile"]
 
@@ -141,9 +144,13 @@ class TrainingProfile:
             ("evaluation", self.evaluation),
             ("other (checkpoints, logging, saving)", self.other),
         ]
-        lines = ["| phase | s | share |", "|---|---|---|"]
-        lines += [f"| {name} | {sec:.1f} | {100 * sec / self.total:.1f} % |" for name, sec in rows]
-        lines.append(f"| total | {self.total:.1f} | 100 % |")
+        # a long run's start-up is a small part of it: the shares past it are what a long run spends
+        running = self.total - self.startup
+        lines = ["| phase | s | share | share past the start-up |", "|---|---|---|---|"]
+        for i, (name, sec) in enumerate(rows):
+            past = "-" if i == 0 else f"{100 * sec / running:.1f} %"
+            lines.append(f"| {name} | {sec:.1f} | {100 * sec / self.total:.1f} % | {past} |")
+        lines.append(f"| total | {self.total:.1f} | 100 % | 100 % |")
         return "\n".join(lines)
 
 
@@ -222,16 +229,31 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--demo-episodes", type=int, default=30, help="warm-start episodes (0: no warm start)")
     parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="override a config key")
     parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument(
+        "--out", type=Path, help="also write the report to this file (make profile-train: docs/benchmarks)"
+    )
     args = parser.parse_args(argv)
+    if args.steps < 2:
+        parser.error(f"--steps must be at least 2 (two evaluations in the run), got {args.steps}")
     overrides = [f"n_timesteps={args.steps}", f"eval_freq={args.steps // 2}", "eval_episodes=10"]
     warm = [f"pretrain.episodes={args.demo_episodes}"] if args.demo_episodes > 0 else ["pretrain=null"]
     overrides += [f"checkpoint_freq={args.steps}", *warm, *args.set]
     prof = profile(overrides, args.seed)
-    print(f"python -m benchmarks.profile_train {' '.join(argv or [])}".rstrip())
-    print(f"{prof.env_steps} PPO env steps; overrides: {' '.join(overrides)}\n")
-    print(prof.table())
-    print(f"\ntraining env steps/s (collection + updates): {prof.train_steps_per_s:,.0f}")
-    print(f"env steps/s over the whole run: {prof.env_steps / prof.total:,.0f}")
+    command = " ".join(["python -m benchmarks.profile_train", *(argv if argv is not None else sys.argv[1:])])
+    stamp = time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime())
+    report = "\n".join(
+        [
+            f"{command}, {stamp}; {len(available_cpus())} CPUs",
+            f"{prof.env_steps} PPO env steps; overrides: {' '.join(overrides)}\n",
+            prof.table(),
+            f"\ntraining env steps/s (collection + updates): {prof.train_steps_per_s:,.0f}",
+            f"env steps/s over the whole run: {prof.env_steps / prof.total:,.0f}",
+        ]
+    )
+    print(report)
+    if args.out is not None:
+        args.out.parent.mkdir(parents=True, exist_ok=True)
+        args.out.write_text(report + "\n")
     return 0
 
 

@@ -37,3 +37,18 @@ def test_profile_of_a_short_run(vec_env):
     assert prof.train_steps_per_s > 0
     table = prof.table()
     assert table.count("\n") == 10 and "| PPO updates |" in table
+
+
+def test_the_command_line_writes_its_report_and_refuses_too_few_steps(tmp_path, capsys):
+    from benchmarks.profile_train import main
+
+    with pytest.raises(SystemExit):
+        main(["--steps", "1"])
+    assert "--steps must be at least 2" in capsys.readouterr().err
+    small = [s for s in SMALL if not s.startswith(("n_timesteps", "eval_freq", "checkpoint_freq", "pretrain"))]
+    out = tmp_path / "profile.txt"
+    args = ["--steps", "512", "--demo-episodes", "0", "--out", str(out)]
+    assert main([*args, *[a for s in [*small, "vec_env=dummy"] for a in ("--set", s)]]) == 0
+    report = out.read_text()
+    assert report.startswith("python -m benchmarks.profile_train --steps 512") and "env physics" in report
+    assert report.strip() in capsys.readouterr().out
