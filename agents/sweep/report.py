@@ -86,27 +86,20 @@ def collect(out: Path) -> list[TrialResult]:
                 len(rows),
                 _mean_column(rows, "delta_free"),
                 _mean_column(rows, "delta_contact"),
-                _train_seconds(run),
-                _stage_starts(run),
+                *_recipe_figures(run),
             )
         )
     return sorted(results, key=lambda t: (t.configuration, t.seed))  # seed 10 after 9, not after 1
 
 
-def _train_seconds(run: Path) -> float:
-    """A staged run's training wall time, its stages' ``seconds`` in ``recipe.yaml`` together (NaN without it)."""
+def _recipe_figures(run: Path) -> tuple[float, tuple[int, ...]]:
+    """A staged run's training wall time (s; its stages' ``seconds`` in ``recipe.yaml`` together) and the env
+    steps at which each stage after the first began; NaN and none without a recipe record."""
     if not (run / RECIPE_RECORD).exists():
-        return float("nan")
+        return float("nan"), ()
     stages = yaml.safe_load((run / RECIPE_RECORD).read_text())["stages"]
-    return float(sum(stage.get("seconds", float("nan")) for stage in stages))
-
-
-def _stage_starts(run: Path) -> tuple[int, ...]:
-    """A staged run's env steps at which each stage after the first began, from ``recipe.yaml`` (none without it)."""
-    if not (run / RECIPE_RECORD).exists():
-        return ()
-    stages = yaml.safe_load((run / RECIPE_RECORD).read_text())["stages"]
-    return tuple(int(stage["env_steps"]) for stage in stages[:-1] if stage.get("env_steps"))
+    seconds = float(sum(stage.get("seconds", float("nan")) for stage in stages))
+    return seconds, tuple(int(stage["env_steps"]) for stage in stages[:-1] if stage.get("env_steps"))
 
 
 def _budget(spec: Any) -> int:
