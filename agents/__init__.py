@@ -17,8 +17,9 @@ the agents know of each task); ``scripted`` (one module per task); ``ppo`` (trai
 
 from __future__ import annotations
 
-import importlib
 from typing import Any
+
+from pps_gym.extras import require
 
 __all__ = [
     "FlushScriptedPolicy",
@@ -53,7 +54,7 @@ _EXPORTS = {
 def __getattr__(name: str) -> Any:
     if name not in _EXPORTS:
         raise AttributeError(f"module 'pps_agents' has no attribute {name!r}")
-    return getattr(importlib.import_module(_EXPORTS[name]), name)
+    return getattr(require(_EXPORTS[name], f"pps_agents.{name}"), name)
 
 
 def __dir__() -> list[str]:

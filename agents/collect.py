@@ -13,30 +13,35 @@ robot senses. An existing dataset is refused unless ``--force``.
 from __future__ import annotations
 
 import argparse
-import multiprocessing as mp
 import subprocess
 import sys
 import time
 import warnings
 from dataclasses import replace
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import gymnasium as gym
-import minari
 import numpy as np
-from minari.data_collector.episode_buffer import EpisodeBuffer
 from tqdm import tqdm
 
 import pps_gym
 from pps_gym.envs import env_class
+from pps_gym.extras import require
+from pps_gym.workers import can_start_workers, spawn_pool
 
 from .datasets import check_dataset_name, dataset_exists, info_keys
-from .evaluation.policies import check_policy, load_policy, policy_env_kwargs
-from .ppo.trained import start_episode
+from .evaluation.policies import check_policy, load_policy, policy_env_kwargs, start_episode
 from .tasks import task
 
+if TYPE_CHECKING:
+    from minari import MinariDataset
+    from minari.data_collector.episode_buffer import EpisodeBuffer
+
 __all__ = ["CHUNK", "collect", "dataset_env_kwargs", "main"]
+
+minari = require("minari", "recording a dataset")
+_episode_buffer = require("minari.data_collector.episode_buffer", "recording a dataset").EpisodeBuffer
 
 CHUNK = 10  # episodes per job: the progress bar advances by one job
 
@@ -65,7 +70,7 @@ def _episode(env: gym.Env, policy: Any, seed: int, keys: tuple[str, ...]) -> Epi
         infos.append(info)
         if terminated or truncated:
             break
-    return EpisodeBuffer(
+    return _episode_buffer(
         seed=seed,
         observations=np.asarray(observations),
         actions=np.asarray(actions),
@@ -109,7 +114,7 @@ def collect(
     workers: int = 2,
     force: bool = False,
     progress: bool = False,
-) -> minari.MinariDataset:
+) -> MinariDataset:
     """Record ``episodes`` episodes of policy ``spec`` on task ``env_id`` (seeds ``seed`` ..) into the Minari
     dataset ``dataset``, in ``workers`` processes; every argument is checked before anything is written."""
     check_dataset_name(dataset)
@@ -122,6 +127,8 @@ def collect(
     env = gym.make(env_id, **env_kwargs)  # the spec the dataset records; a bad kwarg fails here
     seeds = list(range(seed, seed + episodes))
     jobs = [(spec, env_id, env_kwargs, tuple(seeds[i : i + CHUNK])) for i in range(0, episodes, CHUNK)]
+    if workers > 1 and not can_start_workers("pps_agents.collect.collect"):
+        workers = 1
     buffers: list[EpisodeBuffer] = []
     with tqdm(total=episodes, unit="episode", disable=not progress, desc="pps-collect") as bar:
         if workers == 1:
@@ -129,8 +136,8 @@ def collect(
                 buffers += _collect_block(job)
                 bar.update(len(job[3]))
         else:
-            with mp.get_context("spawn").Pool(workers) as pool:
-                for part in pool.imap(_collect_block, jobs):
+            with spawn_pool(workers) as pool:
+                for part in pool.map(_collect_block, jobs):
                     buffers += part
                     bar.update(len(part))
     if force and dataset_exists(dataset):

@@ -9,14 +9,14 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from itertools import pairwise
+from pathlib import Path
+from typing import Any
 
-import minari
 import numpy as np
-from minari.dataset.minari_dataset import parse_dataset_id
-from minari.storage import get_dataset_path
 from numpy.typing import NDArray
 
 from pps_gym.envs import env_class
+from pps_gym.extras import require
 
 __all__ = ["Demonstrations", "check_dataset_name", "dataset_exists", "info_keys", "read_demonstrations"]
 
@@ -49,10 +49,19 @@ def info_keys(env_id: str) -> tuple[str, ...]:
     return tuple(key for key in dict.fromkeys(wanted) if key in task.info_keys)
 
 
+def _minari(name: str) -> Any:
+    """Minari's module ``minari`` or one of its submodules (the ``data`` extra)."""
+    return require(name, "a Minari dataset")
+
+
+def _dataset_path(name: str) -> Path:
+    return Path(_minari("minari.storage").get_dataset_path(name))
+
+
 def check_dataset_name(name: str) -> str:
     """``name`` if it is a Minari dataset id, ``(namespace/)name-v(version)``; else ``ValueError`` naming the form."""
     try:
-        parse_dataset_id(name)
+        _minari("minari.dataset.minari_dataset").parse_dataset_id(name)
     except (ValueError, TypeError):
         raise ValueError(
             f"dataset must be a Minari dataset id, (namespace/)name-v<version> such as pps/insert-early_switch-v0, "
@@ -63,7 +72,7 @@ def check_dataset_name(name: str) -> str:
 
 def dataset_exists(name: str) -> bool:
     """Whether a local dataset of that name exists (where ``minari.load_dataset`` looks)."""
-    return get_dataset_path(check_dataset_name(name)).exists()
+    return _dataset_path(check_dataset_name(name)).exists()
 
 
 def read_demonstrations(name: str) -> Demonstrations:
@@ -71,9 +80,9 @@ def read_demonstrations(name: str) -> Demonstrations:
     the reward, whether it opens an episode, and each episode's success (its last ``is_success`` info, or
     its termination where the dataset has no infos)."""
     if not dataset_exists(name):
-        raise ValueError(f"dataset {name!r} is not at {get_dataset_path(name)}: collect it with pps-collect")
+        raise ValueError(f"dataset {name!r} is not at {_dataset_path(name)}: collect it with pps-collect")
     obs, actions, rewards, starts, successes = [], [], [], [], []
-    for episode in minari.load_dataset(name, download=False).iterate_episodes():
+    for episode in _minari("minari").load_dataset(name, download=False).iterate_episodes():
         steps = len(episode.actions)
         obs.append(np.asarray(episode.observations[:steps], np.float32))
         actions.append(np.asarray(episode.actions, np.float32))

@@ -10,13 +10,15 @@ from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
+from pps_gym.extras import require
+
 __all__ = ["add_tune_arguments", "new_or_restored", "ray_session", "run_config"]
 
 
 @contextmanager
 def ray_session(address: str | None) -> Iterator[None]:
     """Ray embedded on this machine, or connected to the cluster at ``address`` (default ``RAY_ADDRESS``)."""
-    import ray
+    ray = require("ray", "a Ray Tune run")
 
     ray.init(address=address or os.environ.get("RAY_ADDRESS"), include_dashboard=False, log_to_driver=False,
              ignore_reinit_error=True)  # fmt: skip

@@ -17,8 +17,7 @@ from PIL import Image, ImageDraw, ImageFont
 
 from pps_gym.envs.thresholds import CONTACT_FORCE
 
-from ..ppo.trained import start_episode
-from .policies import load_policy, policy_env_kwargs
+from .policies import load_policy, policy_env_kwargs, start_episode
 
 __all__ = ["DEFAULT_ENV_ID", "InfoOverlay", "episode_frames", "record_video", "write_media", "main"]
 

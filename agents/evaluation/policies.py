@@ -8,13 +8,13 @@ from typing import Any, Protocol
 import numpy as np
 from numpy.typing import NDArray
 
+from pps_gym.extras import require
+
 from ..ppo.config import ResidualSpec
-from ..ppo.residual import ResidualPolicy
-from ..ppo.trained import TrainedPolicy
 from ..runs import PolicySpec, SavedRun, find_run, trained_env_kwargs, trained_residual
 from ..tasks import task_of
 
-__all__ = ["Policy", "check_policy", "load_policy", "merge_env_kwargs", "policy_env_kwargs"]
+__all__ = ["Policy", "check_policy", "load_policy", "merge_env_kwargs", "policy_env_kwargs", "start_episode"]
 
 
 class Policy(Protocol):
@@ -44,10 +44,12 @@ def load_policy(spec: str | PolicySpec, env: Any) -> Policy:
     spec, run = check_policy(spec, scripted.policies)
     if run is None:
         return scripted.scripted_policy(spec.name, env)
+    needed_by = f"the trained policy {spec.text!r}"  # a scripted policy needs no train extra
     residual = trained_residual(run)
     if residual is None:
-        return TrainedPolicy(run, env, stochastic=spec.stochastic)
-    return ResidualPolicy(run, env, ResidualSpec.from_config(residual), stochastic=spec.stochastic)
+        return require("pps_agents.ppo.trained", needed_by).TrainedPolicy(run, env, stochastic=spec.stochastic)
+    residual_policy = require("pps_agents.ppo.residual", needed_by).ResidualPolicy
+    return residual_policy(run, env, ResidualSpec.from_config(residual), stochastic=spec.stochastic)
 
 
 def merge_env_kwargs(base: dict[str, Any], changes: dict[str, Any]) -> dict[str, Any]:
@@ -66,3 +68,13 @@ def policy_env_kwargs(spec: str, env_kwargs: dict[str, Any] | None) -> dict[str,
     """The env kwargs a policy is run with: its own policy interface (a trained policy acts in the env it
     was trained in: its control mode, ...), under the conditions ``env_kwargs``."""
     return merge_env_kwargs(trained_env_kwargs(spec), env_kwargs or {})
+
+
+def start_episode(policy: Policy, obs: NDArray[np.float32], seed: int) -> None:
+    """Reset ``policy`` for the episode of ``seed`` whose first observation is ``obs``; a trained policy
+    (``seeds_its_episodes``) also seeds its sampling from it, so that an episode's actions do not depend on
+    the episodes before it."""
+    if getattr(policy, "seeds_its_episodes", False):
+        policy.reset(obs, seed)  # type: ignore[call-arg]
+    else:
+        policy.reset(obs)

@@ -82,7 +82,7 @@ def summary(rows: list[dict[str, Any]], env_id: str) -> str:
         lines.append(
             f"| {_name(spec, env_id)} | {n} | {k / n:.1%} ({lo:.1%}-{hi:.1%}) | "
             f"{np.mean(col['mean_contact_force']):.1f} / {np.mean(col['peak_force']):.1f} | {metrics}"
-            f"{_nanmean(col['time_to_insertion']):.2f} | {_nanmean(col['delta_free']):.1f} / "
+            f"{_nanmean(col['time_to_success']):.2f} | {_nanmean(col['delta_free']):.1f} / "
             f"{_nanmean(col['delta_contact']):.1f} | {np.mean(col['switches']):.1f} | {_failures(sel)} |"
         )
     return "\n".join(lines) + "\n\n" + FAILURES_NOTE

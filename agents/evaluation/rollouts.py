@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import csv
 import math
-import multiprocessing as mp
+from concurrent.futures import as_completed
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -19,11 +19,12 @@ import gymnasium as gym
 import numpy as np
 from tqdm import tqdm
 
+from pps_gym.envs import env_class
 from pps_gym.envs.thresholds import COMPLIANT_SHAPE, CONTACT_FORCE, STIFF_SHAPE
+from pps_gym.workers import can_start_workers, spawn_pool
 
-from ..ppo.trained import start_episode
 from ..tasks import has_touched, shape_by_phase, task
-from .policies import load_policy, policy_env_kwargs
+from .policies import load_policy, policy_env_kwargs, start_episode
 
 __all__ = ["CHUNK", "OUTCOMES", "check_env_kwargs", "evaluate", "read_episodes", "run_episode", "write_episodes"]
 
@@ -114,7 +115,7 @@ def _contact_episode(env: Any, policy: Any, spec: str, seed: int, keep_trace: bo
         "mean_contact_force": float(f[f >= CONTACT_FORCE].mean()) if (f >= CONTACT_FORCE).any() else 0.0,
         "rms_contact_force": float(np.sqrt(np.mean(f[f >= CONTACT_FORCE] ** 2))) if (f >= CONTACT_FORCE).any() else 0.0,
         **{m.key: float(info[m.key]) for m in task(env_id).metrics if m.key != "peak_contact_force"},
-        "time_to_insertion": len(f) * env.unwrapped.dt if info["is_success"] else float("nan"),
+        "time_to_success": len(f) * env.unwrapped.dt if info["is_success"] else float("nan"),
         "delta_free": delta_free,
         "delta_contact": delta_contact,
         "switches": _switches(d),
@@ -178,6 +179,8 @@ def evaluate(
     bar with an ETA."""
     seeds = list(range(seed, seed + episodes))
     jobs = _jobs(specs, seeds, dict(env_kwargs or {}), keep_traces, env_id)
+    if workers > 1 and not can_start_workers("pps_agents.evaluate"):
+        workers = 1
     rows: list[dict[str, Any]] = []
     with tqdm(total=len(specs) * episodes, unit="episode", disable=not progress, desc="pps-eval") as bar:
         if workers <= 1:
@@ -188,15 +191,23 @@ def evaluate(
             finally:
                 _close_cached()
         else:
-            with mp.get_context("spawn").Pool(workers) as pool:
-                for part in pool.imap_unordered(_run_job, jobs):
+            with spawn_pool(workers) as pool:
+                for done in as_completed([pool.submit(_run_job, job) for job in jobs]):
+                    part = done.result()
                     rows += part
                     bar.update(len(part))
     return sorted(rows, key=lambda r: (specs.index(r["policy"]), r["seed"]))
 
 
 def check_env_kwargs(env_kwargs: dict[str, Any], env_id: str) -> None:
-    """Build the env once here so that a bad value is reported before any worker starts."""
+    """Build the env once here so that a bad value is reported before any worker starts; a setting the task
+    does not take is named, with the settings it takes."""
+    settings = env_class(task(env_id).env_id).kwarg_names()
+    unknown = [key for key in env_kwargs if key not in settings]
+    if unknown:
+        raise ValueError(
+            f"{env_id} takes no setting {', '.join(map(repr, unknown))}; its settings: {', '.join(settings)}"
+        )
     try:
         gym.make(env_id, **env_kwargs).close()
     except TypeError as exc:  # a keyword the task does not take
@@ -215,6 +226,8 @@ def write_episodes(rows: list[dict[str, Any]], path: Path) -> None:
 
 #: the text columns of an episodes CSV; "True"/"False" columns (``success``, ...) are bools, the rest numbers
 _TEXT_COLUMNS = ("policy", "outcome")
+#: old column names of episodes CSVs written before, read under today's
+_RENAMED_COLUMNS = {"time_to_insertion": "time_to_success"}
 
 
 def read_episodes(path: Path) -> list[dict[str, Any]]:
@@ -229,4 +242,4 @@ def read_episodes(path: Path) -> list[dict[str, Any]]:
         return float(value) if value != "" else math.nan
 
     with open(path, newline="") as fh:
-        return [{k: typed(k, v) for k, v in row.items()} for row in csv.DictReader(fh)]
+        return [{_RENAMED_COLUMNS.get(k, k): typed(k, v) for k, v in row.items()} for row in csv.DictReader(fh)]

@@ -10,7 +10,6 @@ value, so PPO still explores. Demonstration steps count towards the run's enviro
 
 from __future__ import annotations
 
-import multiprocessing as mp
 from dataclasses import fields
 from typing import Any
 
@@ -20,6 +19,7 @@ import torch
 from stable_baselines3.common.vec_env import VecNormalize
 
 from pps_gym.envs.vector import available_cpus
+from pps_gym.workers import can_start_workers, spawn_pool
 
 from ..datasets import Demonstrations
 from ..tasks import task
@@ -49,12 +49,14 @@ def collect_demonstrations(
         workers = max(1, min(len(available_cpus()), episodes // 10))
     if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
         raise ValueError(f"workers must be an integer >= 1, got {workers!r}")
+    if workers > 1 and not can_start_workers("the warm start"):
+        workers = 1
     blocks = np.array_split(np.arange(episodes), min(workers, episodes))
     jobs = [(env_id, kind, seed + int(b[0]), len(b), env_kwargs) for b in blocks]
     if len(jobs) == 1:
         return _run_block(jobs[0])
-    with mp.get_context("spawn").Pool(len(jobs)) as pool:
-        parts = pool.map(_run_block, jobs)
+    with spawn_pool(len(jobs)) as pool:
+        parts = list(pool.map(_run_block, jobs))
     return Demonstrations(*(np.concatenate([getattr(p, f.name) for p in parts]) for f in fields(Demonstrations)))
 
 

@@ -41,6 +41,7 @@ from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv, VecNorm
 
 from pps_gym.envs import env_class
 from pps_gym.envs.vector import available_cpus
+from pps_gym.workers import can_start_workers
 
 from ..datasets import read_demonstrations
 from ..runs import (
@@ -170,6 +171,8 @@ def _vec_envs(cfg: TrainConfig, seed: int, env_wrapper: Callable[[Any], Any] | N
     training worker process, of the same kind, so that an evaluation uses the cores the paused training
     workers leave), both under ``VecNormalize`` when the config normalises."""
     env_id = cfg.env_id
+    if cfg.vec_env != "dummy" and not can_start_workers("training's vector env"):
+        cfg = replace(cfg, vec_env="dummy", vec_env_kwargs=None)
     cls = _vec_env_cls(cfg.vec_env)
     kwargs = dict(cfg.vec_env_kwargs or {})
     monitor_keys = task(env_id).monitor_keys

@@ -23,7 +23,7 @@ from stable_baselines3.common.vec_env import DummyVecEnv, VecNormalize
 from ..runs import SavedRun
 from .asymmetric import AsymmetricActorCriticPolicy
 
-__all__ = ["SAMPLING_STREAM", "TrainedPolicy", "legacy_policy_class", "start_episode"]
+__all__ = ["SAMPLING_STREAM", "TrainedPolicy", "legacy_policy_class"]
 
 #: the sampling noise's stream, beside the episode seed: independent of the env's draws from that seed
 SAMPLING_STREAM = 0x5A3D
@@ -54,6 +54,9 @@ class TrainedPolicy:
     policy (``pps_agents.ppo.asymmetric``) acts in an env with the critic's entries as in training and, in one
     without them (``critic_observation=False``: what a robot senses), on its actor's entries alone, with the
     same actions."""
+
+    #: :func:`~pps_agents.evaluation.policies.start_episode` hands :meth:`reset` each episode's seed
+    seeds_its_episodes = True
 
     def __init__(self, run: SavedRun, env: Any, stochastic: bool = False) -> None:
         self.model = PPO.load(str(run.model), device="cpu", custom_objects=legacy_policy_class(run.model))
@@ -117,12 +120,3 @@ def _acts_on_actor_entries(policy: Any, env: Any) -> bool:
     """Whether ``policy`` is asymmetric and ``env`` observes its actor's entries only (no critic entries)."""
     size = env.observation_space.shape[0]
     return isinstance(policy, AsymmetricActorCriticPolicy) and size == policy.actor_inputs
-
-
-def start_episode(policy: Any, obs: np.ndarray, seed: int) -> None:
-    """Reset ``policy`` for the episode of ``seed`` whose first observation is ``obs``; a trained policy
-    also seeds its sampling from it, so that an episode's actions do not depend on the episodes before it."""
-    if isinstance(policy, TrainedPolicy):
-        policy.reset(obs, seed)
-    else:
-        policy.reset(obs)

@@ -89,7 +89,7 @@ def test_shipped_policy_acts_and_the_target_report_reads_its_rows():
 def test_the_shipped_policy_acts_alike_with_and_without_the_critics_entries(stochastic):
     """Its actor reads the sensed entries only, so a plain env (no critic entries) gets the same actions."""
     import gymnasium as gym
-    from pps_agents.ppo.trained import start_episode
+    from pps_agents.evaluation.policies import start_episode
 
     actions = []
     for kwargs in ({}, trained_env_kwargs("pretrained")):

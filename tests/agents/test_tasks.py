@@ -2,6 +2,7 @@
 pps-train (its config file) that pps-eval then plays."""
 
 import math
+from typing import ClassVar
 
 import gymnasium as gym
 import numpy as np
@@ -11,9 +12,11 @@ from pps_agents.evaluation.cli import main as eval_main
 from pps_agents.ppo.config import config_env_id
 from pps_agents.ppo.train import main as train_main
 from pps_agents.resources import package_path
-from pps_agents.tasks import TASKS, has_touched, shape_by_phase, task
+from pps_agents.scripted import TrackScriptedPolicy
+from pps_agents.tasks import TASKS, ContactReport, TaskSpec, has_touched, register, shape_by_phase, task
 
 import pps_gym
+from pps_gym.envs.tasks.track import PPSTrackEnv, TrackTask
 from pps_gym.envs.thresholds import CONTACT_FORCE
 
 ENV_IDS = sorted(pps_gym.ENVIRONMENTS)
@@ -81,10 +84,40 @@ def test_pretrain_takes_the_tasks_own_scripted_policies(tmp_path, capsys):
     assert not (tmp_path / "r").exists()
 
 
-def test_pps_eval_names_a_kwarg_the_task_does_not_take(capsys):
+def test_pps_eval_names_a_kwarg_the_task_does_not_take_and_lists_those_it_takes(capsys):
     with pytest.raises(SystemExit):
         eval_main(["stiff", "--env-id", "PPS-Track-v0", "--env-set", "clearance=3e-4", "--episodes", "1"])
-    assert "clearance" in capsys.readouterr().err
+    err = capsys.readouterr().err
+    assert "PPS-Track-v0 takes no setting 'clearance'; its settings: randomisation, reward_weights," in err
+    assert "success_error" in err and "design" in err
+
+
+def test_pps_eval_says_how_to_name_a_task_of_ones_own(capsys):
+    with pytest.raises(SystemExit):
+        eval_main(["stiff", "--env-id", "PPS-Press-v0", "--episodes", "1"])
+    err = capsys.readouterr().err
+    assert "got 'PPS-Press-v0'" in err and "MODULE:ID" in err and "pps_agents.tasks.register" in err
+
+
+class _TrackWithContactKeys(TrackTask):
+    info_keys: ClassVar[dict[str, str]] = {**TrackTask.info_keys, "contact_force": "N", "peak_contact_force": "N"}
+
+
+class NoDamageEnv(PPSTrackEnv):
+    """An env with what a ContactReport reads but the damage_force argument."""
+
+    task_class = _TrackWithContactKeys
+
+
+def test_a_contact_report_refuses_at_registration_a_task_that_lacks_what_it_reads():
+    pps_gym.register_task("PPS-NoDamage-v0", f"{__name__}:NoDamageEnv", max_episode_steps=10)
+    with pytest.raises(ValueError, match=r"NoDamageEnv must take the argument 'damage_force' \(N"):
+        register(TaskSpec("PPS-NoDamage-v0", TrackScriptedPolicy, contact_report=ContactReport()))
+    with pytest.raises(ValueError, match=r"TrackTask.info_keys lacks \['contact_force', 'peak_contact_force'\]"):
+        register(TaskSpec("PPS-Track-v0", TrackScriptedPolicy, contact_report=ContactReport()))
+    assert "PPS-NoDamage-v0" not in TASKS and TASKS["PPS-Track-v0"].contact_report is None
+    for spec in TASKS.values():
+        spec.check()  # the shipped tasks provide all of it
 
 
 def test_a_trained_policy_is_evaluated_in_the_env_it_was_trained_in(tmp_path):

@@ -110,8 +110,7 @@ def _wedge_case(threshold: float) -> tuple[bool, float]:
     """The shipped policy's episode 3300 at 0.2 mm clearance, with contact breaking threshold ``threshold``
     (m): (inserted, the farthest any loaded contact's two points drifted apart across its normal, m)."""
     import gymnasium as gym
-    from pps_agents.evaluation.policies import load_policy
-    from pps_agents.ppo.trained import start_episode
+    from pps_agents.evaluation.policies import load_policy, start_episode
 
     env = gym.make("PPS-Insert-v0", clearance=2e-4, sim_config={"contact_breaking_threshold": threshold})
     try:

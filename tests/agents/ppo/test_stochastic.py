@@ -3,9 +3,9 @@
 import gymnasium as gym
 import numpy as np
 import pytest
-from pps_agents.evaluation.policies import load_policy
+from pps_agents.evaluation.policies import load_policy, start_episode
 from pps_agents.evaluation.rollouts import evaluate
-from pps_agents.ppo.trained import TrainedPolicy, start_episode
+from pps_agents.ppo.trained import TrainedPolicy
 from pps_agents.runs import PolicySpec, find_run
 
 import pps_gym  # noqa: F401
