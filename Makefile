@@ -20,15 +20,16 @@ install: $(STAMP)
 ## demo: the main job on defaults: the paper reproduction into out/demo, then the shipped PPO policy
 ## against the four scripted shape policies on 200 fresh seeded episodes each, report in out/demo/eval
 demo: $(STAMP)
-	$(PY) -m pps_gym.maps --out out/demo
-	$(PY) -m pps_agents.evaluation.cli pretrained stiff compliant switch early_switch --episodes 200 --out out/demo/eval
+	$(VENV)/bin/pps-maps --out out/demo
+	$(VENV)/bin/pps-eval pretrained stiff compliant switch early_switch --episodes 200 --out out/demo/eval
 
 ## test: lint, type-check pps_gym and pps_agents, build the docs with warnings as errors, run the test suite
+## (in two pytest-xdist workers; the tests that start Ray run one after another in one of them: tests/conftest.py)
 test: $(STAMP)
 	$(VENV)/bin/ruff check $(LINTED)
 	$(VENV)/bin/mypy
 	$(VENV)/bin/sphinx-build -q -W --keep-going -b html docs out/docs
-	$(PY) -m pytest -q --durations=10
+	$(PY) -m pytest -q -n 2 --dist loadgroup --durations=10
 
 LINTED := pps_gym agents tests benchmarks docs/examples docs/conf.py docs/envpages.py docs/configpage.py experiments
 
@@ -55,26 +56,27 @@ validate: $(STAMP)
 
 ## reproduce: the paper's figures and tables, into docs/reproduction.md, docs/figures and docs/data
 reproduce: $(STAMP)
-	$(PY) -m pps_gym.maps --out docs
+	$(VENV)/bin/pps-maps --out docs
 
-## baselines: the scripted policies of the three tasks on 200 seeded episodes each, into docs/baselines/<task>
-## (the tables of the docs' tasks page; about 10 min)
-BASELINES := $(PY) -m pps_agents.evaluation.cli --episodes 200 --no-progress
+## baselines: the scripted policies of the three tasks and of the docs' contact-task example on 200 seeded
+## episodes each, into docs/baselines/<task> (the tables of the docs' tasks and example pages; about 10 min)
+BASELINES := $(VENV)/bin/pps-eval --episodes 200 --no-progress
 baselines: $(STAMP)
 	$(BASELINES) stiff compliant switch early_switch --env-id PPS-Insert-v0 --seed 10000 --out docs/baselines/insert
 	$(BASELINES) stiff compliant --env-id PPS-Track-v0 --seed 600000 --out docs/baselines/track
 	$(BASELINES) stiff compliant switch stiff_active --env-id PPS-Flush-v0 --seed 620000 --out docs/baselines/flush
+	PYTHONPATH=docs/examples $(BASELINES) force position --env-id press_policies:PPS-Press-v0 --seed 640000 --out docs/baselines/press
 
 ## robustness: the shipped policy and the scripted ones on a grid of shifted conditions (configs/robustness_insert.yaml)
 robustness: $(STAMP)
-	$(PY) -m pps_agents.evaluation.robustness configs/robustness_insert.yaml --out out/robustness
+	$(VENV)/bin/pps-robust configs/robustness_insert.yaml --out out/robustness
 
 ## train: the shipped policy's recipe from nothing (configs/ppo_insert_recipe.yaml: three stages, one seed,
-## SEED=0 by default) into runs/ppo_insert; RESUME=1 continues an interrupted run
+## SEED=0 by default) into runs/ppo_insert; RESUME=1 continues an interrupted run; TRAIN_FLAGS go to pps-train
 SEED ?= 0
 TRAIN_RUN := runs/ppo_insert
 train: $(STAMP)
-	$(VENV)/bin/pps-train $(if $(RESUME),--resume $(TRAIN_RUN),--config configs/ppo_insert_recipe.yaml --seed $(SEED) --run-dir $(TRAIN_RUN))
+	$(VENV)/bin/pps-train $(if $(RESUME),--resume $(TRAIN_RUN),--config configs/ppo_insert_recipe.yaml --seed $(SEED) --run-dir $(TRAIN_RUN)) $(TRAIN_FLAGS)
 
 ## ship: copy a trained run (RUN, default runs/ppo_insert) into agents/pretrained: its model, normalisation,
 ## config, logs and provenance records (recipe.yaml, pretrain.yaml, init_from.yaml)
@@ -95,11 +97,12 @@ media: $(STAMP)
 sweep-seeds: $(STAMP)
 	$(VENV)/bin/pps-sweep configs/sweeps/seeds.yaml --out out/sweep_seeds --records experiments/recipe_seeds/results
 
-## design-study: the design study (experiments/design_study/grid.yaml) on embedded Ray, then its multi-objective
-## search, into out/design_study (summary.md, search.md); DESIGN_FLAGS=--resume continues an interrupted one
+## design-study: the design study (STUDY, default experiments/design_study/grid.yaml) on embedded Ray, then its
+## multi-objective search, into out/design_study (summary.md, search.md); DESIGN_FLAGS=--resume continues one
+STUDY ?= experiments/design_study/grid.yaml
 design-study: $(STAMP)
-	$(VENV)/bin/pps-design experiments/design_study/grid.yaml --out out/design_study $(DESIGN_FLAGS)
-	$(VENV)/bin/pps-design experiments/design_study/grid.yaml --out out/design_study --search $(DESIGN_FLAGS)
+	$(VENV)/bin/pps-design $(STUDY) --out out/design_study $(DESIGN_FLAGS)
+	$(VENV)/bin/pps-design $(STUDY) --out out/design_study --search $(DESIGN_FLAGS)
 
 ## datasets: Minari datasets of the reference policies, 200 episodes each on seeds 8000000-8000199 (about 5 min),
 ## where Minari keeps datasets (MINARI_DATASETS_PATH); their sizes and collection rates go to docs/datasets/collection.txt

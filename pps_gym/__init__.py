@@ -5,6 +5,8 @@ A task of one's own is a :class:`~pps_gym.envs.core.Task` and its env in a modul
 :func:`register_task`.
 """
 
+__all__ = ["ENVIRONMENTS", "register_task", "task_ids"]
+
 __version__ = "0.1.0"
 
 #: id -> (entry point, max_episode_steps): the tasks this package ships

@@ -18,7 +18,8 @@ def test_each_optional_package_is_found_under_its_extra():
 
 
 def test_a_missing_optional_package_names_what_needs_it_and_the_extra(monkeypatch):
-    monkeypatch.setitem(sys.modules, "minari", None)  # import minari now fails as if it were not installed
+    for name in [n for n in sys.modules if n == "minari" or n.startswith("minari.")] + ["minari"]:
+        monkeypatch.setitem(sys.modules, name, None)  # import minari now fails as if it were not installed
     with pytest.raises(
         MissingExtraError, match=r'a dataset needs minari, which is not installed: pip install "pps_gym\[data\]"'
     ):

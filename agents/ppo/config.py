@@ -12,7 +12,7 @@ from __future__ import annotations
 import copy
 import re
 from collections.abc import Mapping
-from dataclasses import MISSING, asdict, dataclass, fields
+from dataclasses import MISSING, asdict, dataclass, fields, replace
 from pathlib import Path
 from typing import Any
 
@@ -636,6 +636,15 @@ class Recipe:
             for i, s in enumerate(self.stages)
         ]
         return Recipe(self.env_id, tuple(stages), staged=True)
+
+    def capped(self, max_timesteps: int) -> Recipe:
+        """The recipe with every stage's budget at most ``max_timesteps`` env steps (a short trial of it)."""
+        if isinstance(max_timesteps, bool) or not isinstance(max_timesteps, int) or max_timesteps < 1:
+            raise ValueError(f"max_timesteps must be an integer >= 1, got {max_timesteps!r}")
+        stages = tuple(
+            Stage(s.name, replace(s.config, n_timesteps=min(s.config.n_timesteps, max_timesteps))) for s in self.stages
+        )
+        return Recipe(self.env_id, stages, staged=self.staged)
 
     def as_dict(self) -> dict[str, Any]:
         """The recipe as resolved configs, stage by stage (what a staged run records)."""

@@ -639,6 +639,12 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--run-dir", type=Path, help="output folder (default runs/ppo_<task>_<time>_s<seed>)")
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--n-timesteps", type=int)
+    parser.add_argument(
+        "--max-timesteps",
+        type=int,
+        metavar="N",
+        help="train every stage (of a staged recipe too) for at most N env steps: a short trial of a recipe",
+    )
     parser.add_argument("--n-envs", type=int)
     parser.add_argument("--vec-env", choices=list(VEC_ENVS))
     parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="override a config key")
@@ -658,6 +664,8 @@ def main(argv: list[str] | None = None) -> int:
             if value is not None:
                 overrides.append(f"{key}={value}")
         recipe = recipe.with_overrides(overrides)
+        if args.max_timesteps is not None:
+            recipe = recipe.capped(args.max_timesteps)
     except (ValueError, FileNotFoundError) as exc:
         parser.error(str(exc))
     if args.resume and not recipe.staged:

@@ -28,6 +28,7 @@ from .base import Observation, ScriptedBase
 __all__ = ["FLUSH_POLICIES", "FlushScriptedPolicy"]
 
 Array = NDArray[np.float64]
+#: the names of the scripted policies of PPS-Flush-v0
 FLUSH_POLICIES = ("stiff", "compliant", "switch", "stiff_active")
 DESCENT_SPEED = 0.006  # m/s along the estimated normal until contact
 SENSED_CONTACT_FORCE = 1.5  # N along the estimated normal: contact
@@ -63,6 +64,7 @@ class FlushScriptedPolicy(ScriptedBase):
         self.force_set = self.target_force
 
     def shape_target(self) -> float:
+        """The shape this policy steers towards now, rad."""
         if self.kind in ("stiff", "stiff_active"):
             return STAR_SHAPE
         if self.kind == "compliant":

@@ -36,6 +36,7 @@ __all__ = ["POLICIES", "InsertScriptedPolicy", "height_above_hole_estimate", "se
 
 Array = NDArray[np.float64]
 STIFF, COMPLIANT = STAR_SHAPE, COMPLIANT_TARGET  # rad: the shapes the scripted policies hold
+#: the names of the scripted policies of PPS-Insert-v0
 POLICIES = ("stiff", "compliant", "switch", "early_switch")
 APPROACH_HEIGHT = 0.004  # m above the hole top before descending
 DESCENT_SPEED = 0.008  # m/s along the hole axis
@@ -98,6 +99,7 @@ class InsertScriptedPolicy(ScriptedBase):
         self.waited = 0
 
     def shape_target(self) -> float:
+        """The shape this policy steers towards now, rad."""
         if self.kind == "stiff":
             return self.positioning_shape
         if self.kind == "compliant":

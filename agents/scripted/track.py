@@ -21,7 +21,8 @@ from .base import Observation, ScriptedBase
 __all__ = ["TRACK_POLICIES", "TrackScriptedPolicy"]
 
 Array = NDArray[np.float64]
-TRACK_POLICIES = {"stiff": STAR_SHAPE, "compliant": COMPLIANT_TARGET}  # name -> shape held, rad
+#: the scripted policies of PPS-Track-v0: name -> the shape it holds, rad
+TRACK_POLICIES = {"stiff": STAR_SHAPE, "compliant": COMPLIANT_TARGET}
 INTEGRAL_GAIN = 0.3  # per control step, of the observed pose error
 
 

@@ -364,17 +364,32 @@ def unfinished_trials(results: Any) -> list[Any]:
     return [r for r in results if r.error is not None or (r.metrics or {}).get("phase") != "final"]
 
 
+def nothing_left(spec: SweepSpec, out: Path, resume: bool) -> bool:
+    """Whether every trial of the sweep in ``out`` has finished (its final evaluation kept) and the scripted
+    policies were evaluated, in a sweep restored from kept records (no Tune state in ``out``) or resumed: then
+    no trial runs and Ray is not started. A sweep with a random search draws its trials in Tune: it runs."""
+    if spec.random or spec.samples != 1 or not (resume or not (out / "tune").exists()):
+        return False
+    runs = [trial_folder(out, label(v, searched), seed) for v, searched in spec.configurations() for seed in spec.seeds]
+    done = all((run / FINAL_EVAL).exists() and (run / TRIAL_RECORD).exists() for run in runs)
+    return done and (out / "scripted_eval.csv").exists()
+
+
 def run_sweep(
     spec: SweepSpec, out: Path, address: str | None = None, resume: bool = False, trainable: Any = run_trial
 ) -> Any:
     """Run (or ``resume``) the sweep into ``out`` on embedded Ray or the cluster at ``address``; returns
-    Tune's ``ResultGrid``. ``trainable`` is the trial function (``run_trial``). The scripted policies are
-    evaluated only once every trial has finished, so an interrupted sweep stops at once."""
+    Tune's ``ResultGrid`` (empty where :func:`nothing_left`). ``trainable`` is the trial function
+    (``run_trial``). The scripted policies are evaluated only once every trial has finished, so an
+    interrupted sweep stops at once."""
     out = out.resolve()
     out.mkdir(parents=True, exist_ok=True)
+    (out / "sweep.yaml").write_text(yaml.safe_dump(asdict(spec), sort_keys=False))
+    if nothing_left(spec, out, resume):
+        print(f"every trial of the sweep has finished in {out}: nothing to run")
+        return []
     with ray_session(address):
         tuner = _tuner(spec, out, resume, trainable)
-        (out / "sweep.yaml").write_text(yaml.safe_dump(asdict(spec), sort_keys=False))
         results = tuner.fit()
         if not unfinished_trials(results):  # fit() also returns normally after Ctrl-C
             _scripted(spec, out)

@@ -20,6 +20,7 @@ import numpy as np
 import pandas as pd
 from pps_agents.evaluation.protocol import INSERT_PROTOCOL
 from pps_agents.evaluation.report import summary, targets
+from pps_agents.evaluation.rollouts import read_episodes
 
 BLOCKS = (4600000, 4900000, 5000000)
 SCRIPTED = ("stiff", "compliant", "switch", "early_switch")
@@ -28,7 +29,7 @@ RESAMPLES = 5000
 
 
 def _episodes(results: str, block: int, policies: tuple[str, ...]) -> pd.DataFrame:
-    episodes = pd.read_csv(HERE / "results" / f"{results}_{block}" / "episodes.csv")
+    episodes = pd.DataFrame(read_episodes(HERE / "results" / f"{results}_{block}" / "episodes.csv"))
     episodes = episodes[episodes.policy.isin(policies)]
     order = episodes.policy.map(policies.index)
     return episodes.assign(order=order).sort_values(["order", "seed"]).drop(columns="order")

@@ -40,6 +40,7 @@ def scenario_vector(d: dict[str, object], key: str, n: int, default: float = 0.0
 
 
 def pair(name: str, value: tuple[float, float], low: float, high: float) -> None:
+    """``ValueError`` naming ``name`` unless ``value`` is a (min, max) pair with low <= min <= max <= high."""
     if len(value) != 2:
         raise ValueError(f"{name} must be a (min, max) pair, got {value!r}")
     lo, hi = (check_range(name, v, low, high) for v in value)

@@ -226,6 +226,8 @@ class RobotTaskEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
     def reset(
         self, *, seed: int | None = None, options: dict[str, Any] | None = None
     ) -> tuple[NDArray[np.float32], dict[str, Any]]:
+        """Begin an episode: the robot goes home, the task draws its scenario from the env's ``np_random``
+        (seeded by ``seed``) or takes ``options["scenario"]``; returns the observation and the reset info."""
         super().reset(seed=seed)
         self.robot.reset(self.np_random)
         self.task.reset(self.np_random, options)
@@ -237,6 +239,8 @@ class RobotTaskEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
         return self._observe(m), info
 
     def step(self, action: ArrayLike) -> tuple[NDArray[np.float32], float, bool, bool, dict[str, Any]]:
+        """One control period (``dt``, 40 ms) under ``action`` in [-1, 1]^4: (observation, reward, terminated,
+        truncated, info); truncation is the registered time limit's (Gymnasium's ``TimeLimit``)."""
         if not self._started:
             raise RuntimeError("call reset() before step()")
         a = self.robot.check_action(action)
@@ -261,6 +265,7 @@ class RobotTaskEnv(gym.Env[NDArray[np.float32], NDArray[np.float32]]):
         return None
 
     def close(self) -> None:
+        """Disconnect the simulation (again: nothing)."""
         if not self._closed:
             self.robot.close()
             self._closed = True

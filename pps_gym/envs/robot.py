@@ -35,16 +35,21 @@ __all__ = [
 ]
 
 Array = NDArray[np.float64]
-CONTROL_PERIOD = 0.04  # s per env step; the physics steps per env step are CONTROL_PERIOD / dt
-ACTUATOR_SPEED = 0.02  # m/s at action +-1 (actuator mode)
-SHAPE_SPEED = 2.0  # rad/s at action +-1, also the shape actuator's speed limit
-SHAPE_RANGE = (math.radians(2.0), math.radians(90.0))  # rad, reachable by the shape action
+#: s per env step (the env's ``dt``); the physics steps per env step are CONTROL_PERIOD / sim_config.dt
+CONTROL_PERIOD = 0.04
+#: m/s of an actuator at action +-1 (actuator mode)
+ACTUATOR_SPEED = 0.02
+#: rad/s of the shape at action +-1, also the shape actuator's speed limit
+SHAPE_SPEED = 2.0
+#: rad: the shapes the shape action reaches
+SHAPE_RANGE = (math.radians(2.0), math.radians(90.0))
 #: what action 3 means: "rate" moves the shape target by up to SHAPE_SPEED; "target" names the shape to
 #: reach (-1 -> SHAPE_RANGE[0], +1 -> SHAPE_RANGE[1]), approached at up to SHAPE_SPEED
 SHAPE_ACTIONS = ("rate", "target")
 #: Index of the shape action in an action (entries 0-2 move the actuators or the pose)
 SHAPE_ACTION = 3
-POSE_STEP = np.array([0.02, 0.1, 0.1])  # m/s, rad/s, rad/s at action +-1 (pose mode)
+#: m/s, rad/s, rad/s of (z, psi, theta) at action +-1 (pose mode)
+POSE_STEP = np.array([0.02, 0.1, 0.1])
 FT_FILTER = 0.5  # first-order low-pass weight of the newest F/T sample per control step
 FT_CLIP = np.array([100.0, 100.0, 100.0, 10.0, 10.0, 10.0])  # N, N m
 FK_TOL = 1e-8  # relative tolerance of the forward kinematics: a few nanometres
@@ -60,8 +65,8 @@ HEAD_ENTRIES = (
     ObsEntry("actuator_position", 3, 0.0, 0.8, "m"),
     ObsEntry("actuator_velocity", 3, -1.0, 1.0, "m/s"),
     ObsEntry("delta", 1, 0.0, math.pi / 2, "rad"),
-    ObsEntry("force", 3, -100.0, 100.0, "N, MP frame, tared, filtered"),
-    ObsEntry("torque", 3, -10.0, 10.0, "N m, MP frame, tared, filtered"),
+    ObsEntry("force", 3, -100.0, 100.0, "N, reaction on the sensor (on the tool: minus it), MP frame, tared, filtered"),
+    ObsEntry("torque", 3, -10.0, 10.0, "N m, the reaction on the sensor, MP frame, tared, filtered"),
     ObsEntry("mp_position_estimate", 3, -1.0, 1.0, "m, forward kinematics of measured inputs"),
     ObsEntry("mp_orientation_estimate", 3, -math.pi / 2, math.pi / 2, "rad, psi, theta, phi"),
 )
@@ -90,7 +95,8 @@ class Measurement:
     """What the robot measures after a control step (SI units; estimates from the core's model).
 
     ``l``, ``l_dot``: actuator positions (m) and speeds (m/s) (3,); ``delta``: shape (rad); ``ft``:
-    tared, filtered force/torque at the peg in the MP frame (N, N m) (6,); ``pose_estimate``: MP pose
+    tared, filtered force/torque at the peg in the MP frame (N, N m) (6,), the reaction on the sensor: the
+    force on the tool is its negative, turned into the world frame by the MP orientation; ``pose_estimate``: MP pose
     [x, y, z, psi, theta, phi] (m, rad) from the forward kinematics of ``l`` and ``delta``;
     ``tip_estimate``: the peg tip of that pose (m) (3,); ``compliance_x`` (m/N) and ``compliance_ry``
     (rad/(N m)): the core's compliance at the estimated tip, lateral x and about y.
@@ -199,6 +205,7 @@ class PPSRobot:
         self._reset_state(start, bias)
 
     def shape_design(self, delta: float) -> Design:
+        """The robot's design at the sensed shape ``delta`` (rad; floored as the core's models take it)."""
         return self.sim.design.with_shape(delta=sensed_shape(delta))
 
     def apply(self, action: Array) -> None:
@@ -300,4 +307,5 @@ class PPSRobot:
         return self.tracker.tool_point(pose), pose[:3]
 
     def close(self) -> None:
+        """Disconnect the simulation."""
         self.sim.close()

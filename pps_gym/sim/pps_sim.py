@@ -91,16 +91,6 @@ class _Servo:
 class PPSSim:
     """The 3-PPS in its own PyBullet client.
 
-    Parameters
-    ----------
-    design : the core :class:`~pps_gym.core.Design`; the geometry is generated from it.
-    config : physical and numerical settings.
-    gui : open the PyBullet GUI instead of the headless DIRECT client.
-    home : (z, psi, theta) of the initial pose in metres and radians (at delta = 0: (x, z, theta)).
-    tool : optional tool fixed under the MP on the F/T sensor (see :class:`~pps_gym.sim.CellSim`).
-    settle_steps : physics steps run at the home targets before the initial state is saved (0: the
-        saved state is the exact model pose with unloaded springs).
-
     Each actuator is a position servo (speed limit ``config.actuator_speed_limit``) driving the
     target of :meth:`set_actuator_targets`, in series with the actuator spring ``config.k_actuator``;
     the limb-plane constraint compliance is a spring ``config.k_constraint`` along each n_i. The
@@ -113,6 +103,16 @@ class PPSSim:
     while it moves and sent to the plugin directly (:meth:`PyBullet.update_pd`). The shape actuator R
     is position controlled, moving at most ``config.shape_speed_limit`` rad/s towards the target of
     :meth:`set_shape`.
+
+    Parameters
+    ----------
+    design : the core :class:`~pps_gym.core.Design`; the geometry is generated from it.
+    config : physical and numerical settings.
+    gui : open the PyBullet GUI instead of the headless DIRECT client.
+    home : (z, psi, theta) of the initial pose in metres and radians (at delta = 0: (x, z, theta)).
+    tool : optional tool fixed under the MP on the F/T sensor (see :class:`~pps_gym.sim.CellSim`).
+    settle_steps : physics steps run at the home targets before the initial state is saved (0: the
+        saved state is the exact model pose with unloaded springs).
     """
 
     def __init__(

@@ -55,13 +55,13 @@ ALIGNMENT_CAP = math.radians(5.0)  # rad: misalignments beyond it earn no alignm
 class FlushRandomisation:
     """Per-episode randomisation of PPS-Flush-v0, drawn from the env's ``np_random`` only.
 
-    plate_tilt : half range of the plate's tilt about y, rad (about x: a fifth of it).
-    start_gap : (min, max) height of the tool tip above the plate at the start, m.
-    friction : (min, max) friction coefficient of tool and plate.
-    tilt_noise : the tolerance of the estimated tilt about y, the compliant direction, rad: its error
-        is uniform within +- tilt_noise (one draw per episode); tilt_noise_x : that about x, in which
-        every shape is stiff; gap_noise : the standard deviation of the estimated gap, m.
-    ft_noise_force, ft_noise_torque : white noise of the F/T sensor, N and N m.
+    - plate_tilt : half range of the plate's tilt about y, rad (about x: a fifth of it).
+    - start_gap : (min, max) height of the tool tip above the plate at the start, m.
+    - friction : (min, max) friction coefficient of tool and plate.
+    - tilt_noise : the tolerance of the estimated tilt about y, the compliant direction, rad: its error
+      is uniform within +- tilt_noise (one draw per episode); tilt_noise_x : that about x, in which
+      every shape is stiff; gap_noise : the standard deviation of the estimated gap, m.
+    - ft_noise_force, ft_noise_torque : white noise of the F/T sensor, N and N m.
     """
 
     plate_tilt: float = math.radians(3.0)
@@ -94,7 +94,7 @@ class FlushRewardWeights:
     alignment_tolerance : largest angle between the tool axis and the plate normal that counts as flush,
     rad; hold_steps : control steps seated (force in the band and flush) that make a success.
     approach : the decrease of the gap (tip above the plate, capped at 20 mm) per 10 mm; force : the
-    decrease of |normal force - target| / target (capped at 1); alignment : the decrease of the
+    decrease of ``|normal force - target| / target`` (capped at 1); alignment : the decrease of the
     misalignment per degree (capped at 5 deg); all three are potential differences. seated : per step
     seated. success : once; failure : once, subtracted on damage or a physics fault; action : minus
     the squared norm of the action, per step.
@@ -205,6 +205,7 @@ class FlushTask(Task):
         return (self.rand.ft_noise_force, self.rand.ft_noise_torque)
 
     def sample(self, rng: np.random.Generator) -> FlushScenario:
+        """An episode\'s scenario drawn from ``rng`` under the task\'s randomisation."""
         r = self.rand
         tilt = rng.uniform(-r.plate_tilt, r.plate_tilt) * np.array([0.2 * rng.uniform(-1, 1), 1.0])
         gap = float(rng.uniform(*r.start_gap))
@@ -294,6 +295,7 @@ class FlushTask(Task):
         return {"plate_tilt_estimate": self._tilt_estimate, "gap_estimate": np.array([gap_est])}
 
     def info(self, m: Measurement, health: Health, success: bool, terms: dict[str, float] | None) -> dict[str, Any]:
+        """The step\'s info (the keys of ``info_keys``); ``terms`` None: every reward term 0 (the reset)."""
         terms = dict(terms) if terms is not None else dict.fromkeys(FLUSH_REWARD_TERMS, 0.0)
         rms = math.sqrt(self._sq_sum / self._contact_steps) if self._contact_steps else 0.0
         return {

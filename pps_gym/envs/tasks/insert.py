@@ -50,19 +50,19 @@ MAX_CLEARANCES = 8  # hole bodies one env may build for clearance randomisation
 class Randomisation:
     """Per-episode randomisation, drawn from the environment's ``np_random`` only.
 
-    hole_offset_x, hole_offset_y : half range of the hole's lateral offset from the tip's start, m.
-        x is the compliant direction (the peg reaches it by tilting about y, the axis of the free
-        rotation at the near-singular shape).
-    hole_tilt : half range of the hole axis tilt about y, rad (about x: a fifth of it).
-    start_height : (min, max) height of the tip above the hole top at the start, m.
-    friction : (min, max) friction coefficient of peg and hole.
-    hole_noise_position, hole_noise_angle : standard deviation of the hole pose estimate, m and rad
-        (one estimate per episode, clipped at 3 sigma).
-    ft_noise_force, ft_noise_torque : white noise of the F/T sensor, N and N m.
-    disturbance_force : largest lateral force on the peg (at its middle) in free space, N; its
-        direction and size are redrawn every ``disturbance_period`` s.
-    clearances : diametral hole clearances, m, one drawn uniformly per episode (each a hole body built
-        once with the env); empty (the default): every episode has the env's ``clearance``.
+    - hole_offset_x, hole_offset_y : half range of the hole's lateral offset from the tip's start, m.
+      x is the compliant direction (the peg reaches it by tilting about y, the axis of the free
+      rotation at the near-singular shape).
+    - hole_tilt : half range of the hole axis tilt about y, rad (about x: a fifth of it).
+    - start_height : (min, max) height of the tip above the hole top at the start, m.
+    - friction : (min, max) friction coefficient of peg and hole.
+    - hole_noise_position, hole_noise_angle : standard deviation of the hole pose estimate, m and rad
+      (one estimate per episode, clipped at 3 sigma).
+    - ft_noise_force, ft_noise_torque : white noise of the F/T sensor, N and N m.
+    - disturbance_force : largest lateral force on the peg (at its middle) in free space, N; its
+      direction and size are redrawn every ``disturbance_period`` s.
+    - clearances : diametral hole clearances, m, one drawn uniformly per episode (each a hole body built
+      once with the env); empty (the default): every episode has the env's ``clearance``.
     """
 
     hole_offset_x: float = 0.004
@@ -113,20 +113,20 @@ class Randomisation:
 class RewardWeights:
     """Weights of the reward terms (each term is reported in ``info["reward_terms"]``).
 
-    positioning : per step in free space, the decrease of the tip's lateral error e to the hole axis
-        (capped at 10 mm) per millimetre; a decrease is credited in proportion to how stiff the shape
-        is (0 at delta <= 20 deg, 1 at >= 60 deg), an increase always costs.
-    free_shape : per step in free space, minus how far the shape is from the star shape: 1 minus the
-        positioning term's stiffness credit (0 at delta >= 60 deg, 1 at <= 20 deg), so that turning
-        compliant costs for every step before the touch it is for (0, the default: off).
-    force : per step, minus (contact force - force_free) / 10 N when above ``force_free`` N.
-    peak : per step, minus the rise of the episode's peak contact force above ``force_free`` N, / 10 N:
-        over an episode it sums to minus (peak - force_free) / 10 N, the evaluation's peak-force metric,
-        paid when the peak is reached (0, the default: off).
-    insertion : per step, the depth gained (counted from 30 mm above the hole top to the success
-        depth) divided by the success depth (15 mm): a potential difference.
-    success : once, on success. failure : once, subtracted on damage or a physics fault.
-    action : per step, minus the squared norm of the action.
+    - positioning : per step in free space, the decrease of the tip's lateral error e to the hole axis
+      (capped at 10 mm) per millimetre; a decrease is credited in proportion to how stiff the shape
+      is (0 at delta <= 20 deg, 1 at >= 60 deg), an increase always costs.
+    - free_shape : per step in free space, minus how far the shape is from the star shape: 1 minus the
+      positioning term's stiffness credit (0 at delta >= 60 deg, 1 at <= 20 deg), so that turning
+      compliant costs for every step before the touch it is for (0, the default: off).
+    - force : per step, minus (contact force - force_free) / 10 N when above ``force_free`` N.
+    - peak : per step, minus the rise of the episode's peak contact force above ``force_free`` N, / 10 N:
+      over an episode it sums to minus (peak - force_free) / 10 N, the evaluation's peak-force metric,
+      paid when the peak is reached (0, the default: off).
+    - insertion : per step, the depth gained (counted from 30 mm above the hole top to the success
+      depth) divided by the success depth (15 mm): a potential difference.
+    - success : once, on success. failure : once, subtracted on damage or a physics fault.
+    - action : per step, minus the squared norm of the action.
     """
 
     positioning: float = 0.25
@@ -250,10 +250,12 @@ class InsertRules:
         self._prev_peak = 0.0
 
     def is_success(self, s: StepState) -> bool:
+        """Whether the step state ``s`` is an insertion: deep enough and within the clearance of the axis."""
         # within the clearance: half of it geometrically, the rest absorbs the contact margin
         return s.depth >= self.success_depth and s.tip_lateral <= self.clearance
 
     def is_failure(self, s: StepState) -> bool:
+        """Whether ``s`` ends the episode as a failure: a physics fault, or a contact force above damage_force."""
         return (not s.physics_ok) or s.contact_force > self.damage_force
 
     def reward(self, s: StepState, success: bool, failure: bool) -> tuple[float, dict[str, float]]:
@@ -685,6 +687,7 @@ class PPSInsertEnv(PPSTaskEnv):
 
     @property
     def difficulty(self) -> float:
+        """The task's curriculum difficulty, in [0, 1] (1: the full randomisation)."""
         return self.task.difficulty
 
     task_class = InsertTask

@@ -50,13 +50,13 @@ PATH_STEPS = WAYPOINTS * SEGMENT_STEPS + HOLD_STEPS  # 140 steps = 5.6 s: the pa
 class TrackRandomisation:
     """Per-episode randomisation of PPS-Track-v0, drawn from the env's ``np_random`` only.
 
-    feed_depth : (min, max) depth of each waypoint below the start height, m.
-    tilt : half range of each waypoint's psi and theta, rad.
-    load_force : largest side load on the tool, N: horizontal, its direction and size redrawn every
-        ``load_period`` s (a process force such as a cutting or cable force).
-    load_point : where the load acts along the tool, as a fraction of its length above the tip (0: at
-        the tip, 1: at the MP).
-    ft_noise_force, ft_noise_torque : white noise of the F/T sensor, N and N m.
+    - feed_depth : (min, max) depth of each waypoint below the start height, m.
+    - tilt : half range of each waypoint's psi and theta, rad.
+    - load_force : largest side load on the tool, N: horizontal, its direction and size redrawn every
+      ``load_period`` s (a process force such as a cutting or cable force).
+    - load_point : where the load acts along the tool, as a fraction of its length above the tip (0: at
+      the tip, 1: at the MP).
+    - ft_noise_force, ft_noise_torque : white noise of the F/T sensor, N and N m.
     """
 
     feed_depth: tuple[float, float] = (0.008, 0.016)
@@ -199,6 +199,7 @@ class TrackTask(Task):
         return (self.rand.ft_noise_force, self.rand.ft_noise_torque)
 
     def sample(self, rng: np.random.Generator) -> TrackScenario:
+        """An episode\'s scenario drawn from ``rng`` under the task\'s randomisation."""
         r = self.rand
         dz = -rng.uniform(*r.feed_depth, size=WAYPOINTS)
         tilt = rng.uniform(-r.tilt, r.tilt, size=(WAYPOINTS, 2))
@@ -280,6 +281,7 @@ class TrackTask(Task):
         return math.sqrt(self._sq_sum / self.steps) if self.steps else self.error
 
     def info(self, m: Measurement, health: Health, success: bool, terms: dict[str, float] | None) -> dict[str, Any]:
+        """The step\'s info (the keys of ``info_keys``); ``terms`` None: every reward term 0 (the reset)."""
         terms = dict(terms) if terms is not None else dict.fromkeys(TRACK_REWARD_TERMS, 0.0)
         rms = self.rms_error
         return {

@@ -5,7 +5,6 @@ from __future__ import annotations
 
 import json
 import os
-import secrets
 import shutil
 import socket
 import subprocess
@@ -28,8 +27,10 @@ from pps_agents.sweep.driver import (
     unfinished_trials,
 )
 from pps_agents.sweep.records import restore_records, save_records
-from pps_agents.sweep.report import write_summary
+from pps_agents.sweep.report import collect, write_summary
 from pps_agents.tasks import task
+
+from tests.docs.test_code_blocks import blocks
 
 REPO = Path(__file__).resolve().parents[3]
 TINY = REPO / "configs" / "sweeps" / "tiny.yaml"
@@ -101,7 +102,7 @@ def fail_once(config, spec, out):
     run_trial(config, spec, out)
 
 
-def test_embedded_sweep_retries_a_failed_trial_reports_resumes_and_summarises(tmp_path):
+def test_embedded_sweep_retries_a_failed_trial_reports_resumes_and_summarises(tmp_path, monkeypatch):
     spec = load_sweep(_test_sweep(tmp_path / "in"))
     out = tmp_path / "out"
     results = run_sweep(spec, out, trainable=fail_once)
@@ -123,8 +124,9 @@ def test_embedded_sweep_retries_a_failed_trial_reports_resumes_and_summarises(tm
     assert (out / "learning_curves.png").exists() and (out / "summary.csv").exists()
     with pytest.raises(ValueError, match="holds a sweep already"):
         run_sweep(spec, out)
-    again = run_sweep(spec, out, resume=True, trainable=fail_once)  # finished trials are kept, not rerun
-    assert len(again) == 2 and not again.errors
+    stamps = {p: p.stat().st_mtime_ns for p in (out / "runs").rglob("*.csv")}
+    assert run_sweep(spec, out, resume=True, trainable=fail_once) == []  # every trial finished: none reruns
+    assert {p: p.stat().st_mtime_ns for p in (out / "runs").rglob("*.csv")} == stamps
 
     kept, elsewhere = tmp_path / "kept", tmp_path / "elsewhere"  # a sweep carried to another machine
     assert save_records(out, kept) == ["default_s0", "default_s1"]
@@ -135,10 +137,12 @@ def test_embedded_sweep_retries_a_failed_trial_reports_resumes_and_summarises(tm
     lr = trial_config(spec, spec.variants["default"], {}).stages[0].config.hyperparameters["learning_rate"]
     with pytest.raises(ValueError, match=rf"hyperparameters.learning_rate=0.0005 here, {lr!r} there"):
         check_kept_trials(changed, elsewhere)  # another config's records are not reported as this one's
-    moved = run_sweep(spec, elsewhere)
-    assert not moved.errors and all(r.metrics["phase"] == "final" for r in moved)
+    with monkeypatch.context() as m:  # every trial was finished: nothing runs, Ray does not start
+        m.setattr("pps_agents.sweep.driver.ray_session", None)
+        assert run_sweep(spec, elsewhere) == [] and run_sweep(spec, elsewhere, resume=True) == []
     assert not list((elsewhere / "runs").rglob("model.zip"))  # the kept trials trained nothing
-    assert sorted(r.metrics["final_success"] for r in moved) == sorted(r.metrics["final_success"] for r in results)
+    kept_success = sorted(t.success for t in collect(elsewhere))
+    assert kept_success == sorted(r.metrics["final_success"] for r in results)
 
 
 def always_fails(config, spec, out):
@@ -191,31 +195,30 @@ def _ray_already_running(wait: float = 20.0) -> bool:
 
 
 def test_sweep_on_a_two_node_cluster_on_loopback(tmp_path):
+    """The docs' cluster block (docs/sweeps.md) as written, on loopback: a token, a head and a second node of one
+    CPU each, and a 2-trial sweep with ``--address``, whose trials report from different nodes."""
     if _ray_already_running():  # `ray stop` ends every Ray process on the machine, a user's sweep too
         pytest.skip("another Ray instance runs on this machine; this test's `ray stop` would end it")
-    ray = shutil.which("ray", path=str(Path(sys.executable).parent))
+    (block,) = [code for _, code, _ in blocks("docs/sweeps.md") if "ray start --head" in code]
     address = f"127.0.0.1:{_free_port()}"
-    common = ["--num-cpus", "1", "--disable-usage-stats"]
-    # recent Ray (2.61 here) starts clusters with token authentication: the nodes and the driver share this token
-    env = {**os.environ, "RAY_ADDRESS": "", "RAY_AUTH_TOKEN": secrets.token_hex(32)}
+    one_cpu = "--node-ip-address 127.0.0.1 --num-cpus 1 --disable-usage-stats"
+    for old, new in (
+        ("ray start --head --port 6379", f"ray start --head --port {address.split(':')[1]} --include-dashboard false"),
+        ("HEAD_IP:6379", address),
+        ("configs/sweeps/seeds.yaml", str(_test_sweep(tmp_path))),
+        ("/shared/sweep_seeds", str(tmp_path / "out")),
+    ):
+        assert old in block
+        block = block.replace(old, new)
+    block = block.replace(f"--address {address}  ", f"--address {address} {one_cpu} ", 1)
+    block = block.replace(" --include-dashboard false", f" --include-dashboard false {one_cpu}", 1)
+    bin_dir = str(Path(sys.executable).parent)
+    env = {**os.environ, "RAY_ADDRESS": "", "HOME": str(tmp_path), "PATH": f"{bin_dir}:{os.environ['PATH']}"}
+    env.pop("RAY_AUTH_TOKEN", None)  # the block's `ray get-auth-token --generate` makes the cluster's token
     env.pop("RAY_AUTH_TOKEN_PATH", None)
     try:
-        subprocess.run(
-            [ray, "start", "--head", "--node-ip-address", "127.0.0.1", "--port", address.split(":")[1],
-             "--include-dashboard", "false", *common],
-            check=True, capture_output=True, env=env, timeout=120,
-        )  # fmt: skip
-        subprocess.run(
-            [ray, "start", "--address", address, "--node-ip-address", "127.0.0.1", *common],
-            check=True, capture_output=True, env=env, timeout=120,
-        )  # fmt: skip
-        sweep = _test_sweep(tmp_path)
-        done = subprocess.run(
-            [str(Path(sys.executable).parent / "pps-sweep"), str(sweep), "--out", str(tmp_path / "out"),
-             "--address", address],
-            capture_output=True, text=True, env=env, timeout=600,
-        )  # fmt: skip
-        assert done.returncode == 0, done.stdout[-3000:] + done.stderr[-3000:]
+        done = subprocess.run(["bash", "-e", "-c", block], capture_output=True, text=True, env=env, timeout=600)
+        assert done.returncode == 0, block + done.stdout[-3000:] + done.stderr[-3000:]
         finals = [
             json.loads(line)
             for p in (tmp_path / "out" / "tune").glob("*/result.json")
@@ -226,7 +229,7 @@ def test_sweep_on_a_two_node_cluster_on_loopback(tmp_path):
         assert len({f["node"] for f in finals}) == 2  # one CPU per node: the trials ran on both nodes
         assert (tmp_path / "out" / "summary.md").exists()
     finally:
-        subprocess.run([ray, "stop", "--force"], capture_output=True, timeout=120)
+        subprocess.run(["ray", "stop", "--force"], capture_output=True, env=env, timeout=120)
 
 
 @pytest.mark.parametrize(
