@@ -4,10 +4,11 @@
 from __future__ import annotations
 
 import sys
+from collections.abc import Callable
 
 from pps_gym.extras import MissingExtraError, missing_package, require
 
-__all__ = ["collect", "design", "evaluate", "robust", "sweep", "train"]
+__all__ = ["COMMANDS", "collect", "design", "evaluate", "robust", "sweep", "train"]
 
 
 def _run(module: str, prog: str) -> int:
@@ -23,31 +24,23 @@ def _run(module: str, prog: str) -> int:
     return 2
 
 
-def train() -> int:
-    """``pps-train``."""
-    return _run("pps_agents.ppo.train", "pps-train")
+#: console script -> the module whose ``main`` it runs (``[project.scripts]`` points at the functions below)
+COMMANDS = {
+    "pps-train": "pps_agents.ppo.train",
+    "pps-eval": "pps_agents.evaluation.cli",
+    "pps-sweep": "pps_agents.sweep.driver",
+    "pps-robust": "pps_agents.evaluation.robustness",
+    "pps-collect": "pps_agents.collect",
+    "pps-design": "pps_agents.design.driver",
+}
 
 
-def evaluate() -> int:
-    """``pps-eval``."""
-    return _run("pps_agents.evaluation.cli", "pps-eval")
+def _entry(prog: str) -> Callable[[], int]:
+    def main() -> int:
+        return _run(COMMANDS[prog], prog)
+
+    main.__doc__ = f"``{prog}``."
+    return main
 
 
-def sweep() -> int:
-    """``pps-sweep``."""
-    return _run("pps_agents.sweep.driver", "pps-sweep")
-
-
-def robust() -> int:
-    """``pps-robust``."""
-    return _run("pps_agents.evaluation.robustness", "pps-robust")
-
-
-def collect() -> int:
-    """``pps-collect``."""
-    return _run("pps_agents.collect", "pps-collect")
-
-
-def design() -> int:
-    """``pps-design``."""
-    return _run("pps_agents.design.driver", "pps-design")
+train, evaluate, sweep, robust, collect, design = (_entry(prog) for prog in COMMANDS)

@@ -34,3 +34,17 @@ def test_a_missing_module_of_no_extra_is_the_plain_error():
     with pytest.raises(ModuleNotFoundError) as caught:
         require("pps_gym.no_such_module", "this test")
     assert not isinstance(caught.value, MissingExtraError)
+
+
+def test_each_console_script_of_pps_agents_goes_through_the_launcher_that_names_extras():
+    import tomllib
+    from pathlib import Path
+
+    from pps_agents import cli
+
+    scripts = tomllib.loads((Path(__file__).parents[1] / "pyproject.toml").read_text())["project"]["scripts"]
+    launched = {prog: target for prog, target in scripts.items() if target.startswith("pps_agents")}
+    assert sorted(launched) == sorted(cli.COMMANDS)
+    for prog, target in launched.items():
+        module, _, name = target.partition(":")
+        assert module == "pps_agents.cli" and getattr(cli, name).__doc__ == f"``{prog}``."

@@ -138,3 +138,20 @@ def test_python_dash_c_imports_no_script_and_keeps_its_workers(tmp_path):
     done = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, capture_output=True, text=True, timeout=TIMEOUT)
     assert done.returncode == 0, done.stderr[-3000:]
     assert done.stdout.strip().endswith("stiff") and "UnguardedMainWarning" not in done.stderr
+
+
+def test_a_pinned_vector_env_built_at_the_top_level_fails_at_once_saying_what_to_add(tmp_path):
+    done = _run_script(
+        tmp_path,
+        """
+        import gymnasium as gym
+        import pps_gym
+        from pps_agents.ppo.vec_env import PinnedSubprocVecEnv
+
+        PinnedSubprocVecEnv([lambda: gym.make("PPS-Insert-v0")] * 2)
+        """,
+    )
+    assert done.returncode != 0
+    assert 'script.py:6 builds it at the script\'s top level: put that code under `if __name__ == "__main__":`' in (
+        done.stderr
+    )

@@ -36,6 +36,7 @@ from stable_baselines3.common.vec_env.patch_gym import _patch_env
 from stable_baselines3.common.vec_env.subproc_vec_env import _stack_obs
 
 from pps_gym.envs.vector import SpinningConnection, Worker, available_cpus, pin_to_cpu
+from pps_gym.workers import unguarded_main_call
 
 __all__ = ["PinnedSubprocVecEnv", "default_workers", "learner_threads"]
 
@@ -132,6 +133,13 @@ class PinnedSubprocVecEnv(VecEnv):
         pin_cpus: bool | None = None,
         start_method: str | None = None,
     ) -> None:
+        where = unguarded_main_call()
+        if where is not None:  # its workers would run the script's top level again and fail while starting
+            raise RuntimeError(
+                f"PinnedSubprocVecEnv starts worker processes, which import the main script again, and {where} "
+                'builds it at the script\'s top level: put that code under `if __name__ == "__main__":`, or step '
+                "the envs in this process (stable_baselines3's DummyVecEnv)"
+            )
         n_envs = len(env_fns)
         if n_workers is None:
             n_workers = default_workers(n_envs)
