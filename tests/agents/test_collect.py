@@ -120,3 +120,25 @@ def test_the_docs_quote_the_collection_record_as_make_datasets_wrote_it():
     page = (docs / "datasets.md").read_text()
     quoted = page.split("<!-- collection.txt -->\n```text\n")[1].split("```\n<!-- /collection.txt -->")[0]
     assert quoted == record and len(record.splitlines()) == 4
+
+
+def test_chunks_over_workers_keep_the_seeds_in_order_and_the_log_gets_one_line(tmp_path, monkeypatch):
+    import pps_agents.collect as collect
+
+    monkeypatch.setattr(collect, "CHUNK", 2)  # 5 episodes: chunks of 2, 2 and 1 over 2 workers
+    log = tmp_path / "collection.txt"
+    assert (
+        _collect("stiff", "PPS-Track-v0", 5, 8_300_000, "pps/test-chunks-v0", "--workers", "2", "--log", str(log)) == 0
+    )
+    dataset = minari.load_dataset("pps/test-chunks-v0")
+    seeds = [m["seed"] for m in dataset.storage.get_episode_metadata(range(dataset.total_episodes))]
+    assert seeds == list(range(8_300_000, 8_300_005))
+    one = minari.load_dataset("pps/test-chunks-v0")  # the same episodes as one process gives them
+    assert _collect("stiff", "PPS-Track-v0", 5, 8_300_000, "pps/test-one-v0", "--workers", "1") == 0
+    for a, b in zip(one.iterate_episodes(), minari.load_dataset("pps/test-one-v0").iterate_episodes(), strict=True):
+        np.testing.assert_array_equal(a.observations, b.observations)
+    (line,) = log.read_text().splitlines()
+    assert line.startswith("pps/test-chunks-v0: stiff on PPS-Track-v0, seeds 8300000-8300004: 5 episodes, ")
+    assert "with 2 workers" in line
+    assert _collect("stiff", "PPS-Track-v0", 1, 8_300_000, "pps/test-again-v0", "--log", str(log)) == 0
+    assert len(log.read_text().splitlines()) == 2  # appended

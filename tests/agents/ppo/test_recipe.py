@@ -215,3 +215,30 @@ def test_a_one_stage_recipe_keeps_the_policy_it_was_fine_tuned_from(tmp_path):
     assert train_recipe(load_recipe(path).with_overrides(SMALL), run, 0, progress_bar=False) == run / "model.zip"
     assert yaml.safe_load((run / "config.yaml").read_text())["PPS-Insert-v0"]["init_from"] == str(source)
     assert yaml.safe_load((run / "init_from.yaml").read_text())["init_from"] == str(source)
+
+
+def test_a_three_stage_eval_log_counts_each_stage_from_the_env_steps_before_it(tmp_path):
+    """A hand-written record of three stages: ``env_steps`` is the recipe's count at each stage's end, so the
+    third stage starts at the second's count (an ``offset +=`` would start it at the first two's sum)."""
+    import csv
+
+    import yaml
+    from pps_agents.ppo.callbacks import EVAL_LOG_COLUMNS
+    from pps_agents.ppo.train import write_recipe_eval_log
+    from pps_agents.runs import EVAL_LOG, RECIPE_RECORD
+
+    stages = [("warm_start", 1000), ("friction", 1500), ("patient_critic", 1950)]
+    record = {"stages": [{"name": n, "folder": f"stages/{i}_{n}", "env_steps": e} for i, (n, e) in enumerate(stages)]}
+    (tmp_path / RECIPE_RECORD).write_text(yaml.safe_dump(record))
+    for i, (name, _) in enumerate(stages):
+        folder = tmp_path / "stages" / f"{i}_{name}"
+        folder.mkdir(parents=True)
+        with open(folder / EVAL_LOG, "w", newline="") as fh:
+            writer = csv.DictWriter(fh, fieldnames=EVAL_LOG_COLUMNS, restval="0")
+            writer.writeheader()
+            writer.writerows([{"timesteps": 100}, {"timesteps": 400}])
+    rows = list(csv.DictReader(write_recipe_eval_log(tmp_path).open()))
+    assert [(r["stage"], int(r["timesteps"])) for r in rows] == [
+        ("warm_start", 100), ("warm_start", 400), ("friction", 1100), ("friction", 1400),
+        ("patient_critic", 1600), ("patient_critic", 1900),
+    ]  # fmt: skip
