@@ -295,7 +295,7 @@ class FlushTask(Task):
         return {"plate_tilt_estimate": self._tilt_estimate, "gap_estimate": np.array([gap_est])}
 
     def info(self, m: Measurement, health: Health, success: bool, terms: dict[str, float] | None) -> dict[str, Any]:
-        """The step\'s info (the keys of ``info_keys``); ``terms`` None: every reward term 0 (the reset)."""
+        """The step's info (the keys of ``info_keys``); ``terms`` None: every reward term 0 (the reset)."""
         terms = dict(terms) if terms is not None else dict.fromkeys(FLUSH_REWARD_TERMS, 0.0)
         rms = math.sqrt(self._sq_sum / self._contact_steps) if self._contact_steps else 0.0
         return {

@@ -281,7 +281,7 @@ class TrackTask(Task):
         return math.sqrt(self._sq_sum / self.steps) if self.steps else self.error
 
     def info(self, m: Measurement, health: Health, success: bool, terms: dict[str, float] | None) -> dict[str, Any]:
-        """The step\'s info (the keys of ``info_keys``); ``terms`` None: every reward term 0 (the reset)."""
+        """The step's info (the keys of ``info_keys``); ``terms`` None: every reward term 0 (the reset)."""
         terms = dict(terms) if terms is not None else dict.fromkeys(TRACK_REWARD_TERMS, 0.0)
         rms = self.rms_error
         return {
