@@ -65,9 +65,13 @@ class DesignResult:
 
 
 def design_of(study: DesignStudy, part: TaskPart, point: DesignPoint) -> Design:
-    """The design a point names: base side ``a``, platform ``b_over_a * a``, its shape and tilt."""
+    """The design a point names: the base side (the core's ``b``) is the study's ``a``, and the moving platform's
+    side (the core's ``a``) is the base's over ``b_over_a``, so that the core's b/a is the point's; its shape and
+    tilt. The base is held fixed and the platform scaled: the platform's size enters the Jacobian, the base's does
+    not."""
     delta = point["delta_deg"] if part.shape == "fixed" else point["positioning_deg"]
-    return Design(study.a, study.a * point["b_over_a"], math.radians(delta), math.radians(point["gamma_deg"]))
+    base = study.a
+    return Design(base / point["b_over_a"], base, math.radians(delta), math.radians(point["gamma_deg"]))
 
 
 def tool_length(design: Design, physics: SimConfig) -> float:

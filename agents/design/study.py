@@ -9,7 +9,8 @@ Design variables (angles in degrees in the file, radians inside):
 - ``gamma_deg``: the base tilt gamma, (0, 90];
 - ``delta_deg``: the shape delta at which a ``shape: fixed`` part runs its task (the env's ``fixed_shape``);
 - ``positioning_deg`` and ``contact_deg``: the shapes a ``shape: switch`` part positions and inserts in;
-- ``b_over_a``: the platform/base size ratio (the base side ``a`` is the study's ``a``).
+- ``b_over_a``: the base side over the moving platform's, the core's b/a (:class:`~pps_gym.core.Design`); the
+  base side is the study's ``a``, held fixed, and the platform's side is ``a / b_over_a``.
 
 ``tool: task`` keeps the task's own tool; ``tool: rcc`` puts the tool tip at the design's remote centre of
 compliance (:func:`tool_length`), and a design whose centre lies outside the env's ``TOOL_LENGTH_RANGE`` is
