@@ -209,6 +209,7 @@ def test_a_study_that_loses_a_node_finishes_on_the_head_with_every_design_once(t
         while not _running_trial(second) and time.monotonic() < deadline:  # a trial runs on the second node
             time.sleep(0.1)
         assert _running_trial(second), "no trial reached the second node"
+        kept = {p: p.stat().st_mtime_ns for p in (out / "designs").rglob("*.json")}  # rows written before the loss
         for pid in reversed(_descendants(second)):  # the second machine is lost: its raylet and its workers
             try:
                 os.kill(pid, signal.SIGKILL)
@@ -224,6 +225,7 @@ def test_a_study_that_loses_a_node_finishes_on_the_head_with_every_design_once(t
         for point in part.points():
             assert json.loads(design_file(out, part.name, point).read_text())["row"]["part"] == part.name
     assert rows == read_rows(reference)  # the values an undisturbed run gives
+    assert {p: p.stat().st_mtime_ns for p in kept} == kept  # a retried trial read them, none was written again
 
 
 def test_an_index_flat_along_a_ridge_has_every_design_of_the_ridge_as_its_optimum():

@@ -76,3 +76,25 @@ def test_a_switch_parts_row_has_the_indices_of_its_positioning_and_its_contact_s
         assert row[f"{prefix}gci_2"] == pytest.approx(g.gci)
     assert row["pos_gci_2"] != pytest.approx(row["contact_gci_2"], rel=0.05)  # two shapes, two mechanisms
     assert row["contact_c_ry"] > 10 * row["pos_c_ry"]  # and the tool turns about its tip
+
+
+def test_a_kept_row_is_read_and_its_design_never_evaluated_again(study, tmp_path, monkeypatch):
+    import json
+
+    from pps_agents.design import driver
+    from pps_agents.design.rows import design_file
+
+    point = _point(gamma_deg=60.0, delta_deg=60.0, b_over_a=1.0)
+    calls = []
+    monkeypatch.setattr(driver, "evaluate_design", lambda *args: calls.append(args) or evaluate_design(*args))
+    row = driver._evaluate_or_read(study, "track", point, tmp_path)
+    path = design_file(tmp_path, "track", point)
+    assert len(calls) == 1 and json.loads(path.read_text())["row"] == row
+    stamp = path.stat().st_mtime_ns
+
+    def must_not_run(*args):
+        raise AssertionError("a design whose row is kept was evaluated again")
+
+    monkeypatch.setattr(driver, "evaluate_design", must_not_run)
+    assert driver._evaluate_or_read(study, "track", point, tmp_path) == row
+    assert path.stat().st_mtime_ns == stamp and not list(path.parent.glob("*.tmp*"))
