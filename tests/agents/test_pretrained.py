@@ -117,3 +117,18 @@ def test_no_shipped_file_names_a_machines_path():
             texts[path.name] = path.read_text()
     for name, text in texts.items():
         assert not re.search(r"(^|[\s'\"])/(work|home|root|tmp|Users)/", text, re.MULTILINE), name
+
+
+def test_pps_eval_of_the_shipped_policy_succeeds_on_seeded_episodes(tmp_path):
+    """Through pps-eval's own path (the run found, its normalisation loaded, the actions of its mean): the
+    shipped policy succeeds on every one of a few seeded episodes, as on all of its 200 held-out ones."""
+    from pps_agents.evaluation.cli import main
+
+    out = tmp_path / "eval"
+    assert (
+        main(
+            ["pretrained", "--episodes", "4", "--seed", "500000", "--workers", "1", "--out", str(out), "--no-progress"]
+        )
+        == 0
+    )
+    assert "| pretrained | 4 | 100.0% (51.0%-100.0%) |" in (out / "summary.md").read_text()
