@@ -98,3 +98,12 @@ def test_a_kept_row_is_read_and_its_design_never_evaluated_again(study, tmp_path
     monkeypatch.setattr(driver, "evaluate_design", must_not_run)
     assert driver._evaluate_or_read(study, "track", point, tmp_path) == row
     assert path.stat().st_mtime_ns == stamp and not list(path.parent.glob("*.tmp*"))
+
+
+def test_a_metric_interval_brackets_the_mean_and_a_constant_is_its_own():
+    from pps_agents.design.evaluate import _interval
+
+    rng = np.random.default_rng(0)
+    low, high = _interval(np.array([1.0, 2.0, 3.0, 4.0]), rng)
+    assert low < 2.5 < high and 1.0 <= low and high <= 4.0
+    assert _interval(np.array([2.0, 2.0, 2.0]), rng) == (2.0, 2.0)
