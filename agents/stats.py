@@ -99,11 +99,12 @@ def paired_difference_estimate(x: np.ndarray, y: np.ndarray, seed: int = 0) -> E
 
 
 def _noted(estimate: Estimate, runs: int) -> Estimate:
-    """``estimate`` of an IQM over ``runs`` runs, saying so where the IQM is the plain mean."""
+    """``estimate`` of an IQM over ``runs`` runs, saying so where the IQM is the plain mean: then (3 runs or
+    fewer) every run is drawn alone in more than 2.5 % of the resamples, so the interval is the runs' range."""
     if runs >= MIN_RUNS_TO_TRIM:
         return estimate
     return Estimate(
-        estimate.value, estimate.low, estimate.high, f"the mean: {runs} < {MIN_RUNS_TO_TRIM} runs trim none"
+        estimate.value, estimate.low, estimate.high, f"the mean, its interval the runs' range: {runs} < {MIN_RUNS_TO_TRIM} runs trim none"
     )
 
 

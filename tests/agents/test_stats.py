@@ -37,7 +37,8 @@ def test_iqm_trims_a_quarter_from_each_end_of_asymmetric_data():
 def test_an_iqm_of_fewer_than_four_runs_says_it_is_the_mean():
     three = iqm_estimate(np.array([0.2, 0.5, 1.4]))
     assert three.value == pytest.approx(np.mean([0.2, 0.5, 1.4]))
-    assert "the mean: 3 < 4 runs trim none" in str(three) and MIN_RUNS_TO_TRIM == 4
+    assert "the mean, its interval the runs' range: 3 < 4 runs trim none" in str(three) and MIN_RUNS_TO_TRIM == 4
+    assert (three.low, three.high) == pytest.approx((0.2, 1.4))  # every run alone is in over 2.5 % of the resamples
     assert "the mean" not in str(iqm_estimate(np.array([0.2, 0.5, 1.4, 2.0])))
 
 
