@@ -103,9 +103,8 @@ def _noted(estimate: Estimate, runs: int) -> Estimate:
     fewer) every run is drawn alone in more than 2.5 % of the resamples, so the interval is the runs' range."""
     if runs >= MIN_RUNS_TO_TRIM:
         return estimate
-    return Estimate(
-        estimate.value, estimate.low, estimate.high, f"the mean, its interval the runs' range: {runs} < {MIN_RUNS_TO_TRIM} runs trim none"
-    )
+    note = f"the mean, its interval the runs' range: {runs} < {MIN_RUNS_TO_TRIM} runs trim none"
+    return Estimate(estimate.value, estimate.low, estimate.high, note)
 
 
 def stratified_iqm_estimate(scores_by_task: Sequence[np.ndarray], seed: int = 0) -> Estimate:

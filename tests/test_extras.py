@@ -37,9 +37,9 @@ def test_a_missing_module_of_no_extra_is_the_plain_error():
 
 
 def test_each_console_script_of_pps_agents_goes_through_the_launcher_that_names_extras():
-    import tomllib
     from pathlib import Path
 
+    import tomllib
     from pps_agents import cli
 
     scripts = tomllib.loads((Path(__file__).parents[1] / "pyproject.toml").read_text())["project"]["scripts"]

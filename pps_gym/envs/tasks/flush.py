@@ -328,9 +328,9 @@ class PPSFlushEnv(PPSTaskEnv):
     G) starts 4-8 mm above a 120 mm plate whose tilt about y (the compliant direction; about x a fifth
     of it) is up to 3 deg. The tilt about y is known only to within +- 1.5 deg (a uniform estimate
     error), that about x to 0.02 deg. The task is to seat the pad: flush within 0.3 deg with a normal
-    force of at least 7 N (target 10 N) for 0.4 s. A stiff shape meets the plate on an edge and must be
-    pressed hard (about 49 N per degree of misfit at 60 deg, at the pad's 40 mm half width) before it turns; near the singular shape the
-    pad turns about G under a small moment and lies flat under the target force.
+    force of at least 7 N (target 10 N) for 0.4 s. A stiff shape meets the plate on an edge and must be pressed hard
+    (about 49 N per degree of misfit at 60 deg, at the pad's 40 mm half width) before it turns; near the singular
+    shape the pad turns about G under a small moment and lies flat under the target force.
 
     Action Space
     ------------
