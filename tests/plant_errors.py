@@ -12,7 +12,6 @@ from __future__ import annotations
 
 import os
 import re
-import shutil
 import subprocess
 import sys
 import tempfile
@@ -20,6 +19,9 @@ from dataclasses import dataclass
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))  # run as a script: tests.repo_copy from the repository
+from tests.repo_copy import copy_repository  # noqa: E402
+
 RESULT = ROOT / "tests" / "plant_errors.txt"
 
 
@@ -108,17 +110,7 @@ ERRORS = (
 
 def _copy(root: Path) -> Path:
     """The repository's tracked files under ``root``, and a folder whose ``pps_agents`` is the copy's ``agents``."""
-    tracked = subprocess.run(["git", "ls-files", "-co", "--exclude-standard"], cwd=ROOT, capture_output=True,
-                             text=True, check=True).stdout.split()  # fmt: skip
-    repo = root / "repo"
-    for name in tracked:
-        source, target = ROOT / name, repo / name
-        if source.is_file() or source.is_symlink():
-            target.parent.mkdir(parents=True, exist_ok=True)
-            if source.is_symlink():
-                target.symlink_to(os.readlink(source))
-            else:
-                shutil.copy2(source, target)
+    repo = copy_repository(root / "repo")
     (root / "packages").mkdir()
     (root / "packages" / "pps_agents").symlink_to(repo / "agents")
     return repo

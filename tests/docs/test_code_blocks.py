@@ -27,13 +27,14 @@ from __future__ import annotations
 import os
 import re
 import shlex
-import shutil
 import subprocess
 import time
 from pathlib import Path
 
 import pytest
 import yaml
+
+from tests.repo_copy import copy_repository
 
 REPO = Path(__file__).resolve().parents[2]
 VENV = REPO / ".venv"
@@ -61,16 +62,7 @@ PAGES_WITH_BLOCKS = [page for page in PAGES if (REPO / page).exists() and blocks
 def _sandbox(root: Path, append: dict[str, str]) -> Path:
     """A copy of the repository's files under ``root`` with a ``.venv`` of this venv's commands, those of
     ``append`` wrapped to add their budget."""
-    tracked = subprocess.run(["git", "ls-files", "-co", "--exclude-standard"], cwd=REPO, capture_output=True,
-                             text=True, check=True).stdout.split()  # fmt: skip
-    for name in tracked:
-        source, target = REPO / name, root / name
-        if source.is_file() or source.is_symlink():
-            target.parent.mkdir(parents=True, exist_ok=True)
-            if source.is_symlink():
-                target.symlink_to(os.readlink(source))
-            else:
-                shutil.copy2(source, target)
+    copy_repository(root)
     bin_dir = root / ".venv" / "bin"
     bin_dir.mkdir(parents=True)
     for entry in ("lib", "pyvenv.cfg"):
