@@ -63,6 +63,17 @@ def test_a_designs_row_holds_the_cores_indices_and_the_compliance_at_the_tip_bel
     for i, name in enumerate(COMPLIANCE_TERMS):
         assert row[f"c_{name}"] == pytest.approx(below[i, i])
     assert not np.isclose(row["c_x"], above[0, 0])  # the side of the MP matters: the tip is below it
+    assert 0.05 < row["rms_error_mm"] < 5.0  # mm, not m: the stiff shape holds the 94 mm tool to about 0.1 mm
+
+
+def test_the_studys_characteristic_length_reaches_the_indices(study):
+    track = _part(study, "track")
+    longer = replace(study, characteristic_length=0.25)
+    design = design_of(study, track, _point(gamma_deg=60.0, delta_deg=60.0, b_over_a=1.0))
+    g = global_indices(design, norm="2", characteristic_length=0.25)
+    row = evaluate_design(longer, track, _point(gamma_deg=60.0, delta_deg=60.0, b_over_a=1.0)).row
+    assert row["gci_2"] == pytest.approx(g.gci)
+    assert row["gci_2"] != pytest.approx(global_indices(design, norm="2", characteristic_length=0.125).gci)
 
 
 def test_a_switch_parts_row_has_the_indices_of_its_positioning_and_its_contact_shape(study):
@@ -75,6 +86,7 @@ def test_a_switch_parts_row_has_the_indices_of_its_positioning_and_its_contact_s
         g = global_indices(design, norm="2", characteristic_length=study.characteristic_length)
         assert row[f"{prefix}gci_2"] == pytest.approx(g.gci)
     assert row["pos_gci_2"] != pytest.approx(row["contact_gci_2"], rel=0.05)  # two shapes, two mechanisms
+    assert 0.1 < row["positioning_error_mm"] < 10.0  # mm, from the episodes' metres
     assert row["contact_c_ry"] > 10 * row["pos_c_ry"]  # and the tool turns about its tip
 
 
