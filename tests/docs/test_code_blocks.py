@@ -8,6 +8,7 @@ gives it a short budget through the same command::
 
     <!-- docs-test
     append: {pps-eval: --episodes 2}        # arguments added to every call of that command (argparse: the last wins)
+                                            # ($TRAINING, $EVALUATION, ... name the BUDGETS below)
     replace: {configs/sweeps/seeds.yaml: configs/sweeps/tiny.yaml}   # text replaced in the block first
     skip-lines: {make test: the test command itself}   # lines not run, each with the reason
     env: {VAR: value}                       # environment variables of the block
@@ -40,6 +41,13 @@ REPO = Path(__file__).resolve().parents[2]
 VENV = REPO / ".venv"
 PAGES = ["README.md", *sorted(str(p.relative_to(REPO)) for p in (REPO / "docs").glob("**/*.md"))]
 BLOCK = re.compile(r"(?:<!-- docs-test(?P<marker>.*?)-->\n)?```(?P<lang>python|bash)\n(?P<code>.*?)```", re.DOTALL)
+#: the short budgets the markers name (``$TRAINING`` ...), written once here
+BUDGETS = {
+    "$TRAINING": "--max-timesteps 128 --n-envs 1 --vec-env dummy --set hyperparameters.n_steps=64 "
+    "--set hyperparameters.batch_size=64 --set eval_freq=128 --set eval_episodes=1 --no-progress",
+    "$DEMONSTRATIONS": "--set pretrain.episodes=2 --set pretrain.epochs=1",
+    "$EVALUATION": "--episodes 2 --workers 1 --no-progress",
+}
 MARKER_KEYS = {"append", "replace", "skip-lines", "env", "setup", "teardown", "run-by"}
 #: the only lines no test runs, and why: every other line of every block runs
 SKIPPED = {"make test": "the test command itself, which runs this test"}
@@ -50,7 +58,10 @@ def blocks(page: str) -> list[tuple[str, str, dict]]:
     """The page's fenced python and bash blocks, in order: (language, code, marker)."""
     out = []
     for m in BLOCK.finditer((REPO / page).read_text()):
-        marker = yaml.safe_load(m["marker"]) if m["marker"] else {}
+        text = m["marker"] or ""
+        for name, budget in BUDGETS.items():
+            text = text.replace(name, budget)
+        marker = yaml.safe_load(text) if text else {}
         assert isinstance(marker, dict) and set(marker) <= MARKER_KEYS, f"{page}: bad docs-test marker {m['marker']!r}"
         out.append((m["lang"], m["code"], marker))
     return out
