@@ -13,7 +13,6 @@ from __future__ import annotations
 
 import os
 import re
-import shutil
 import subprocess
 import sys
 import venv
@@ -24,6 +23,8 @@ from pathlib import Path
 import pytest
 from packaging.requirements import Requirement
 from packaging.utils import canonicalize_name
+
+from tests.repo_copy import copy_repository
 
 REPO = Path(__file__).resolve().parents[1]
 #: the extras of the README's library install, ``pip install ".[sim,train]"``
@@ -69,16 +70,8 @@ def link_distributions(names: set[str], folder: Path) -> None:
 
 @pytest.fixture(scope="module")
 def wheel(tmp_path_factory) -> Path:
-    """The wheel, built from a copy of the tracked files (setuptools writes build/ into the source tree)."""
-    source = tmp_path_factory.mktemp("source") / "pps_gym"
-    tracked = subprocess.run(["git", "ls-files"], cwd=REPO, check=True, capture_output=True, text=True).stdout
-    for name in tracked.split():
-        target = source / name
-        target.parent.mkdir(parents=True, exist_ok=True)
-        if (REPO / name).is_symlink():
-            target.symlink_to(os.readlink(REPO / name))
-        else:
-            shutil.copy2(REPO / name, target)
+    """The wheel, built from a copy of the repository's files (setuptools writes build/ into the source tree)."""
+    source = copy_repository(tmp_path_factory.mktemp("source") / "pps_gym")
     out = tmp_path_factory.mktemp("wheel")
     subprocess.run(
         [sys.executable, "-m", "pip", "wheel", "--no-deps", "--no-build-isolation", "-q", "-w", str(out), str(source)],
