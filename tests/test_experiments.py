@@ -268,3 +268,19 @@ def test_the_early_steps_table_refuses_trials_evaluated_at_other_steps(tmp_path)
     (sweep / "runs" / "default_s2" / "eval_log.csv").write_text("timesteps,success_rate\n60000,0.5\n")
     with pytest.raises(ValueError, match=r"training evaluations at \[60000\], the sweep's first trial at"):
         early.report((sweep,), 150000)
+
+
+def test_the_admittance_tuning_reproduces_a_committed_row(capsys):
+    """The script behind early_switch's gain runs against today's library and prints the rows it is asked for;
+    its committed output has one row per policy and gain."""
+    tune = _load_script(EXPERIMENTS / "contact_model" / "tune_admittance.py")
+    tune.main(["--episodes", "1", "--policies", "early_switch", "--gains", "2e-4", "3e-4"])
+    lines = capsys.readouterr().out.splitlines()
+    assert lines[0] == "development seeds 2400-2400, 1 episodes per row"
+    assert [line.split(":")[0] for line in lines[1:]] == [
+        "early_switch, admittance 2.0e-04",
+        "early_switch, admittance 3.0e-04",
+    ]
+    committed = (EXPERIMENTS / "contact_model" / "results" / "tune_admittance.txt").read_text().splitlines()
+    assert committed[0] == "development seeds 2400-2439, 40 episodes per row"
+    assert len(committed) == 1 + len(tune.POLICIES) * len(tune.GAINS)

@@ -11,7 +11,7 @@ target moves along the measured lateral contact force), and differ only in the b
 - ``early_switch``: 60 deg in free space, 3 deg from the approach height on (4 mm above the hole top):
   it descends from there only once the shape has arrived, so the peg touches in the compliant shape, and
   its lateral admittance yields 3.3 times as readily. Both were tuned on development seeds 2400-2439
-  (``experiments/contact_model/results/admittance_dev/``) to lower the peak contact force, which is the peg
+  (``experiments/contact_model/tune_admittance.py``) to lower the peak contact force, which is the peg
   pressing sideways against the chamfer and the wall (the admittance relieves it) and a shape still turning when the peg
   touches. The three reference policies keep the gain of every figure before it.
 """
