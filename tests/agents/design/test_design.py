@@ -1,5 +1,5 @@
-"""pps-design: study files, one design's evaluation, the report's statistics, an embedded study that resumes
-without evaluating twice, the multi-objective search, and a study that loses a node of a loopback cluster."""
+"""pps-design: study files, one design's evaluation, the report's statistics, an embedded study and its report,
+the multi-objective search, and a study that loses a node of a loopback cluster."""
 
 from __future__ import annotations
 
@@ -119,7 +119,7 @@ def test_pareto_front_hypervolume_and_rank_correlation():
 
 @pytest.fixture(scope="module")
 def tiny_study(tmp_path_factory):
-    """The tiny study run on embedded Ray, as an undisturbed reference."""
+    """The tiny study run on embedded Ray."""
     out = tmp_path_factory.mktemp("design") / "out"
     study = load_study(TINY)
     results = run_study(study, TINY, out)
@@ -127,7 +127,8 @@ def tiny_study(tmp_path_factory):
     return study, out
 
 
-def test_a_study_writes_one_row_per_design_and_resumes_without_evaluating_again(tiny_study):
+def test_a_study_writes_one_row_per_design_and_its_report(tiny_study):
+    # that a kept row is read, not evaluated again: test_design_rows.py
     study, out = tiny_study
     rows = read_rows(out)
     assert len(rows) == study.n_designs == 6
@@ -135,10 +136,6 @@ def test_a_study_writes_one_row_per_design_and_resumes_without_evaluating_again(
     summary = write_report(study, out, "pps-design tiny").read_text()
     assert "## The answer" in summary and "| track | gci_2 | rms_error_mm |" in summary
     assert "The paper's star shape (GPI), gamma 90, delta 60 deg" in summary
-    stamps = {p: p.stat().st_mtime_ns for p in (out / "designs").rglob("*.json")}
-    again = run_study(study, TINY, out, resume=True)
-    assert not [r for r in again if r.error is not None]
-    assert {p: p.stat().st_mtime_ns for p in (out / "designs").rglob("*.json")} == stamps
 
 
 def test_the_search_reports_its_hypervolume_against_the_grid(tiny_study):
@@ -179,10 +176,20 @@ def _running_trial(raylet: int) -> bool:
     return any(_read(Path(f"/proc/{pid}/cmdline")).startswith(b"ray::ImplicitFunc") for pid in _descendants(raylet))
 
 
-def test_a_study_that_loses_a_node_finishes_on_the_head_with_every_design_once(tmp_path, tiny_study):
+def _two_design_study(tmp_path: Path) -> Path:
+    """One part of the tiny study, two designs of one episode: one trial for each node of the cluster."""
+    tiny = yaml.safe_load(TINY.read_text())
+    track = {**tiny["parts"][0], "grid": {"gamma_deg": [45, 60], "delta_deg": [60], "b_over_a": [1.0]}}
+    path = tmp_path / "two.yaml"
+    path.write_text(yaml.safe_dump({"episodes": 1, "seed": tiny["seed"], "parts": [track]}))
+    return path
+
+
+def test_a_study_that_loses_a_node_finishes_on_the_head_with_every_design_once(tmp_path):
     if _ray_already_running():  # `ray stop` ends every Ray process on the machine
         pytest.skip("another Ray instance runs on this machine; this test's `ray stop` would end it")
-    study, reference = tiny_study
+    study_file = _two_design_study(tmp_path)
+    study = load_study(study_file)
     ray = shutil.which("ray", path=str(Path(sys.executable).parent))
     address = f"127.0.0.1:{_free_port()}"
     common = ["--num-cpus", "1", "--disable-usage-stats"]
@@ -202,7 +209,7 @@ def test_a_study_that_loses_a_node_finishes_on_the_head_with_every_design_once(t
         )  # fmt: skip
         (second,) = _raylets() - head
         study_run = subprocess.Popen(
-            [str(Path(sys.executable).parent / "pps-design"), str(TINY), "--out", str(out), "--address", address],
+            [str(Path(sys.executable).parent / "pps-design"), str(study_file), "--out", str(out), "--address", address],
             stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=env,
         )  # fmt: skip
         deadline = time.monotonic() + 300
@@ -224,7 +231,11 @@ def test_a_study_that_loses_a_node_finishes_on_the_head_with_every_design_once(t
     for part in study.parts:
         for point in part.points():
             assert json.loads(design_file(out, part.name, point).read_text())["row"]["part"] == part.name
-    assert rows == read_rows(reference)  # the values an undisturbed run gives
+    part = study.parts[0]  # the values an evaluation without Ray gives
+    assert rows == [
+        evaluate_design(study, part, point).row
+        for point in sorted(part.points(), key=lambda p: design_file(out, part.name, p))
+    ]
     assert {p: p.stat().st_mtime_ns for p in kept} == kept  # a retried trial read them, none was written again
 
 
