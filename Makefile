@@ -28,10 +28,10 @@ demo: $(STAMP)
 test: $(STAMP)
 	$(VENV)/bin/ruff check $(LINTED)
 	$(VENV)/bin/mypy
-	$(VENV)/bin/sphinx-build -q -W --keep-going -b html docs out/docs
+	$(VENV)/bin/sphinx-build -q -n -W --keep-going -b html docs out/docs
 	$(PY) -m pytest -q -n 2 --dist loadgroup --durations=10
 
-LINTED := pps_gym agents tests benchmarks docs/examples docs/conf.py docs/envpages.py docs/configpage.py experiments
+LINTED := pps_gym agents tests benchmarks docs/examples docs/*.py experiments
 
 ## lint: ruff's checks and its formatting check
 lint: $(STAMP)
@@ -40,7 +40,7 @@ lint: $(STAMP)
 
 ## docs: the documentation site into out/docs (open out/docs/index.html)
 docs: $(STAMP)
-	$(VENV)/bin/sphinx-build -W --keep-going -b html docs out/docs
+	$(VENV)/bin/sphinx-build -n -W --keep-going -b html docs out/docs
 
 ## bench: speed figures (ratios measured in the same run), with panda-gym as the peer env
 bench: $(STAMP)

@@ -43,11 +43,11 @@ _EXPORTS = {
     "PolicySpec": "pps_agents.runs",
     "evaluate": "pps_agents.evaluation.rollouts",
     "load_policy": "pps_agents.evaluation.policies",
-    "load_recipe": "pps_agents.ppo.config",
+    "load_recipe": "pps_agents.ppo.recipe",
     "load_train_config": "pps_agents.ppo.config",
     "summary": "pps_agents.evaluation.report",
     "train": "pps_agents.ppo.train",
-    "train_recipe": "pps_agents.ppo.train",
+    "train_recipe": "pps_agents.ppo.recipe",
 }
 
 

@@ -26,7 +26,7 @@ def _run(module: str, prog: str) -> int:
 
 #: console script -> the module whose ``main`` it runs (``[project.scripts]`` points at the functions below)
 COMMANDS = {
-    "pps-train": "pps_agents.ppo.train",
+    "pps-train": "pps_agents.ppo.cli",
     "pps-eval": "pps_agents.evaluation.cli",
     "pps-sweep": "pps_agents.sweep.driver",
     "pps-robust": "pps_agents.evaluation.robustness",

@@ -43,7 +43,8 @@ __all__ = ["CHUNK", "collect", "dataset_env_kwargs", "main"]
 minari = require("minari", "recording a dataset")
 _episode_buffer = require("minari.data_collector.episode_buffer", "recording a dataset").EpisodeBuffer
 
-CHUNK = 10  # episodes per job: the progress bar advances by one job
+#: episodes per job: the progress bar advances by one job
+CHUNK = 10
 
 
 def dataset_env_kwargs(spec: str, env_id: str) -> dict[str, Any]:

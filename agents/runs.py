@@ -30,11 +30,13 @@ from pps_gym.envs import env_class
 from .resources import package_path
 
 __all__ = [
+    "BEST",
     "CHECKPOINTS",
     "CHECKPOINT_PREFIX",
     "CHECKPOINT_SEPARATOR",
     "CONFIG",
     "CURRICULUM_LOG",
+    "EVALUATIONS",
     "EVAL_LOG",
     "FINAL_EVAL",
     "INIT_RECORD",
@@ -58,6 +60,7 @@ __all__ = [
     "run_config",
     "source_env_steps",
     "source_steps",
+    "stage_folder",
     "trained_env_kwargs",
     "trained_residual",
     "training_steps",
@@ -66,21 +69,36 @@ __all__ = [
 
 #: the shipped policy, a pps-train run folder; spec "pretrained"
 PRETRAINED = package_path("pretrained")
+#: a run's resolved configuration, keyed by its env id, and its seed
 CONFIG = "config.yaml"
+#: the SB3 model
 MODEL = "model.zip"
+#: its ``VecNormalize`` statistics
 VECNORMALIZE = "vecnormalize.pkl"
+#: the training evaluations (``pps_agents.ppo.callbacks.EVAL_LOG_COLUMNS``)
 EVAL_LOG = "eval_log.csv"
+#: a curriculum's difficulty over the run
 CURRICULUM_LOG = "curriculum.csv"
-CHECKPOINTS = "checkpoints"  # folder of the checkpoints
-TENSORBOARD = "tb"  # folder of the TensorBoard logs
-#: in a sweep trial's run folder: the final evaluation on the held-out seeds, and the trial's label and seed
+#: folder of the checkpoints
+CHECKPOINTS = "checkpoints"
+#: folder of the TensorBoard logs
+TENSORBOARD = "tb"
+#: folder of the best evaluated model (SB3's EvalCallback best_model_save_path)
+BEST = "best"
+#: folder of SB3's EvalCallback log (evaluations.npz)
+EVALUATIONS = "eval"
+#: in a sweep trial's run folder: the final evaluation on the held-out seeds
 FINAL_EVAL = "final_eval.csv"
+#: in a sweep trial's run folder: the trial's label and seed
 TRIAL_RECORD = "trial.yaml"
-PRETRAIN_RECORD = "pretrain.yaml"  # what the warm start did (demo_steps, losses, ...)
-INIT_RECORD = "init_from.yaml"  # in a run started from a saved policy: where its parameters came from
+#: what the warm start did (demo_steps, losses, ...)
+PRETRAIN_RECORD = "pretrain.yaml"
+#: in a run started from a saved policy: where its parameters came from
+INIT_RECORD = "init_from.yaml"
 #: in a staged recipe's run folder: its stages' resolved configs, env steps and wall times, and its seed
 RECIPE_RECORD = "recipe.yaml"
-STAGES = "stages"  # folder of a staged recipe's stage runs, ``stages/<index>_<name>``
+#: folder of a staged recipe's stage runs, ``stages/<index>_<name>``
+STAGES = "stages"
 #: the name prefix of a run's checkpoints (SB3's CheckpointCallback): ``checkpoints/ppo_<N>_steps.zip`` and
 #: ``ppo_vecnormalize_<N>_steps.pkl``
 CHECKPOINT_PREFIX = "ppo"
@@ -167,6 +185,11 @@ def find_run(spec: str | PolicySpec) -> SavedRun:
         f"policy {spec.text!r} is neither a scripted policy of the task, nor 'pretrained', nor a run folder with "
         f"{MODEL} (pps-train) or <env id>.zip (rl-zoo3)"
     )
+
+
+def stage_folder(run: Path, index: int, name: str) -> Path:
+    """The run folder of a staged recipe's stage ``index`` (from 1) called ``name``."""
+    return run / STAGES / f"{index}_{name}"
 
 
 def checkpoints(run: Path) -> dict[int, tuple[Path, Path | None]]:

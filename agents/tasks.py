@@ -33,7 +33,7 @@ __all__ = [
 ]
 
 
-#: the info keys an evaluation reads of every task's steps (:data:`pps_gym.envs.ROBOT_INFO_KEYS` has the last two)
+#: the info keys an evaluation reads of every task's steps (:data:`pps_gym.envs.core.ROBOT_INFO_KEYS` has the last two)
 EVALUATED_INFO_KEYS = ("is_success", "delta", "physics_ok")
 
 

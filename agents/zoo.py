@@ -25,14 +25,17 @@ from pathlib import Path
 from typing import Any
 
 import yaml
+from torch import nn
 
 from .ppo.asymmetric import ASYMMETRIC_POLICY_PATH, actor_inputs
-from .ppo.config import ASYMMETRIC_POLICY, DEFAULT_CONFIG, TrainConfig, load_train_config
+from .ppo.config import ASYMMETRIC_POLICY, DEFAULT_CONFIG, TrainConfig, load_train_config, policy_class
 from .resources import package_path
 from .runs import CONFIG, RESIDUAL_WRAPPER, VECNORMALIZE, find_run, read_run_config
+from .schema import resolve_kwargs
 
 __all__ = ["ZOO_CONFIG", "export_run", "zoo_hyperparameters", "main"]
 
+#: rl-zoo3's hyperparameter file of the tasks (``configs/rl_zoo3/ppo.yml``), exported from the training configs
 ZOO_CONFIG = package_path("configs", "rl_zoo3", "ppo.yml")
 ALGO = "ppo"
 
@@ -49,7 +52,7 @@ def zoo_hyperparameters(cfg: TrainConfig) -> dict[str, Any]:
         "policy": policy,
         # as a string: the zoo then plays with raw rewards (it sets norm_reward from --norm-reward)
         "normalize": _call("dict", dict(cfg.normalize)) if cfg.normalize else False,
-        "policy_kwargs": policy_kwargs,
+        "policy_kwargs": _zoo_policy_kwargs(policy_kwargs, cfg.policy),
     }
     if cfg.env_kwargs:
         flat["env_kwargs"] = dict(cfg.env_kwargs)
@@ -57,6 +60,20 @@ def zoo_hyperparameters(cfg: TrainConfig) -> dict[str, Any]:
         flat["env_wrapper"] = [{RESIDUAL_WRAPPER: asdict(cfg.residual)}]
     flat.update(cfg.hyperparameters)
     return flat
+
+
+def _zoo_policy_kwargs(policy_kwargs: dict[str, Any], policy: str) -> dict[str, Any] | str:
+    """``policy_kwargs`` as the zoo takes them: a mapping, or, when a class is named by a string
+    (``activation_fn: ReLU``), the ``dict(...)`` text the zoo evaluates, with the class as ``nn.<name>``."""
+    classes = resolve_kwargs(policy_kwargs, policy_class(policy))
+    named = {k for k, v in classes.items() if isinstance(v, type)}
+    if not named:
+        return policy_kwargs
+    for k in named:
+        if getattr(nn, classes[k].__name__, None) is not classes[k]:
+            raise ValueError(f"policy_kwargs.{k}: rl-zoo3 names classes of torch.nn only, got {classes[k]!r}")
+    items = [f"{k}=nn.{classes[k].__name__}" if k in named else f"{k}={v!r}" for k, v in policy_kwargs.items()]
+    return f"dict({', '.join(items)})"
 
 
 def _call(name: str, kwargs: dict[str, Any]) -> str:

@@ -10,6 +10,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
+import referencepage
 from sphinx.pycode import ModuleAnalyzer
 
 #: section title -> the modules whose ``__all__`` it documents, in order; a name re-exported by a later
@@ -50,6 +51,7 @@ def _entries() -> list[tuple[str, list[tuple[str, str, Any]]]]:
     """(section, [(kind, dotted name, object)]) with each object once."""
     seen: set[Any] = set()
     sections = []
+    reference_homes = referencepage._homes()
     for title, modules in SECTIONS.items():
         rows = []
         for name in modules:
@@ -57,7 +59,8 @@ def _entries() -> list[tuple[str, list[tuple[str, str, Any]]]]:
             for attr in module.__all__:
                 obj = getattr(module, attr)
                 kind = _kind(obj)
-                home = (_data_home(attr, obj) or name) if kind == "data" else name
+                # under the path the module reference documents it at, so that its cross-references resolve
+                home = (_data_home(attr, obj) or name) if kind == "data" else reference_homes.get(id(obj), name)
                 key = (home, attr) if kind == "data" else id(obj)  # small ints are one object
                 if key in seen:
                     continue
@@ -68,9 +71,10 @@ def _entries() -> list[tuple[str, list[tuple[str, str, Any]]]]:
 
 
 def _directive(kind: str, dotted: str) -> str:
+    """An entry of the page; the module reference (``referencepage.py``) holds the one that links resolve to."""
     if kind == "class":
-        return f".. autoclass:: {dotted}\n   :members:\n   :show-inheritance:\n"
-    return f".. auto{kind}:: {dotted}\n"
+        return f".. autoclass:: {dotted}\n   :members:\n   :show-inheritance:\n   :no-index:\n"
+    return f".. auto{kind}:: {dotted}\n   :no-index:\n"
 
 
 def page() -> str:

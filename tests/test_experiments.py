@@ -8,7 +8,7 @@ from pathlib import Path
 import pytest
 import yaml
 from pps_agents.design.study import load_study
-from pps_agents.ppo.config import load_recipe
+from pps_agents.ppo.recipe import load_recipe
 from pps_agents.sweep.driver import load_sweep
 
 EXPERIMENTS = Path(__file__).resolve().parents[1] / "experiments"
@@ -30,7 +30,7 @@ def _load_script(path: Path):
 def _write_shipped_record(run: Path, seed: int, **first_stage) -> dict:
     """A ``recipe.yaml`` in ``run`` of the shipped recipe trained with ``seed``, its first stage's entry updated
     with ``first_stage`` (finished, seconds, ...); returns that first entry."""
-    from pps_agents.ppo.train import stage_folder
+    from pps_agents.runs import stage_folder
 
     shipped = load_recipe(EXPERIMENTS.parent / "configs" / "ppo_insert_recipe.yaml")
     stages = [
@@ -103,7 +103,8 @@ def test_the_free_shape_study_tables_come_from_its_committed_episodes(capsys):
 def test_the_two_stage_study_starts_from_a_finished_first_stage_of_the_same_config(tmp_path):
     """Its runs reuse the shipped recipe's first stage: only a finished one, trained with the same config, is
     taken, and the new run's record is the two-stage recipe's."""
-    from pps_agents.ppo.train import recipe_of_run, stage_folder
+    from pps_agents.ppo.recipe import recipe_of_run
+    from pps_agents.runs import stage_folder
 
     seed_run = _load_script(EXPERIMENTS / "recipe_two_stages" / "from_first_stage.py").seed_run
     shipped = load_recipe(EXPERIMENTS.parent / "configs" / "ppo_insert_recipe.yaml")
@@ -133,8 +134,8 @@ def test_the_two_stage_study_starts_from_a_finished_first_stage_of_the_same_conf
 def test_the_short_first_stage_starts_from_a_checkpoint_of_the_shipped_first_stage(tmp_path):
     """A candidate with a shorter first stage starts from that stage's checkpoint: the checkpoint and the training
     evaluations up to it are kept, nothing trained after it, and the stage is left for pps-train --resume to end."""
-    from pps_agents.ppo.train import recipe_of_run, stage_folder
-    from pps_agents.runs import checkpoints, demo_steps
+    from pps_agents.ppo.recipe import recipe_of_run
+    from pps_agents.runs import checkpoints, demo_steps, stage_folder
 
     script = _load_script(EXPERIMENTS / "recipe_two_stages" / "from_first_stage.py")
     short_file = EXPERIMENTS / "recipe_two_stages" / "ppo_insert_recipe_short_first_stage.yaml"

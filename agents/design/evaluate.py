@@ -30,7 +30,8 @@ from .study import DesignPoint, DesignStudy, TaskPart
 
 __all__ = ["HOME_Z", "RCC_SHAPE_DEG", "DesignResult", "design_of", "evaluate_design", "tool_length"]
 
-HOME_Z = 0.3  # m: the envs' home height of the MP centre, where the indices' workspace and the tool are taken
+#: m: the envs' home height of the MP centre, where the indices' workspace and the tool are taken
+HOME_Z = 0.3
 #: the shape at which the remote centre of compliance is located: near the singular shape, where the MP turns
 #: about it (the centre's limit as delta -> 0 is G; at the default design 93.3 mm here, sqrt(3)/4 a tan(gamma) =
 #: 93.75 mm in the limit, the default tool 94 mm)

@@ -10,7 +10,8 @@ from .study import DesignPoint
 
 __all__ = ["DESIGNS", "design_file", "read_episodes", "read_rows"]
 
-DESIGNS = "designs"  # DIR/designs/<part>/<design>.json: {"row": ..., "episodes": ...}
+#: DIR/designs/<part>/<design>.json: {"row": ..., "episodes": ...}
+DESIGNS = "designs"
 
 
 def design_file(out: Path, part: str, point: DesignPoint) -> Path:

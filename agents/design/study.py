@@ -13,8 +13,8 @@ Design variables (angles in degrees in the file, radians inside):
   base side is the study's ``a``, held fixed, and the platform's side is ``a / b_over_a``.
 
 ``tool: task`` keeps the task's own tool; ``tool: rcc`` puts the tool tip at the design's remote centre of
-compliance (:func:`tool_length`), and a design whose centre lies outside the env's ``TOOL_LENGTH_RANGE`` is
-recorded as infeasible, not left out.
+compliance (:func:`~pps_agents.design.evaluate.tool_length`), and a design whose centre lies outside the env's
+``TOOL_LENGTH_RANGE`` is recorded as infeasible, not left out.
 """
 
 from __future__ import annotations
@@ -42,6 +42,7 @@ VARIABLES: dict[str, tuple[float, float]] = {
     "contact_deg": (math.degrees(SHAPE_RANGE[0]), math.degrees(SHAPE_RANGE[1])),
     "b_over_a": (0.5, 1.5),
 }
+#: the design variables that are angles, in degrees (converted to radians for the core)
 ANGLES = ("gamma_deg", "delta_deg", "positioning_deg", "contact_deg")
 #: the variables each way of using the shape needs
 SHAPE_VARIABLES = {

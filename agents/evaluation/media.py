@@ -38,17 +38,20 @@ class InfoOverlay(gym.Wrapper):
         self._steps = 0
 
     def reset(self, **kwargs: Any) -> Any:
+        """Reset the env and keep its reset info for the first frame."""
         obs, info = self.env.reset(**kwargs)
         self._info, self._steps = info, 0
         return obs, info
 
     def step(self, action: Any) -> Any:
+        """Step the env and keep the step's info for the next frame."""
         obs, reward, terminated, truncated, info = self.env.step(action)
         self._info = info
         self._steps += 1
         return obs, reward, terminated, truncated, info
 
     def render(self) -> Any:
+        """The env's frame with the latest step's shape and contact force drawn on it."""
         frame: Any = self.env.render()
         if frame is None or not self._info:
             return frame

@@ -75,6 +75,7 @@ class BenchmarkProtocol:
             raise ValueError(f"{path}: {exc}") from None
 
 
+#: PPS-Insert-v0's benchmark protocol (``protocols/insert.yaml``): its seed blocks, budgets and conditions
 INSERT_PROTOCOL = BenchmarkProtocol.load(INSERT_PROTOCOL_FILE)
 
 

@@ -88,6 +88,7 @@ def summary(rows: list[dict[str, Any]], env_id: str) -> str:
     return "\n".join(lines) + "\n\n" + FAILURES_NOTE
 
 
+#: the summary's note on what each failure reason of the failures column means
 FAILURES_NOTE = (
     "Failures: how the failed episodes ended (stuck: the time limit after touching the fixture; "
     "no_contact: without touching it; damage: a contact force above the limit; physics: a physics fault)."

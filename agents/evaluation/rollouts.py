@@ -28,7 +28,8 @@ from .policies import load_policy, policy_env_kwargs, start_episode
 
 __all__ = ["CHUNK", "OUTCOMES", "check_env_kwargs", "evaluate", "read_episodes", "run_episode", "write_episodes"]
 
-CHUNK = 10  # episodes per job: the progress bar advances by one job
+#: episodes per job: the progress bar advances by one job
+CHUNK = 10
 
 
 @dataclass(frozen=True)

@@ -26,7 +26,8 @@ from ..tasks import task
 
 __all__ = ["DEMO_SEED", "Demonstrations", "collect_demonstrations", "warm_start"]
 
-DEMO_SEED = 2_000_000  # demonstration episodes use seeds from here: disjoint from evaluation seeds
+#: demonstration episodes use seeds from here: disjoint from evaluation seeds
+DEMO_SEED = 2_000_000
 
 
 def collect_demonstrations(

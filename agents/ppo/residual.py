@@ -8,11 +8,11 @@ policy starts with a near-zero mean action (SB3 initialises the action layer wit
 residual run starts as its scripted policy and PPO changes the behaviour only where the reward says so.
 
 The scripted policy keeps the commanded inputs and shape it believes it has sent; before each of its
-actions it is told the robot's (:meth:`ScriptedBase.follow`), which differ from its own by the
+actions it is told the robot's (:meth:`pps_agents.scripted.ScriptedBase.follow`), which differ from its own by the
 corrections. One :class:`ResidualControl` does the composition for training (:class:`ResidualWrapper`,
 a Gymnasium wrapper) and for evaluation (:class:`ResidualPolicy`, a saved run used by pps-eval), so the
 two cannot drift apart. A run trains a residual policy when its config has a ``residual`` section
-(``{policy, scale}``, :class:`ResidualSpec`).
+(``{policy, scale}``, :class:`~pps_agents.ppo.config.ResidualSpec`).
 """
 
 from __future__ import annotations
@@ -86,11 +86,13 @@ class ResidualWrapper(gym.Wrapper, gym.utils.RecordConstructorArgs):
         self.observation_space = residual_observation_space(env.observation_space, env.action_space)
 
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None) -> tuple[Any, dict[str, Any]]:
+        """Reset the env and the scripted base with the episode's first observation."""
         obs, info = self.env.reset(seed=seed, options=options)
         self.control.reset(obs)
         return self.control.observe(obs), info
 
     def step(self, action: Any) -> tuple[Any, float, bool, bool, dict[str, Any]]:
+        """Step the env with the base's action plus ``scale`` times the correction ``action``, clipped."""
         obs, reward, terminated, truncated, info = self.env.step(self.control.act(action))
         return self.control.observe(obs), float(reward), terminated, truncated, info
 

@@ -45,7 +45,8 @@ class ScriptedBase:
         self.fixed_shape = base.fixed_shape
 
     def reset(self, obs: Observation) -> None:
-        """Begin an episode whose first observation is ``obs`` (a subclass calls :meth:`start`)."""
+        """Begin an episode whose first observation is ``obs`` (a subclass calls
+        :meth:`~pps_agents.scripted.ScriptedBase.start`)."""
         raise NotImplementedError
 
     def __call__(self, obs: Observation) -> NDArray[np.float32]:

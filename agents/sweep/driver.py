@@ -40,11 +40,11 @@ import yaml
 from pps_gym.envs.config_io import load_mapping
 
 from ..evaluation.rollouts import evaluate, write_episodes
-from ..ppo.config import Recipe, config_env_id, load_recipe
+from ..ppo.config import config_env_id
 from ..ppo.pretrain import DEMO_SEED
-from ..ppo.train import recipe_of_run, train_recipe
+from ..ppo.recipe import Recipe, continues, load_recipe, recipe_of_run, train_recipe
 from ..resources import package_path
-from ..runs import CONFIG, EVAL_LOG, FINAL_EVAL, RECIPE_RECORD, TRIAL_RECORD, checkpoints, robot_env_kwargs
+from ..runs import CONFIG, FINAL_EVAL, RECIPE_RECORD, TRIAL_RECORD, robot_env_kwargs
 from ..tasks import task
 from ..tuning import add_tune_arguments, new_or_restored, ray_session, run_config
 from .records import restore_records, save_records
@@ -281,9 +281,7 @@ def run_trial(config: dict[str, Any], spec: dict[str, Any], out: str) -> None:
     run.mkdir(parents=True, exist_ok=True)
     (run / TRIAL_RECORD).write_text(yaml.safe_dump({"configuration": name, "seed": config["seed"]}))
     if not final.exists():
-        resume = (run / RECIPE_RECORD).exists() if recipe.staged else bool(checkpoints(run))
-        if not resume:
-            (run / EVAL_LOG).unlink(missing_ok=True)  # a restart from scratch starts a fresh log
+        resume = continues(run, recipe.staged)
         train_recipe(recipe, run, config["seed"], resume=resume, progress_bar=False, on_evaluation=_report_evaluation)
         evaluation = sweep.evaluation
         rows = evaluate(recipe.env_id, [str(run)], evaluation.episodes, evaluation.seed, workers=sweep.cpus_per_trial)
@@ -379,7 +377,7 @@ def run_sweep(
     spec: SweepSpec, out: Path, address: str | None = None, resume: bool = False, trainable: Any = run_trial
 ) -> Any:
     """Run (or ``resume``) the sweep into ``out`` on embedded Ray or the cluster at ``address``; returns
-    Tune's ``ResultGrid`` (empty where :func:`nothing_left`). ``trainable`` is the trial function
+    Tune's ``ResultGrid`` (empty where ``nothing_left``). ``trainable`` is the trial function
     (``run_trial``). The scripted policies are evaluated only once every trial has finished, so an
     interrupted sweep stops at once."""
     out = out.resolve()

@@ -19,7 +19,7 @@ import yaml
 from ..evaluation.protocol import INSERT_PROTOCOL
 from ..evaluation.report import wilson_interval
 from ..evaluation.rollouts import read_episodes
-from ..ppo.config import load_recipe
+from ..ppo.recipe import load_recipe
 from ..runs import EVAL_LOG, FINAL_EVAL, RECIPE_RECORD, TRIAL_RECORD
 from ..stats import Estimate, improvement_estimate, iqm_estimate
 

@@ -26,9 +26,16 @@ from pathlib import Path
 from typing import Any
 
 import yaml
-from pps_agents.ppo.config import load_recipe
-from pps_agents.ppo.train import recipe_of_run, stage_folder
-from pps_agents.runs import CHECKPOINTS, EVAL_LOG, PRETRAIN_RECORD, RECIPE_RECORD, checkpoints, write_run_config
+from pps_agents.ppo.recipe import load_recipe, recipe_of_run
+from pps_agents.runs import (
+    CHECKPOINTS,
+    EVAL_LOG,
+    PRETRAIN_RECORD,
+    RECIPE_RECORD,
+    checkpoints,
+    stage_folder,
+    write_run_config,
+)
 
 RECIPE = Path(__file__).with_name("ppo_insert_recipe_two_stages.yaml")
 #: how a run is executed, not what it trains: a sweep's trial sets them for its CPUs, and its policy is bit for bit

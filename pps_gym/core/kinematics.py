@@ -104,7 +104,7 @@ def pose_feasibility(design: Design, pose: ArrayLike) -> tuple[Array, list[str]]
     """Mask of assemblable poses (..., ) and the reasons for the first infeasible ones.
 
     Checks that the pose is finite (delta = 0 has no solution in (z, psi, theta)), that every
-    limb-plane constraint holds, and that the passive strokes satisfy |d_i| <= passive_stroke.
+    limb-plane constraint holds, and that the passive strokes satisfy ``|d_i| <= passive_stroke``.
     """
     pose = np.asarray(pose, dtype=float)
     finite = np.all(np.isfinite(pose), axis=-1)

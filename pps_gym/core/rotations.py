@@ -82,7 +82,7 @@ def euler_rate_matrix(psi: ArrayLike, theta: ArrayLike, phi: ArrayLike) -> Array
 
 
 def euler_from_matrix(r: ArrayLike) -> Array:
-    """Inverse of :func:`euler_zyx`: (..., 3, 3) -> (..., 3) as [psi, theta, phi], |theta| < pi/2."""
+    """Inverse of :func:`euler_zyx`: (..., 3, 3) -> (..., 3) as [psi, theta, phi], ``|theta| < pi/2``."""
     r = np.asarray(r, dtype=float)
     theta = np.arcsin(np.clip(-r[..., 2, 0], -1.0, 1.0))
     psi = np.arctan2(r[..., 2, 1], r[..., 2, 2])

@@ -5,7 +5,7 @@ is in the constraint directions (the limb-plane forces along n_i, eqs. 53-58), s
 both springs.
 
 K = sum_i k_a,i w_f,i w_f,i^T + k_c,i w_n,i w_n,i^T, with w the unit wrench lines of
-:func:`pps_gym.core.screws.wrench_matrix`. K maps a small twist displacement (dp of the body point
+:func:`pps_gym.core.wrench_matrix`. K maps a small twist displacement (dp of the body point
 at the origin; dtheta) to the wrench (F; M about the origin) that holds it. With k_c -> inf it
 reduces to the paper's J^T K_p J on the actuated subspace (eq. 10).
 """

@@ -227,7 +227,7 @@ class PoseTracker:
         Newton from the previous pose until the inputs agree within ``tol`` times the platform scale
         (metres); when that stalls (a large change of inputs or shape, near-singular shapes), the same
         iteration along the straight path of inputs and shape from the previous ones, in 4, 16 and 64
-        steps. Raises :class:`InfeasiblePoseError`, keeping the tracked pose, when no rigid assembly is
+        steps. Raises :class:`~pps_gym.core.InfeasiblePoseError`, keeping the tracked pose, when no rigid assembly is
         reachable that way (e.g. a simulated mechanism whose springs hold it away from every rigid pose).
         """
         target = tuple(float(v) for v in np.asarray(l, dtype=float).reshape(3))
@@ -315,7 +315,7 @@ class PoseTracker:
     # ------------------------------------------------------------- stiffness
     def tool_compliance(self) -> Array:
         """Compliance C (6, 6) at the tool point of the tracked pose, as
-        :func:`~pps_gym.core.stiffness.cartesian_compliance` with ``point`` = the tool point:
+        :func:`~pps_gym.core.cartesian_compliance` with ``point`` = the tool point:
         (dp of the point; dtheta) = C @ (F; M about the point), m/N, m/(N m), rad/N, rad/(N m).
 
         Raises :class:`~pps_gym.core.stiffness.SingularStiffnessError` when K is singular.

@@ -23,7 +23,7 @@ def config_kwargs(env_id: str) -> tuple[str, ...]:
 
 def overridable_kwargs() -> tuple[str, ...]:
     """The keys ``env_overrides`` accepts: the arguments that set a registered task's conditions
-    (:meth:`~pps_gym.envs.pps_env.PPSTaskEnv.condition_kwargs`); a key the task does not take is reported
+    (:meth:`~pps_gym.envs.PPSTaskEnv.condition_kwargs`); a key the task does not take is reported
     when its env is built."""
     return tuple(dict.fromkeys(k for env_id in task_ids() for k in env_class(env_id).condition_kwargs()))
 

@@ -90,7 +90,7 @@ class Task(ABC):
     """A task on the shared :class:`~pps_gym.sim.CellSim`: what it adds to the cell, its episodes and how
     it scores them. The env calls, per episode and per step:
 
-    - ``__init__(sim, ...)`` once: the task adds its fixtures to ``sim`` (:meth:`CellSim.add_fixture`);
+    - ``__init__(sim, ...)`` once: the task adds its fixtures to ``sim`` (:meth:`~pps_gym.sim.CellSim.add_fixture`);
     - :meth:`reset` after the robot went home: draw (or take from ``options["scenario"]``) the episode's
       scenario from the env's ``rng`` and place the fixtures;
     - :meth:`before_physics` before each control step: apply the task's disturbances;

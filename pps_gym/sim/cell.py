@@ -148,9 +148,9 @@ class CellSim(PPSSim):
     """PPSSim plus a tool (:class:`~pps_gym.sim.ToolSpec`) on a six-axis F/T sensor and the static fixtures
     a task adds: the shared simulation of every task.
 
-    A task builds its scene objects with :meth:`add_fixture`, each saved into the state that :meth:`reset`
-    restores, and places them per episode with :meth:`place_fixture`. All quantities are in the world
-    frame, metres, newtons and radians.
+    A task builds its scene objects with :meth:`add_fixture`, each saved into the state that
+    :meth:`~pps_gym.sim.PPSSim.reset` restores, and places them per episode with :meth:`place_fixture`. All
+    quantities are in the world frame, metres, newtons and radians.
     """
 
     def __init__(
@@ -175,7 +175,8 @@ class CellSim(PPSSim):
     # ------------------------------------------------------------- fixtures
     def add_fixture(self, name: str, spec: FixtureSpec) -> int:
         """Build the static fixture ``spec`` (a task's scene object) under ``name`` and save it into the
-        state that :meth:`reset` restores; it waits 1 m below the origin until placed. Returns its body id."""
+        state that :meth:`~pps_gym.sim.PPSSim.reset` restores; it waits 1 m below the origin until placed.
+        Returns its body id."""
         if name in self.fixtures:
             raise RuntimeError(f"this simulation has its {name} fixture already")
         if self._starts:  # PyBullet restores a state only into a world of the same bodies

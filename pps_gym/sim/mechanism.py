@@ -1,9 +1,11 @@
 """Build the 3-PPS multibodies from a core Design, so the simulated geometry cannot drift from the model.
 
-Three multibodies, each on a fixed base at the base centroid:
+Three multibodies, each on a fixed base at the base centroid::
+
   the main body, limb 1 and the MP: base -P(f_1 at B_1)-> carriage_1 -P(n_1)-> constraint_1 -P(g_1)-> slider_1
                     -S-> platform (-fixed-> peg)
   limb k in {2, 3}: base -R(z at B_k)-> arm_k -P(f)-> carriage_k -P(n)-> constraint_k -P(g)-> slider_k
+
 The carriage joint's position is the actuator input l_i. Each actuator is a position servo in series with
 the actuator spring k_a: the spring is that joint's PD force towards the servo's position and speed, a
 spring to a moving anchor (:class:`~pps_gym.sim.pps_sim.PPSSim` moves the anchor), so the servo needs no

@@ -100,8 +100,8 @@ class PPSSim:
     explicit force -c dq: each joint in the PD plugin costs the plugin a state request per step.
     The actuator spring acts on the actuator's own joint (its position is the input l) towards the
     servo's position and speed: the servo is a moving anchor, advanced here after every physics step
-    while it moves and sent to the plugin directly (:meth:`PyBullet.update_pd`). The shape actuator R
-    is position controlled, moving at most ``config.shape_speed_limit`` rad/s towards the target of
+    while it moves and sent to the plugin directly (``PyBullet.update_pd`` in ``pps_gym.sim.client``). The
+    shape actuator R is position controlled, moving at most ``config.shape_speed_limit`` rad/s towards the target of
     :meth:`set_shape`.
 
     Parameters

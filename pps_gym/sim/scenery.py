@@ -20,8 +20,10 @@ from .config import ToolSpec
 
 __all__ = ["RAIL_LENGTH", "ROD_LENGTH", "mechanism_visuals", "add_floor", "pedestal_visual"]
 
-RAIL_LENGTH = 0.40  # m, drawn length of each actuated rail from its base point along f_i
-ROD_LENGTH = 0.20  # m, drawn length of each passive slider rod, from the spherical joint back along -g_i
+#: m, drawn length of each actuated rail from its base point along f_i
+RAIL_LENGTH = 0.40
+#: m, drawn length of each passive slider rod, from the spherical joint back along -g_i
+ROD_LENGTH = 0.20
 FLOOR_Z = -0.015  # m, the floor's top, just under the base plate
 
 STEEL = [0.72, 0.74, 0.78, 1.0]

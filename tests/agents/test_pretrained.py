@@ -10,7 +10,8 @@ import yaml
 from pps_agents.evaluation.protocol import INSERT_PROTOCOL
 from pps_agents.evaluation.report import targets
 from pps_agents.evaluation.rollouts import evaluate
-from pps_agents.ppo.config import SHIPPED_RECIPE, Recipe, TrainConfig, load_recipe
+from pps_agents.ppo.config import SHIPPED_RECIPE, TrainConfig
+from pps_agents.ppo.recipe import Recipe, load_recipe
 from pps_agents.ppo.trained import TrainedPolicy
 from pps_agents.runs import PRETRAINED, find_run, trained_env_kwargs, training_steps
 

@@ -9,8 +9,8 @@ import numpy as np
 import pytest
 import yaml
 from pps_agents.evaluation.cli import main as eval_main
+from pps_agents.ppo.cli import main as train_main
 from pps_agents.ppo.config import config_env_id
-from pps_agents.ppo.train import main as train_main
 from pps_agents.resources import package_path
 from pps_agents.scripted import TrackScriptedPolicy
 from pps_agents.tasks import TASKS, ContactReport, TaskSpec, has_touched, register, shape_by_phase, task

@@ -11,6 +11,7 @@ import numpy as np
 import yaml
 from pps_agents.ppo.asymmetric import AsymmetricActorCriticPolicy
 from pps_agents.ppo.config import DEFAULT_CONFIG, SHIPPED_RECIPE, load_train_config
+from pps_agents.ppo.recipe import load_recipe
 from pps_agents.ppo.trained import TrainedPolicy
 from pps_agents.runs import find_run
 from pps_agents.zoo import ZOO_CONFIG, config_text, export_run, main, zoo_hyperparameters
@@ -40,7 +41,7 @@ def test_zoo_file_is_the_default_config_in_the_zoos_format():
 def test_the_asymmetric_policy_goes_to_the_zoo_by_its_class_path():
     from rl_zoo3.utils import get_class_by_name
 
-    cfg = load_train_config(SHIPPED_RECIPE, stage="patient_critic")
+    cfg = load_recipe(SHIPPED_RECIPE).stage("patient_critic").config
     entry = zoo_hyperparameters(cfg)
     assert get_class_by_name(entry["policy"]) is AsymmetricActorCriticPolicy  # as the zoo imports it
     assert entry["policy_kwargs"] == {"net_arch": [128, 128], "log_std_init": -1.5, "actor_inputs": 33}
@@ -73,3 +74,15 @@ def test_exported_shipped_policy_plays_in_enjoy_with_its_normalisation(tmp_path,
     assert "Loading running average" in out
     rate = float(re.search(r"Success rate: ([\d.]+)%", out).group(1))
     assert rate >= 80.0, out[-1000:]  # without its normalisation the shipped policy scores 0 %
+
+
+def test_an_activation_named_in_the_config_reaches_the_zoo_as_the_class_it_evaluates():
+    from pps_agents.ppo.config import apply_overrides
+    from torch import nn
+
+    cfg = apply_overrides(load_train_config(DEFAULT_CONFIG), ["policy_kwargs.activation_fn=torch.nn.ReLU"])
+    text = zoo_hyperparameters(cfg)["policy_kwargs"]
+    assert isinstance(text, str) and "activation_fn=nn.ReLU" in text
+    assert eval(text, {"nn": nn})["activation_fn"] is nn.ReLU  # as rl-zoo3's ExperimentManager evaluates it
+    plain = load_train_config(DEFAULT_CONFIG)
+    assert zoo_hyperparameters(plain)["policy_kwargs"] == dict(plain.policy_kwargs)  # no class: a mapping

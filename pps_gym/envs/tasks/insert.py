@@ -42,7 +42,8 @@ __all__ = [
     "StepState",
 ]
 
-CLEARANCE_RANGE = (1e-4, 2e-3)  # m, diametral: the hole clearances PPS-Insert-v0 builds
+#: m, diametral: the hole clearances PPS-Insert-v0 builds
+CLEARANCE_RANGE = (1e-4, 2e-3)
 MAX_CLEARANCES = 8  # hole bodies one env may build for clearance randomisation
 
 
@@ -259,7 +260,7 @@ class InsertRules:
         return (not s.physics_ok) or s.contact_force > self.damage_force
 
     def reward(self, s: StepState, success: bool, failure: bool) -> tuple[float, dict[str, float]]:
-        """Reward and its parts (see :class:`~pps_gym.envs.config.RewardWeights`)."""
+        """Reward and its parts (see :class:`~pps_gym.envs.RewardWeights`)."""
         w = self.w
         free = s.contact_force < CONTACT_FORCE and s.depth < 0.0
         # lateral potential -e / 1 mm (capped at 10 mm): getting closer is credited in proportion to the

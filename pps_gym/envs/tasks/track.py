@@ -43,7 +43,8 @@ Array = NDArray[np.float64]
 WAYPOINTS = 3  # per episode, after the start pose
 SEGMENT_STEPS = 40  # control steps from one waypoint to the next (1.6 s)
 HOLD_STEPS = 20  # control steps holding the last waypoint (0.8 s)
-PATH_STEPS = WAYPOINTS * SEGMENT_STEPS + HOLD_STEPS  # 140 steps = 5.6 s: the path's end ends the episode
+#: 140 steps = 5.6 s: the path's end ends the episode
+PATH_STEPS = WAYPOINTS * SEGMENT_STEPS + HOLD_STEPS
 
 
 @dataclass(frozen=True)

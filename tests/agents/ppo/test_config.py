@@ -42,7 +42,7 @@ def test_errors_name_the_file_the_key_and_the_allowed_values(tmp_path):
     data = yaml.safe_load(DEFAULT_CONFIG.read_text())
     data["PPS-Insert-v0"]["n_envs"] = 100
     bad.write_text(yaml.safe_dump(data))
-    with pytest.raises(ValueError, match=r"bad\.yaml: n_envs must be in \[1, 64\], got 100"):
+    with pytest.raises(ValueError, match=r"bad\.yaml: n_envs must be an integer in \[1, 64\], got 100"):
         load_train_config(bad)
     track = load_train_config(package_path("configs", "ppo_track.yaml")).as_dict()
     warm_start = {"policy": "switch", "episodes": 2, "epochs": 1, "learning_rate": 1e-3}
@@ -52,18 +52,40 @@ def test_errors_name_the_file_the_key_and_the_allowed_values(tmp_path):
 
 def test_a_config_built_or_changed_by_hand_is_checked_too():
     cfg = load_train_config(DEFAULT_CONFIG)
-    with pytest.raises(ValueError, match=r"eval_episodes must be in \[1, 100000\], got 0"):
+    with pytest.raises(ValueError, match=r"eval_episodes must be an integer in \[1, 100000\], got 0"):
         dataclasses.replace(cfg, eval_episodes=0)
-    with pytest.raises(ValueError, match=r"n_timesteps must be an integer, got 'many'"):
+    with pytest.raises(ValueError, match=r"n_timesteps must be an integer in \[1, 1000000000\], got 'many'"):
         apply_overrides(cfg, ["n_timesteps=many"])
     assert apply_overrides(cfg, ["n_timesteps=4096"]).n_timesteps == 4096 and cfg.n_timesteps != 4096
 
 
-def test_the_schema_checks_every_field_a_config_must_have():
-    from pps_agents.ppo.config import _SCHEMA
+def test_every_key_of_every_section_carries_its_doc_and_its_range():
+    from pps_agents.schema import allowed, field_doc
 
-    required = {f.name for f in dataclasses.fields(TrainConfig) if f.default is dataclasses.MISSING}
-    assert set(_SCHEMA) == required - {"env_id"}
+    for cls in (TrainConfig, PretrainSpec, Curriculum, ResidualSpec):
+        for f in dataclasses.fields(cls):
+            if f.name != "env_id":
+                assert field_doc(cls, f.name) and allowed(cls, f.name), (cls.__name__, f.name)
+    assert allowed(TrainConfig, "n_envs") == "an integer in [1, 64]"
+    assert (
+        allowed(TrainConfig, "torch_threads")
+        == "null (the CPUs the workers leave free, at least 1) or an integer in [1, 64]"
+    )
+    assert allowed(Curriculum, "step") == "a number in (0, 1]"
+
+
+def test_every_ppo_argument_is_a_hyperparameter_but_those_pps_train_sets():
+    import inspect
+
+    from pps_agents.ppo.config import set_by_trainer
+    from stable_baselines3 import PPO
+
+    cfg = load_train_config(DEFAULT_CONFIG)
+    for name in set(inspect.signature(PPO).parameters) - set(set_by_trainer()):
+        value = inspect.signature(PPO).parameters[name].default
+        if value is not None and not callable(value):  # a default YAML can write is accepted as it is
+            assert apply_overrides(cfg, [f"hyperparameters.{name}={yaml.safe_dump(value).splitlines()[0]}"])
+    assert apply_overrides(cfg, ["hyperparameters.clip_range_vf=lin_0.2"]).hyperparameters["clip_range_vf"] == "lin_0.2"
 
 
 def test_an_override_may_open_an_env_section_the_config_leaves_at_its_defaults():
@@ -76,7 +98,7 @@ def test_an_override_may_open_an_env_section_the_config_leaves_at_its_defaults()
 
 
 def test_a_schedule_floor_the_budget_reaches_trains_the_same_as_none():
-    from pps_agents.ppo.config import Recipe
+    from pps_agents.ppo.recipe import Recipe
 
     scratch = load_train_config(package_path("configs", "ppo_insert_scratch.yaml"))
     none = apply_overrides(scratch, ["n_timesteps=1000000", "schedule_min_timesteps=null"])

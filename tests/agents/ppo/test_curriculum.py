@@ -5,7 +5,7 @@ import gymnasium as gym
 import numpy as np
 import pytest
 from pps_agents.ppo.callbacks import Curriculum, CurriculumCallback
-from pps_agents.ppo.config import load_train_config, validate_train_config
+from pps_agents.ppo.config import TrainConfig, load_train_config
 from pps_agents.resources import package_path
 
 import pps_gym  # noqa: F401
@@ -101,10 +101,10 @@ def test_config_validates_the_curriculum():
     cfg = load_train_config(package_path("configs", "ppo_insert_scratch.yaml"))
     assert cfg.curriculum.start == 0.0 and cfg.pretrain is None
     for bad, match in (
-        ({"start": 0.0, "step": 0.1}, "exactly the keys"),
+        ({"start": 0.0, "step": 0.1}, "curriculum must be null or a mapping with the keys"),
         ({"start": 2.0, "step": 0.1, "success_threshold": 0.5, "window": 10}, r"curriculum.start must be"),
         ({"start": 0.0, "step": 0.0, "success_threshold": 0.5, "window": 10}, r"curriculum.step must be"),
         ({"start": 0.0, "step": 0.1, "success_threshold": 0.5, "window": 0}, r"curriculum.window must be"),
     ):
         with pytest.raises(ValueError, match=match):
-            validate_train_config({**cfg.as_dict(), "curriculum": bad}, "PPS-Insert-v0")
+            TrainConfig.parse({**cfg.as_dict(), "curriculum": bad}, "PPS-Insert-v0")

@@ -8,10 +8,10 @@ import textwrap
 import pytest
 import yaml
 from pps_agents.evaluation.protocol import INSERT_PROTOCOL
-from pps_agents.ppo import train as train_module
-from pps_agents.ppo.config import DEFAULT_CONFIG, SHIPPED_RECIPE, load_recipe, load_train_config
-from pps_agents.ppo.train import main as train_main
-from pps_agents.ppo.train import train_recipe
+from pps_agents.ppo import recipe as recipe_module
+from pps_agents.ppo.cli import main as train_main
+from pps_agents.ppo.config import DEFAULT_CONFIG, SHIPPED_RECIPE, load_train_config
+from pps_agents.ppo.recipe import load_recipe, train_recipe
 from pps_agents.runs import find_run, source_env_steps, training_steps
 
 SMALL = [
@@ -50,11 +50,11 @@ def test_the_shipped_recipe_is_its_three_fine_tunes_within_the_budget():
     assert critic.hyperparameters["gamma"] == 0.999 and critic.hyperparameters["learning_rate"] == 1e-4
     assert [s.config.n_timesteps for s in recipe.stages] == [1_000_000, 500_000, 450_000]
     assert recipe.n_timesteps <= INSERT_PROTOCOL.max_env_steps
-    assert load_train_config(SHIPPED_RECIPE, stage="friction") == friction
+    assert recipe.stage("friction").config == friction
     with pytest.raises(ValueError, match=r"is a staged recipe .*warm_start, friction, patient_critic"):
         load_train_config(SHIPPED_RECIPE)
     with pytest.raises(ValueError, match=r"stage must be one of \['warm_start', 'friction', 'patient_critic'\]"):
-        load_train_config(SHIPPED_RECIPE, stage="robust")
+        recipe.stage("robust")
 
 
 @pytest.mark.parametrize(
@@ -66,7 +66,7 @@ def test_the_shipped_recipe_is_its_three_fine_tunes_within_the_budget():
         ("- name: Big\n", r"stages\[0\] must be a mapping with a name of lower-case letters"),
         ("- {n_timesteps: 5}\n", r"stages\[0\] must be a mapping with a name"),
         ("- name: a\n- name: b\n  env_kwargs: {control_mode: pose}\n", "stage 'b' has env_kwargs.control_mode='pose'"),
-        ("- name: a\n- name: b\n  n_envs: 0\n", r"stage 'b'.*n_envs must be in \[1, 64\], got 0"),
+        ("- name: a\n- name: b\n  n_envs: 0\n", r"stage 'b'.*n_envs must be an integer in \[1, 64\], got 0"),
         ("- name: a\n- name: b\n  policy: AsymmetricMlpPolicy\n", "needs env_kwargs.critic_observation true"),
     ],
 )
@@ -146,7 +146,7 @@ def test_a_staged_run_trains_each_stage_from_the_one_before_and_resumes(tmp_path
 def test_an_interrupted_stage_stops_the_recipe_and_resume_goes_on_from_it(tmp_path, monkeypatch):
     recipe = _tiny_recipe(tmp_path)
     run = tmp_path / "run"
-    learn = train_module.learn
+    learn = recipe_module.learn
 
     def interrupted_learn(prepared, progress_bar=True, extra_callbacks=None):
         path = learn(prepared, progress_bar, extra_callbacks)
@@ -154,11 +154,11 @@ def test_an_interrupted_stage_stops_the_recipe_and_resume_goes_on_from_it(tmp_pa
             prepared.interrupted = True  # as Ctrl-C leaves it: saved, not finished
         return path
 
-    monkeypatch.setattr(train_module, "learn", interrupted_learn)
+    monkeypatch.setattr(recipe_module, "learn", interrupted_learn)
     assert train_recipe(recipe, run, 0, progress_bar=False) == run / "stages/2_friction/model.zip"
     record = yaml.safe_load((run / "recipe.yaml").read_text())
     assert [s["finished"] for s in record["stages"]] == [True, False] and not (run / "model.zip").exists()
-    monkeypatch.setattr(train_module, "learn", learn)
+    monkeypatch.setattr(recipe_module, "learn", learn)
     assert train_main(["--resume", str(run), "--no-progress"]) == 0
     record = yaml.safe_load((run / "recipe.yaml").read_text())
     assert [s["finished"] for s in record["stages"]] == [True, True] and (run / "model.zip").exists()
@@ -224,7 +224,7 @@ def test_a_three_stage_eval_log_counts_each_stage_from_the_env_steps_before_it(t
 
     import yaml
     from pps_agents.ppo.callbacks import EVAL_LOG_COLUMNS
-    from pps_agents.ppo.train import write_recipe_eval_log
+    from pps_agents.ppo.recipe_record import write_recipe_eval_log
     from pps_agents.runs import EVAL_LOG, RECIPE_RECORD
 
     stages = [("warm_start", 1000), ("friction", 1500), ("patient_critic", 1950)]

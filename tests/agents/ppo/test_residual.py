@@ -10,9 +10,9 @@ from pps_agents.evaluation.rollouts import evaluate
 from pps_agents.ppo.config import (
     DEFAULT_CONFIG,
     ResidualSpec,
+    TrainConfig,
     apply_overrides,
     load_train_config,
-    validate_train_config,
 )
 from pps_agents.ppo.residual import ResidualPolicy, ResidualWrapper
 from pps_agents.ppo.train import train
@@ -54,7 +54,7 @@ def _episode(env, act, seed, first_obs=None):
 @pytest.mark.parametrize(
     "policy, scale, match",
     [
-        ("", 0.3, r"residual.policy must be the name of a scripted policy, got ''"),
+        ("", 0.3, r"residual.policy must be a non-empty string, got ''"),
         ("switch", 0.0, r"residual.scale must be a number in \(0, 1\], got 0.0"),
         ("switch", 1.5, r"residual.scale must be a number in \(0, 1\], got 1.5"),
         ("switch", True, r"residual.scale must be a number in \(0, 1\], got True"),
@@ -69,14 +69,14 @@ def test_config_section_is_checked():
     cfg = load_train_config(RESIDUAL_CONFIG)
     assert cfg.residual == ResidualSpec("early_switch", 0.3)
     assert cfg.pretrain is None
-    keys = r"residual must be null or a mapping with exactly the keys \['policy', 'scale'\]"
+    keys = r"residual must be null or a mapping with the keys \['policy', 'scale'\]"
     with pytest.raises(ValueError, match=keys):
-        validate_train_config({**cfg.as_dict(), "residual": {"policy": "switch"}}, "PPS-Insert-v0")
+        TrainConfig.parse({**cfg.as_dict(), "residual": {"policy": "switch"}}, "PPS-Insert-v0")
     names = r"residual.policy must be one of \['stiff', 'compliant', 'switch', 'early_switch'\], got 'nope'"
     with pytest.raises(ValueError, match=names):  # the task's scripted policies
-        validate_train_config({**cfg.as_dict(), "residual": {"policy": "nope", "scale": 0.3}}, "PPS-Insert-v0")
+        TrainConfig.parse({**cfg.as_dict(), "residual": {"policy": "nope", "scale": 0.3}}, "PPS-Insert-v0")
     with pytest.raises(ValueError, match="residual and pretrain do not combine"):
-        validate_train_config(
+        TrainConfig.parse(
             {**cfg.as_dict(), "pretrain": load_train_config(DEFAULT_CONFIG).as_dict()["pretrain"]}, "PPS-Insert-v0"
         )
 
@@ -187,6 +187,10 @@ def test_init_from_a_policy_trained_without_the_residual_is_refused(tmp_path):
     from pps_agents.ppo.train import prepare
 
     cfg = apply_overrides(load_train_config(RESIDUAL_CONFIG), [*SMALL, "init_from=pretrained"])
-    with pytest.raises(ValueError, match=r"init_from 'pretrained' was trained with residual=None, this config has"):
+    with pytest.raises(
+        ValueError,
+        match=r"this config has residual=\{'policy': 'early_switch', 'scale': 0.3\}, init_from 'pretrained' was "
+        r"trained with None",
+    ):
         prepare(cfg, tmp_path / "run", 0)
     assert not (tmp_path / "run").exists()  # refused before anything is written

@@ -11,10 +11,10 @@ from pps_agents.evaluation.rollouts import evaluate
 from pps_agents.ppo.callbacks import EVAL_LOG_COLUMNS
 from pps_agents.ppo.config import (
     DEFAULT_CONFIG,
+    TrainConfig,
     apply_overrides,
     config_env_id,
     load_train_config,
-    validate_train_config,
 )
 from pps_agents.ppo.train import train
 from pps_agents.runs import latest_checkpoint
@@ -109,25 +109,44 @@ def test_same_seed_same_training(tmp_path):
 @pytest.mark.parametrize(
     ("override", "match"),
     [
-        ("n_envz=2", r"unknown config keys \['n_envz'\]"),
-        ("n_envs=0", r"n_envs must be in \[1, 64\]"),
+        ("n_envz=2", r"unknown config key 'n_envz'; the keys are \['n_envs', 'n_timesteps'"),
+        ("n_envs=0", r"n_envs must be an integer in \[1, 64\]"),
         ("vec_env=threads", r"vec_env must be one of \['pinned', 'subproc', 'dummy'\]"),
         ("hyperparameters.learning_rate=2", r"learning_rate must be a number in \(0, 1\]"),
-        ("hyperparameters.lr=0.1", r"unknown hyperparameters keys \['lr'\]"),
+        ("hyperparameters.lr=0.1", r"unknown hyperparameters keys \['lr'\]: PPO takes \['batch_size', 'clip_range'"),
+        ("hyperparameters.use_sde=3", r"hyperparameters.use_sde must be true or false, got 3"),
+        (
+            "hyperparameters.seed=3",
+            r"hyperparameters may not set \['seed'\], which pps-train sets \(seed: pps-train --seed\)",
+        ),
+        ("hyperparameters.n_steps=1.5", r"hyperparameters.n_steps must be an integer, got 1.5"),
+        ("policy_kwargs.activation_fn=Relu", r"policy_kwargs.activation_fn must be the name of a Module class"),
+        (
+            "policy_kwargs.net_arch=[64, x]",
+            r"policy_kwargs.net_arch must be null or a list of \(an integer\) or a mapping",
+        ),
+        ("policy_kwargs.use_sde=true", r"policy_kwargs may not set \['use_sde'\].*hyperparameters.use_sde"),
+        ("normalize.clip=5", r"unknown normalize keys \['clip'\]: VecNormalize takes \['clip_obs', 'clip_reward'"),
+        ("env_kwargs.clearence=0.0003", r"unknown env_kwargs keys \['clearence'\]: PPS-Insert-v0 takes \["),
         ("env_kwargs", "must look like key=value"),
         (
             "pretrain.policy=expert",
             r"pretrain.policy must be one of \['stiff', 'compliant', 'switch', 'early_switch'\]",
         ),
-        ("pretrain.episodes=0", r"pretrain.episodes must be an integer in \[1, 100000\]"),
-        ("pretrain.lr=0.1", "pretrain must have exactly the keys"),
-        ("vec_env_kwargs={workers: 2}", r"vec_env_kwargs must be a mapping with keys from \['n_workers', 'pin_cpus'"),
+        ("pretrain.episodes=0", r"pretrain.episodes must be null or an integer in \[1, 100000\], got 0"),
+        ("pretrain.lr=0.1", r"pretrain has no key 'lr'; its keys are \['epochs', 'learning_rate', 'policy'"),
+        ("pretrain={lr: 0.1}", "pretrain must be null or a mapping with exactly the keys"),
+        ("pretrain.dataset=pps/insert-v0", "pretrain must have exactly the keys"),
+        (
+            "vec_env_kwargs={workers: 2}",
+            r"unknown vec_env_kwargs keys \['workers'\]: PinnedSubprocVecEnv takes \['n_workers', 'pin_cpus'",
+        ),
         ("torch_threads=0", r"torch_threads must be null .* or an integer in \[1, 64\]"),
         ("hyperparameters.learning_rate=lin_2", r"learning_rate must be a number in \(0, 1\] or 'lin_<number>'"),
         ("hyperparameters.clip_range=lin_x", r"clip_range must be a number in \(0, 1\] or 'lin_<number>'"),
-        ("hyperparameters.gamma=lin_0.9", r"gamma must be a number in \(0, 1\], got 'lin_0.9'"),
+        ("hyperparameters.gamma=lin_0.9", r"hyperparameters.gamma must be a number, got 'lin_0.9'"),
         ("init_from=pretrained", "init_from and pretrain are both warm starts"),
-        ("init_from=3", r"init_from must be null or a saved policy"),
+        ("init_from=3", r"init_from must be null or a non-empty string, got 3"),
         ("critic_warmup=-1", r"critic_warmup must be null or an integer in \[0, 1000000000\]"),
         ("schedule_min_timesteps=0", r"schedule_min_timesteps must be null .* or an integer in \[1, 1000000000\]"),
         ("schedule_min_timesteps=lin", r"schedule_min_timesteps must be null .*, got 'lin'"),
@@ -141,18 +160,18 @@ def test_config_rejects_bad_keys_and_values(override, match):
 
 
 def test_linear_schedules_decay_from_their_start_to_zero():
-    from pps_agents.ppo.train import hyperparameters
+    from pps_agents.ppo.schedules import ppo_kwargs
 
     overrides = ["hyperparameters.learning_rate=lin_3e-4", "hyperparameters.clip_range=0.2"]
     cfg = apply_overrides(load_train_config(DEFAULT_CONFIG), overrides)
-    hp = hyperparameters(cfg.hyperparameters)
+    hp = ppo_kwargs(cfg.hyperparameters)
     assert hp["learning_rate"](1.0) == pytest.approx(3e-4) and hp["learning_rate"](0.25) == pytest.approx(7.5e-5)
     assert hp["clip_range"] == 0.2
     assert cfg.hyperparameters["learning_rate"] == "lin_3e-4"  # the saved config keeps the text
 
 
 def test_a_schedule_floor_makes_a_short_run_the_first_part_of_the_longer_schedule():
-    from pps_agents.ppo.train import LinearSchedule, schedule_stretch
+    from pps_agents.ppo.schedules import LinearSchedule, schedule_stretch
 
     # a 409 600-step run under a 1 M floor: at every env step t its rate is the 1 M run's at t
     short, full = LinearSchedule(3e-4, schedule_stretch(409_600, 1_000_000, 0)), LinearSchedule(3e-4)
@@ -168,8 +187,7 @@ def test_a_schedule_floor_makes_a_short_run_the_first_part_of_the_longer_schedul
 
 
 def test_pps_train_says_what_part_of_a_floored_schedule_a_short_run_trains():
-    from pps_agents.ppo.config import Recipe
-    from pps_agents.ppo.train import schedule_notes
+    from pps_agents.ppo.recipe import Recipe, schedule_notes
 
     base = apply_overrides(load_train_config(DEFAULT_CONFIG), ["hyperparameters.learning_rate=lin_3e-4"])
     short = apply_overrides(base, ["n_timesteps=250000", "schedule_min_timesteps=1000000"])
@@ -251,7 +269,7 @@ def test_config_file_errors(tmp_path):
     with pytest.raises(ValueError, match="unknown top-level keys"):
         load_train_config(bad, "PPS-Insert-v0")
     with pytest.raises(ValueError, match="missing config keys"):
-        validate_train_config({"n_envs": 2}, "PPS-Insert-v0")
+        TrainConfig.parse({"n_envs": 2}, "PPS-Insert-v0")
 
 
 def test_a_config_changes_its_base(tmp_path):
@@ -296,10 +314,10 @@ def test_wilson_interval():
 
 @pytest.mark.parametrize("vec_env", ["subproc", "pinned"])
 def test_subprocess_workers_build_the_env(vec_env):
-    from pps_agents.ppo.train import _vec_envs
+    from pps_agents.ppo.training_envs import vec_envs
 
     cfg = apply_overrides(load_train_config(DEFAULT_CONFIG), ["n_envs=3", f"vec_env={vec_env}"])
-    venv, eval_env = _vec_envs(cfg, 0)
+    venv, eval_env = vec_envs(cfg, 0)
     try:
         obs = venv.reset()
         assert obs.shape == (3, 33)
@@ -315,10 +333,10 @@ def test_subprocess_workers_build_the_env(vec_env):
 
 
 def test_training_evaluations_start_at_the_tasks_own_shape_not_a_random_start_shape():
-    from pps_agents.ppo.train import _vec_envs
+    from pps_agents.ppo.training_envs import vec_envs
 
     overrides = ["n_envs=2", "vec_env=dummy", "eval_episodes=1", "env_kwargs.start_shapes=[0.05, 0.3]"]
-    venv, eval_env = _vec_envs(apply_overrides(load_train_config(DEFAULT_CONFIG), overrides), 0)
+    venv, eval_env = vec_envs(apply_overrides(load_train_config(DEFAULT_CONFIG), overrides), 0)
     try:
         assert venv.get_attr("start_shapes") == [(0.05, 0.3)] * 2
         assert eval_env.get_attr("start_shapes") == [None]
@@ -380,7 +398,8 @@ def test_init_from_starts_from_a_saved_policy_and_its_normalisation(tmp_path):
     assert ok and text.endswith("0 demonstration + 1,024 PPO + 512 of the policy it was fine-tuned from")
 
     pose = apply_overrides(tuned, ["env_kwargs.control_mode=pose"])
-    with pytest.raises(ValueError, match=r"env_kwargs.control_mode='actuator', this config has 'pose'"):
+    refused = r"this config has env_kwargs.control_mode='pose', init_from .* was trained with 'actuator'"
+    with pytest.raises(ValueError, match=refused):
         prepare(pose, tmp_path / "refused", 4)
     assert not (tmp_path / "refused").exists()
     bigger = apply_overrides(tuned, ["policy_kwargs.net_arch=[64, 64]"])
@@ -411,3 +430,48 @@ def test_a_trained_policy_is_evaluated_under_the_evaluation_conditions_not_its_t
         assert env.unwrapped.reward_weights.force == 0.2
     finally:
         _close_cached()
+
+
+def _tiny_track_run(tmp_path, *overrides):
+    from pps_agents.ppo.train import prepare
+
+    small = [
+        "n_envs=1",
+        "vec_env=dummy",
+        "n_timesteps=64",
+        "hyperparameters.n_steps=64",
+        "hyperparameters.batch_size=32",
+    ]
+    cfg = apply_overrides(
+        load_train_config(DEFAULT_CONFIG.parent / "ppo_track.yaml"), [*small, "pretrain=null", *overrides]
+    )
+    return prepare(cfg, tmp_path / "run", 0)
+
+
+@pytest.mark.parametrize("name", ["ReLU", "torch.nn.ReLU"])
+def test_an_activation_named_in_the_config_builds_the_policy_with_it(tmp_path, name):
+    import torch
+    from pps_agents.ppo.train import learn
+
+    prepared = _tiny_track_run(tmp_path, f"policy_kwargs.activation_fn={name}")
+    modules = {type(m) for m in prepared.model.policy.mlp_extractor.modules()}
+    assert torch.nn.ReLU in modules and torch.nn.Tanh not in modules
+    learn(prepared, progress_bar=False)
+    assert (
+        yaml.safe_load((tmp_path / "run" / "config.yaml").read_text())["PPS-Track-v0"]["policy_kwargs"]["activation_fn"]
+        == name
+    )  # the saved config keeps the name
+
+
+def test_use_sde_reaches_ppo_and_its_policy_samples_state_dependent_noise(tmp_path):
+    from pps_agents.ppo.train import learn
+    from pps_agents.runs import find_run
+    from stable_baselines3 import PPO
+    from stable_baselines3.common.distributions import StateDependentNoiseDistribution
+
+    prepared = _tiny_track_run(tmp_path, "hyperparameters.use_sde=true", "hyperparameters.sde_sample_freq=4")
+    assert prepared.model.use_sde and prepared.model.sde_sample_freq == 4
+    assert isinstance(prepared.model.policy.action_dist, StateDependentNoiseDistribution)
+    learn(prepared, progress_bar=False)
+    rows = evaluate("PPS-Track-v0", [str(tmp_path / "run")], 1, 500000, workers=1)
+    assert len(rows) == 1 and PPO.load(find_run(str(tmp_path / "run")).model).use_sde  # evaluated as saved

@@ -8,8 +8,8 @@ from pathlib import Path
 
 import pytest
 import yaml
-from pps_agents.ppo.config import DEFAULT_CONFIG, load_recipe
-from pps_agents.ppo.train import train_recipe
+from pps_agents.ppo.config import DEFAULT_CONFIG
+from pps_agents.ppo.recipe import load_recipe, train_recipe
 from pps_agents.runs import checkpoints
 from pps_agents.sweep.driver import check_kept_trial
 from pps_agents.sweep.records import UNFINISHED, restore_records, resume_policy, save_records
