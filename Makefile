@@ -98,11 +98,13 @@ sweep-seeds: $(STAMP)
 	$(VENV)/bin/pps-sweep configs/sweeps/seeds.yaml --out out/sweep_seeds --records experiments/recipe_seeds/results
 
 ## design-study: the design study (STUDY, default experiments/design_study/grid.yaml) on embedded Ray, then its
-## multi-objective search, into out/design_study (summary.md, search.md); DESIGN_FLAGS=--resume continues one
+## multi-objective search, into DESIGN_OUT (default out/design_study: summary.md, search.md); DESIGN_FLAGS=--resume
+## continues one
 STUDY ?= experiments/design_study/grid.yaml
+DESIGN_OUT ?= out/design_study
 design-study: $(STAMP)
-	$(VENV)/bin/pps-design $(STUDY) --out out/design_study $(DESIGN_FLAGS)
-	$(VENV)/bin/pps-design $(STUDY) --out out/design_study --search $(DESIGN_FLAGS)
+	$(VENV)/bin/pps-design $(STUDY) --out $(DESIGN_OUT) $(DESIGN_FLAGS)
+	$(VENV)/bin/pps-design $(STUDY) --out $(DESIGN_OUT) --search $(DESIGN_FLAGS)
 
 ## datasets: Minari datasets of the reference policies, 200 episodes each on seeds 8000000-8000199 (about 5 min),
 ## where Minari keeps datasets (MINARI_DATASETS_PATH); their sizes and collection rates go to docs/datasets/collection.txt

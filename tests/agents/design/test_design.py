@@ -17,9 +17,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 import yaml
-from pps_agents.design.driver import run_study
 from pps_agents.design.evaluate import evaluate_design, tool_length
-from pps_agents.design.report import hypervolume, pareto_front, spearman_estimate, write_report, write_search_report
+from pps_agents.design.report import hypervolume, pareto_front, spearman_estimate
 from pps_agents.design.rows import design_file, read_rows
 from pps_agents.design.study import DesignPoint, load_study
 
@@ -119,12 +118,15 @@ def test_pareto_front_hypervolume_and_rank_correlation():
 
 @pytest.fixture(scope="module")
 def tiny_study(tmp_path_factory):
-    """The tiny study run on embedded Ray."""
+    """The tiny study run as the design-study page runs a study, ``make design-study`` (the grid on embedded
+    Ray, then its search), into a folder of its own."""
     out = tmp_path_factory.mktemp("design") / "out"
-    study = load_study(TINY)
-    results = run_study(study, TINY, out)
-    assert not [r for r in results if r.error is not None]
-    return study, out
+    done = subprocess.run(
+        ["make", "-s", "design-study", f"STUDY={TINY}", f"DESIGN_OUT={out}"],
+        cwd=REPO, capture_output=True, text=True, timeout=600,
+    )  # fmt: skip
+    assert done.returncode == 0, done.stdout[-2000:] + done.stderr[-3000:]
+    return load_study(TINY), out
 
 
 def test_a_study_writes_one_row_per_design_and_its_report(tiny_study):
@@ -133,16 +135,15 @@ def test_a_study_writes_one_row_per_design_and_its_report(tiny_study):
     rows = read_rows(out)
     assert len(rows) == study.n_designs == 6
     assert sum(not r["feasible"] for r in rows) == 1  # flush at gamma 90: no centre of compliance within reach
-    summary = write_report(study, out, "pps-design tiny").read_text()
+    summary = (out / "summary.md").read_text()
     assert "## The answer" in summary and "| track | gci_2 | rms_error_mm |" in summary
     assert "The paper's star shape (GPI), gamma 90, delta 60 deg" in summary
 
 
-def test_the_search_reports_its_hypervolume_against_the_grid(tiny_study):
-    study, out = tiny_study
-    results = run_study(study, TINY, out, search=True)
-    assert len(results) == 3 and not [r for r in results if r.error is not None]
-    report = write_search_report(study, out, "pps-design tiny --search").read_text()
+def test_make_design_study_runs_the_grid_then_the_search(tiny_study):
+    _, out = tiny_study
+    assert len(list((out / "search").rglob("*.json"))) >= 3  # the search's trials kept their rows
+    report = (out / "search.md").read_text()
     assert "3 trials (tpe, seed 0)" in report
 
 
