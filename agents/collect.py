@@ -31,7 +31,7 @@ from pps_gym.extras import require
 from pps_gym.workers import can_start_workers, spawn_pool
 
 from .datasets import check_dataset_name, dataset_exists, info_keys
-from .evaluation.policies import check_policy, load_policy, policy_env_kwargs, start_episode
+from .evaluation.policies import ResolvedPolicy, load_policy, policy_env_kwargs, resolve_policy, start_episode
 from .tasks import task
 
 if TYPE_CHECKING:
@@ -47,11 +47,11 @@ _episode_buffer = require("minari.data_collector.episode_buffer", "recording a d
 CHUNK = 10
 
 
-def dataset_env_kwargs(spec: str, env_id: str) -> dict[str, Any]:
-    """The env kwargs a dataset of policy ``spec`` records: its policy interface (a trained policy acts in
-    the env it was trained in) without the privileged observation entries (``PRIVILEGED``)."""
+def dataset_env_kwargs(policy: str | ResolvedPolicy, env_id: str) -> dict[str, Any]:
+    """The env kwargs a dataset of ``policy`` records: its policy interface (a trained policy acts in the env
+    it was trained in) without the privileged observation entries (``PRIVILEGED``)."""
     privileged = env_class(env_id.rpartition(":")[2]).PRIVILEGED
-    return {k: v for k, v in policy_env_kwargs(spec, {}).items() if k not in privileged}
+    return {k: v for k, v in policy_env_kwargs(policy, {}).items() if k not in privileged}
 
 
 def _episode(env: gym.Env, policy: Any, seed: int, keys: tuple[str, ...]) -> EpisodeBuffer:
@@ -82,12 +82,12 @@ def _episode(env: gym.Env, policy: Any, seed: int, keys: tuple[str, ...]) -> Epi
     )
 
 
-def _collect_block(job: tuple[str, str, dict[str, Any], tuple[int, ...]]) -> list[EpisodeBuffer]:
+def _collect_block(job: tuple[ResolvedPolicy, str, dict[str, Any], tuple[int, ...]]) -> list[EpisodeBuffer]:
     """The episodes of one job (a block of seeds), in one process."""
-    spec, env_id, env_kwargs, seeds = job
+    resolved, env_id, env_kwargs, seeds = job
     env = gym.make(env_id, **env_kwargs)
     try:
-        policy = load_policy(spec, env)
+        policy = load_policy(resolved, env)
         keys = info_keys(env_id.rpartition(":")[2])
         return [_episode(env, policy, seed, keys) for seed in seeds]
     finally:
@@ -119,15 +119,15 @@ def collect(
     """Record ``episodes`` episodes of policy ``spec`` on task ``env_id`` (seeds ``seed`` ..) into the Minari
     dataset ``dataset``, in ``workers`` processes; every argument is checked before anything is written."""
     check_dataset_name(dataset)
-    check_policy(spec, task(env_id).policies)
+    policy = resolve_policy(spec, task(env_id).policies)  # named and looked up once, here
     if episodes < 1 or workers < 1:
         raise ValueError(f"episodes and workers must be >= 1, got {episodes} and {workers}")
     if dataset_exists(dataset) and not force:
         raise ValueError(f"dataset {dataset!r} exists already: choose another name, or pass --force to replace it")
-    env_kwargs = dataset_env_kwargs(spec, env_id)
+    env_kwargs = dataset_env_kwargs(policy, env_id)
     env = gym.make(env_id, **env_kwargs)  # the spec the dataset records; a bad kwarg fails here
     seeds = list(range(seed, seed + episodes))
-    jobs = [(spec, env_id, env_kwargs, tuple(seeds[i : i + CHUNK])) for i in range(0, episodes, CHUNK)]
+    jobs = [(policy, env_id, env_kwargs, tuple(seeds[i : i + CHUNK])) for i in range(0, episodes, CHUNK)]
     if workers > 1 and not can_start_workers("pps_agents.collect.collect"):
         workers = 1
     buffers: list[EpisodeBuffer] = []

@@ -63,6 +63,7 @@ __all__ = [
     "stage_folder",
     "trained_env_kwargs",
     "trained_residual",
+    "trained_with",
     "training_steps",
     "write_run_config",
 ]
@@ -247,15 +248,24 @@ def trained_env_kwargs(spec: str | PolicySpec) -> dict[str, Any]:
     or what is no run): an evaluation builds its env with them, so that, for example, a policy trained in
     pose control acts in pose control, and one trained on another design acts on that design."""
     try:
-        saved = run_config(find_run(spec))
+        run = find_run(spec)
     except ValueError:
         return {}
+    return trained_with(run)[0]
+
+
+def trained_with(run: SavedRun) -> tuple[dict[str, Any], dict[str, Any] | None]:
+    """What a saved run was trained with, from one read of its config: the env kwargs of its policy interface
+    and robot (:func:`trained_env_kwargs`) and its ``residual`` section (:func:`trained_residual`)."""
+    if run.zoo_env_id is not None:
+        return {}, _zoo_residual(run.folder / run.zoo_env_id)
+    saved = run_config(run)
     if saved is None:
-        return {}
+        return {}, None
     env_id, config = saved
     trained = config.get("env_kwargs") or {}
     interface = {key: trained[key] for key in env_class(env_id).POLICY_INTERFACE if key in trained}
-    return {**interface, **robot_env_kwargs(trained, env_id)}
+    return {**interface, **robot_env_kwargs(trained, env_id)}, config.get("residual")
 
 
 def robot_env_kwargs(env_kwargs: Mapping[str, Any], env_id: str) -> dict[str, Any]:
@@ -290,10 +300,7 @@ def _zoo_residual(stats_folder: Path) -> dict[str, Any] | None:
 def trained_residual(run: SavedRun) -> dict[str, Any] | None:
     """The ``residual`` section ({policy, scale}) a saved run was trained with: from its pps-train
     ``config.yaml``, or for an rl-zoo3 folder from its ``config.yml``'s ``env_wrapper``; None when it acts alone."""
-    if run.zoo_env_id is not None:
-        return _zoo_residual(run.folder / run.zoo_env_id)
-    saved = run_config(run)
-    return None if saved is None else saved[1].get("residual")
+    return trained_with(run)[1]
 
 
 def demo_steps(run: Path) -> int:

@@ -17,7 +17,7 @@ from pps_gym.envs.robot import CONTROL_PERIOD
 
 from ..tasks import task
 from .media import record_video
-from .policies import check_policy
+from .policies import resolve_policy
 from .protocol import BenchmarkProtocol, default_protocol
 from .report import conditions, plots, summary, targets
 from .rollouts import check_env_kwargs, evaluate, write_episodes
@@ -69,8 +69,7 @@ def _parse(argv: list[str] | None) -> tuple[argparse.Namespace, dict[str, Any]]:
         parser.error("--episodes and --workers must be >= 1")
     try:
         scripted = task(args.env_id).policies
-        for spec in args.policies:
-            check_policy(spec, scripted)
+        args.resolved = [resolve_policy(spec, scripted) for spec in args.policies]  # named and looked up once
         env_kwargs = env_overrides(args.env_set)
         check_env_kwargs(env_kwargs, args.env_id)
         args.protocol = _protocol(args)
@@ -81,7 +80,7 @@ def _parse(argv: list[str] | None) -> tuple[argparse.Namespace, dict[str, Any]]:
 
 def _trained(args: argparse.Namespace) -> list[str]:
     """The evaluated policies that are not the task's scripted ones: trained runs and checkpoints."""
-    return [p for p in args.policies if p not in task(args.env_id).policies]
+    return [p.label for p in args.resolved if p.run is not None]
 
 
 def _protocol(args: argparse.Namespace) -> BenchmarkProtocol | None:
@@ -109,7 +108,7 @@ def main(argv: list[str] | None = None) -> int:
     env_id = args.env_id
     rows = evaluate(
         env_id,
-        args.policies,
+        args.resolved,
         args.episodes,
         args.seed,
         args.workers,
@@ -128,8 +127,8 @@ def main(argv: list[str] | None = None) -> int:
     if contact:
         plots(rows, args.out, CONTROL_PERIOD, env_id)
     if args.video:
-        for spec in args.policies:
-            record_video(spec, args.seed, args.out / "videos", env_id, env_kwargs)
+        for policy in args.resolved:
+            record_video(policy, args.seed, args.out / "videos", env_id, env_kwargs)
     print(table)
     return 0
 

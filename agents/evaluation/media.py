@@ -17,7 +17,8 @@ from PIL import Image, ImageDraw, ImageFont
 
 from pps_gym.envs.thresholds import CONTACT_FORCE
 
-from .policies import load_policy, policy_env_kwargs, start_episode
+from ..tasks import task
+from .policies import ResolvedPolicy, load_policy, policy_env_kwargs, resolve_policy, start_episode
 
 __all__ = ["DEFAULT_ENV_ID", "InfoOverlay", "episode_frames", "record_video", "write_media", "main"]
 
@@ -89,9 +90,10 @@ def _make_env(env_id: str, env_kwargs: dict[str, Any], size: tuple[int, int]) ->
     return InfoOverlay(base)
 
 
-def _play(env: gym.Env, spec: str, seed: int, on_frame: Any = None) -> dict[str, Any]:
-    """One seeded episode of policy ``spec``; ``on_frame`` gets every rendered frame. Returns the last info."""
-    policy = load_policy(spec, env)
+def _play(env: gym.Env, resolved: ResolvedPolicy, seed: int, on_frame: Any = None) -> dict[str, Any]:
+    """One seeded episode of the policy ``resolved``; ``on_frame`` gets every rendered frame. Returns the last
+    info."""
+    policy = load_policy(resolved, env)
     obs, info = env.reset(seed=seed)
     start_episode(policy, obs, seed)
     if on_frame is not None:
@@ -105,7 +107,7 @@ def _play(env: gym.Env, spec: str, seed: int, on_frame: Any = None) -> dict[str,
 
 
 def record_video(
-    spec: str,
+    spec: str | ResolvedPolicy,
     seed: int,
     folder: Path,
     env_id: str,
@@ -114,28 +116,30 @@ def record_video(
 ) -> None:
     """One episode of ``spec`` on ``seed`` as an mp4 in ``folder`` (Gymnasium's ``RecordVideo``), frames
     ``size`` pixels with the delta and force readout."""
+    policy = resolve_policy(spec, task(env_id).policies)
     env = gym.wrappers.RecordVideo(
-        _make_env(env_id, policy_env_kwargs(spec, env_kwargs), size),
+        _make_env(env_id, policy_env_kwargs(policy, env_kwargs), size),
         str(folder),
-        name_prefix=Path(spec).name,
+        name_prefix=Path(policy.label).name,
         episode_trigger=lambda episode: True,
         disable_logger=True,
     )
     try:
-        _play(env, spec, seed)
+        _play(env, policy, seed)
     finally:
         env.close()
 
 
 def episode_frames(
-    spec: str,
+    spec: str | ResolvedPolicy,
     seed: int,
     env_id: str,
     env_kwargs: dict[str, Any] | None = None,
     size: tuple[int, int] = VIDEO_SIZE,
 ) -> tuple[list[NDArray[np.uint8]], list[dict[str, Any]]]:
     """Every frame of one episode (the reset frame first) and the info of each step (reset info first)."""
-    env = _make_env(env_id, policy_env_kwargs(spec, env_kwargs), size)
+    policy = resolve_policy(spec, task(env_id).policies)
+    env = _make_env(env_id, policy_env_kwargs(policy, env_kwargs), size)
     frames: list[NDArray[np.uint8]] = []
     infos: list[dict[str, Any]] = []
 
@@ -144,7 +148,7 @@ def episode_frames(
         infos.append(dict(env._info))
 
     try:
-        _play(env, spec, seed, keep)
+        _play(env, policy, seed, keep)
     finally:
         env.close()
     return frames, infos

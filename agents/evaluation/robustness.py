@@ -27,8 +27,8 @@ from typing import Any
 import yaml
 
 from ..resources import package_path
-from ..runs import find_run
 from ..tasks import task
+from .policies import resolve_policy
 from .report import wilson_interval
 from .rollouts import check_env_kwargs, evaluate
 
@@ -148,8 +148,7 @@ def check_policies(grid: RobustnessGrid) -> None:
     """Every policy is one of the task's scripted policies or a saved run (``find_run`` names the choices)."""
     scripted = task(grid.env_id).policies
     for p in grid.policies:
-        if p not in scripted:
-            find_run(p)
+        resolve_policy(p, scripted)
 
 
 def _guard_out(grid: RobustnessGrid, out: Path) -> None:
@@ -212,12 +211,14 @@ def run_grid(grid: RobustnessGrid, out: Path, workers: int = 2, progress: bool =
     _guard_out(grid, out)
     path = out / "cells.csv"
     done = {(c.axis, c.level) for c in _read_cells(path)}
+    scripted = task(grid.env_id).policies
+    policies = [resolve_policy(spec, scripted) for spec in grid.policies]  # looked up once for every cell
     for axis, level, env_kwargs in grid_conditions(grid):
         if (axis, level) in done:
             continue
         if progress:
             print(f"{axis} = {level}", file=sys.stderr, flush=True)
-        rows = evaluate(grid.env_id, list(grid.policies), grid.episodes, grid.seed, workers, env_kwargs, 0, progress)
+        rows = evaluate(grid.env_id, list(policies), grid.episodes, grid.seed, workers, env_kwargs, 0, progress)
         _append(path, _cells(rows, axis, level, grid.policies))
     cells = _read_cells(path)
     (out / "summary.md").write_text(report(grid, cells))

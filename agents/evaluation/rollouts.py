@@ -23,8 +23,9 @@ from pps_gym.envs import env_class
 from pps_gym.envs.thresholds import COMPLIANT_SHAPE, CONTACT_FORCE, STIFF_SHAPE
 from pps_gym.workers import can_start_workers, spawn_pool
 
+from ..runs import PolicySpec
 from ..tasks import has_touched, shape_by_phase, task
-from .policies import load_policy, policy_env_kwargs, start_episode
+from .policies import ResolvedPolicy, load_policy, policy_env_kwargs, resolve_policy, start_episode
 
 __all__ = ["CHUNK", "OUTCOMES", "check_env_kwargs", "evaluate", "read_episodes", "run_episode", "write_episodes"]
 
@@ -37,7 +38,7 @@ class Job:
     """Episodes of one policy on the given seeds of task ``env_id``; the first ``keep_traces`` keep their
     force/delta traces (contact tasks)."""
 
-    spec: str
+    policy: ResolvedPolicy
     seeds: tuple[int, ...]
     env_kwargs: dict[str, Any]
     keep_traces: int
@@ -48,14 +49,14 @@ class Job:
 _CACHED: dict[str, Any] = {}
 
 
-def _env_and_policy(spec: str, env_kwargs: dict[str, Any], env_id: str) -> tuple[Any, Any]:
+def _env_and_policy(policy: ResolvedPolicy, env_kwargs: dict[str, Any], env_id: str) -> tuple[Any, Any]:
     # a trained policy acts in the env it was trained in (its control mode, ...), under these conditions
-    env_kwargs = policy_env_kwargs(spec, env_kwargs)
-    key = repr((env_id, spec, sorted(env_kwargs.items())))
+    env_kwargs = policy_env_kwargs(policy, env_kwargs)
+    key = repr((env_id, policy.label, sorted(env_kwargs.items())))
     if _CACHED.get("key") != key:
         _close_cached()
         env = gym.make(env_id, **env_kwargs)
-        _CACHED.update(key=key, env=env, policy=load_policy(spec, env))
+        _CACHED.update(key=key, env=env, policy=load_policy(policy, env))
     return _CACHED["env"], _CACHED["policy"]
 
 
@@ -152,22 +153,24 @@ def run_episode(env: Any, policy: Any, label: str, seed: int, env_id: str, keep_
 
 
 def _run_job(job: Job) -> list[dict[str, Any]]:
-    env, policy = _env_and_policy(job.spec, job.env_kwargs, job.env_id)
-    seeds = enumerate(job.seeds)
-    return [run_episode(env, policy, job.spec, seed, job.env_id, i < job.keep_traces) for i, seed in seeds]
+    env, policy = _env_and_policy(job.policy, job.env_kwargs, job.env_id)
+    label, seeds = job.policy.label, enumerate(job.seeds)
+    return [run_episode(env, policy, label, seed, job.env_id, i < job.keep_traces) for i, seed in seeds]
 
 
-def _jobs(specs: list[str], seeds: list[int], env_kwargs: dict[str, Any], keep_traces: int, env_id: str) -> list[Job]:
+def _jobs(
+    policies: list[ResolvedPolicy], seeds: list[int], env_kwargs: dict[str, Any], keep_traces: int, env_id: str
+) -> list[Job]:
     return [
-        Job(spec, tuple(seeds[i : i + CHUNK]), env_kwargs, keep_traces if i == 0 else 0, env_id)
-        for spec in specs
+        Job(policy, tuple(seeds[i : i + CHUNK]), env_kwargs, keep_traces if i == 0 else 0, env_id)
+        for policy in policies
         for i in range(0, len(seeds), CHUNK)
     ]
 
 
 def evaluate(
     env_id: str,
-    specs: list[str],
+    specs: list[str | PolicySpec | ResolvedPolicy],
     episodes: int,
     seed: int = 500_000,
     workers: int = 2,
@@ -177,13 +180,15 @@ def evaluate(
 ) -> list[dict[str, Any]]:
     """Run every policy on the seeds ``seed .. seed + episodes - 1`` of task ``env_id`` in ``workers``
     processes, under the env kwargs ``env_kwargs`` (default conditions when None); ``progress`` shows a
-    bar with an ETA."""
+    bar with an ETA. Each policy is named once (a spec: a scripted policy's name, ``pretrained``, a run folder,
+    ``RUN@STEPS``, with ``:stochastic``) and looked up once, here, before any worker starts."""
     seeds = list(range(seed, seed + episodes))
-    jobs = _jobs(specs, seeds, dict(env_kwargs or {}), keep_traces, env_id)
+    policies = [resolve_policy(spec, task(env_id).policies) for spec in specs]
+    jobs = _jobs(policies, seeds, dict(env_kwargs or {}), keep_traces, env_id)
     if workers > 1 and not can_start_workers("pps_agents.evaluate"):
         workers = 1
     rows: list[dict[str, Any]] = []
-    with tqdm(total=len(specs) * episodes, unit="episode", disable=not progress, desc="pps-eval") as bar:
+    with tqdm(total=len(policies) * episodes, unit="episode", disable=not progress, desc="pps-eval") as bar:
         if workers <= 1:
             try:
                 for job in jobs:
@@ -197,7 +202,8 @@ def evaluate(
                     part = done.result()
                     rows += part
                     bar.update(len(part))
-    return sorted(rows, key=lambda r: (specs.index(r["policy"]), r["seed"]))
+    labels = [policy.label for policy in policies]
+    return sorted(rows, key=lambda r: (labels.index(r["policy"]), r["seed"]))
 
 
 def check_env_kwargs(env_kwargs: dict[str, Any], env_id: str) -> None:

@@ -121,7 +121,7 @@ def test_a_contact_report_refuses_at_registration_a_task_that_lacks_what_it_read
 
 
 def test_a_trained_policy_is_evaluated_in_the_env_it_was_trained_in(tmp_path):
-    from pps_agents.evaluation.policies import merge_env_kwargs
+    from pps_agents.evaluation.policies import merge_env_kwargs, resolve_policy
     from pps_agents.evaluation.rollouts import _close_cached, _env_and_policy
 
     run = tmp_path / "pose_run"
@@ -141,11 +141,12 @@ def test_a_trained_policy_is_evaluated_in_the_env_it_was_trained_in(tmp_path):
         "--no-progress",
     ]
     assert train_main(argv) == 0
-    env, _ = _env_and_policy(str(run), {"clearance": 3e-4}, "PPS-Insert-v0")
+    scripted = task("PPS-Insert-v0").policies
+    env, _ = _env_and_policy(resolve_policy(str(run), scripted), {"clearance": 3e-4}, "PPS-Insert-v0")
     assert env.unwrapped.robot.control_mode == "pose" and env.unwrapped.clearance == 3e-4
     assert env.unwrapped.robot.shape_action == "target"
     _close_cached()
-    env, _ = _env_and_policy("stiff", {}, "PPS-Insert-v0")
+    env, _ = _env_and_policy(resolve_policy("stiff", scripted), {}, "PPS-Insert-v0")
     assert env.unwrapped.robot.control_mode == "actuator" and env.unwrapped.robot.shape_action == "rate"
     _close_cached()
     merged = merge_env_kwargs({"randomisation": {"friction": [0.1, 0.2]}}, {"randomisation": {"hole_tilt": 0.0}})

@@ -410,6 +410,7 @@ def test_init_from_starts_from_a_saved_policy_and_its_normalisation(tmp_path):
 
 
 def test_a_trained_policy_is_evaluated_under_the_evaluation_conditions_not_its_training_randomisation(tmp_path):
+    from pps_agents.evaluation.policies import resolve_policy
     from pps_agents.evaluation.rollouts import _close_cached, _env_and_policy
     from pps_agents.runs import trained_env_kwargs
 
@@ -422,7 +423,7 @@ def test_a_trained_policy_is_evaluated_under_the_evaluation_conditions_not_its_t
     kept = {"control_mode": "pose", "design": {"gamma": 1.2}, "tool_length": 0.1}
     assert trained_env_kwargs(str(run)) == kept
     assert trained_env_kwargs(f"{run}@256") == kept  # a checkpoint acts as its run does
-    env, _ = _env_and_policy(str(run), {}, "PPS-Insert-v0")
+    env, _ = _env_and_policy(resolve_policy(str(run), ("stiff",)), {}, "PPS-Insert-v0")
     try:
         assert env.unwrapped.robot.control_mode == "pose"
         assert env.unwrapped.design.gamma == 1.2 and env.unwrapped.tool.length == 0.1
