@@ -79,7 +79,7 @@ def rss_mb() -> float:
 
 
 def _edge_scenario(rng: np.random.Generator, env: Any) -> dict[str, Any]:
-    """An explicit scenario at or beyond the randomisation's edges (still valid for ``Scenario``)."""
+    """An explicit scenario at or beyond the randomisation's edges (still valid for ``InsertScenario``)."""
     r = env.unwrapped.randomisation
     side = rng.choice([-1.0, 1.0], size=2)
     return {

@@ -189,4 +189,9 @@ def test_the_sim_extra_alone_makes_envs_and_runs_the_scripted_policies(installed
     out = _run(installed_sim, ["pps-eval", "pretrained", "--episodes", "1", "--no-progress"], tmp_path, returncode=2)
     assert "the trained policy 'pretrained' needs torch, which is not installed: pip install \"pps_gym[train]\"" in out
     out = _run(installed_sim, ["pps-train", "--help"], tmp_path, returncode=2)
-    assert 'pps-train: this command needs torch, which is not installed: pip install "pps_gym[train]"' in out
+    # the first of the train extra's packages it imports is named
+    assert re.search(
+        r"pps-train: this command needs (torch|stable_baselines3), which is not installed: "
+        r'pip install "pps_gym\[train\]"',
+        out,
+    )

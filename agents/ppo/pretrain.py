@@ -93,20 +93,9 @@ def _run_block(job: tuple[str, str, int, int, dict[str, Any] | None]) -> Demonst
     )
 
 
-def warm_start(
-    model: Any,
-    venv: Any,
-    demos: Demonstrations,
-    epochs: int,
-    learning_rate: float,
-    batch_size: int = 256,
-    seed: int = 0,
-) -> dict[str, float]:
-    """Fit ``model.policy`` (SB3 PPO) to ``demos``; returns the final actor and critic losses.
-
-    ``venv`` is the training ``VecNormalize`` (or a plain VecEnv, then no normalisation is set up).
-    """
-    gamma = float(model.gamma)
+def _targets(venv: Any, demos: Demonstrations, gamma: float) -> tuple[Any, np.ndarray]:
+    """The demonstrations' observations and discounted returns as the policy sees them: normalised by ``venv``
+    (a ``VecNormalize``, whose statistics they update first) or as they are."""
     obs: Any = demos.obs
     rewards = demos.rewards.copy()
     if isinstance(venv, VecNormalize):
@@ -128,27 +117,27 @@ def warm_start(
         for k in range(sl.stop - 1, sl.start - 1, -1):
             acc = rewards[k] + gamma * acc
             returns[k] = acc
+    return obs, returns
 
-    policy = model.policy
+
+def _fit(
+    policy: Any, tensors: tuple[Any, ...], epochs: int, learning_rate: float, batch_size: int, seed: int
+) -> tuple[float, float]:
+    """Fit the policy's mean to the actions and its value to the returns, ``epochs`` passes of Adam; returns
+    the last pass's mean actor and critic losses."""
+    obs_t, act_t, ret_t = tensors
     params = [p for name, p in policy.named_parameters() if name != "log_std"]
     optimiser = torch.optim.Adam(params, lr=learning_rate)
-    obs_t = torch.as_tensor(obs, dtype=torch.float32)
-    act_t = torch.as_tensor(demos.actions, dtype=torch.float32)
-    ret_t = torch.as_tensor(returns, dtype=torch.float32)
     gen = torch.Generator().manual_seed(seed)
-    policy.set_training_mode(True)
     actor_loss = critic_loss = float("nan")
     for _ in range(epochs):
         perm = torch.randperm(len(obs_t), generator=gen)
         a_sum = c_sum = 0.0
         for i in range(0, len(perm), batch_size):
             b = perm[i : i + batch_size]
-            features = policy.extract_features(obs_t[b])
-            latent_pi, latent_vf = policy.mlp_extractor(features)
-            mean = policy.action_net(latent_pi)
-            value = policy.value_net(latent_vf).squeeze(-1)
-            la = torch.mean((mean - act_t[b]) ** 2)
-            lc = torch.mean((value - ret_t[b]) ** 2)
+            latent_pi, latent_vf = policy.mlp_extractor(policy.extract_features(obs_t[b]))
+            la = torch.mean((policy.action_net(latent_pi) - act_t[b]) ** 2)
+            lc = torch.mean((policy.value_net(latent_vf).squeeze(-1) - ret_t[b]) ** 2)
             optimiser.zero_grad()
             (la + 0.5 * lc).backward()
             optimiser.step()
@@ -156,5 +145,26 @@ def warm_start(
             a_sum += la.item() * len(b)
             c_sum += lc.item() * len(b)
         actor_loss, critic_loss = a_sum / len(perm), c_sum / len(perm)
+    return actor_loss, critic_loss
+
+
+def warm_start(
+    model: Any,
+    venv: Any,
+    demos: Demonstrations,
+    epochs: int,
+    learning_rate: float,
+    batch_size: int = 256,
+    seed: int = 0,
+) -> dict[str, float]:
+    """Fit ``model.policy`` (SB3 PPO) to ``demos``; returns the final actor and critic losses.
+
+    ``venv`` is the training ``VecNormalize`` (or a plain VecEnv, then no normalisation is set up).
+    """
+    obs, returns = _targets(venv, demos, float(model.gamma))
+    tensors = tuple(torch.as_tensor(x, dtype=torch.float32) for x in (obs, demos.actions, returns))
+    policy = model.policy
+    policy.set_training_mode(True)
+    actor_loss, critic_loss = _fit(policy, tensors, epochs, learning_rate, batch_size, seed)
     policy.set_training_mode(False)
     return {"actor_mse": actor_loss, "critic_mse": critic_loss}

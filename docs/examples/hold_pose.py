@@ -17,8 +17,8 @@ import pps_gym
 from pps_gym.core import complete_pose
 from pps_gym.core.checks import check_range
 from pps_gym.core.rotations import euler_zyx
-from pps_gym.envs import EpisodeMetric, Health, Measurement, ObsEntry, PPSRobot, PPSTaskEnv, StepResult, Task
-from pps_gym.envs.core import ROBOT_INFO_KEYS, reward_info_keys, robot_info
+from pps_gym.envs import EpisodeMetric, Measurement, ObsEntry, PPSRobot, PPSTaskEnv, StepResult, Task
+from pps_gym.envs.core import ROBOT_INFO_KEYS, reward_info_keys
 from pps_gym.sim import CellSim
 
 Array = NDArray[np.float64]
@@ -61,6 +61,7 @@ class HoldPoseTask(Task):
         angle, size = rng.uniform(0.0, 2 * math.pi), rng.uniform(0.5, 1.0) * self.load_force
         self.load = np.array([size * math.cos(angle), size * math.sin(angle), 0.0])
         self.steps, self.sq_sum = 0, 0.0
+        self.scenario = {"load": self.load}
         self._read()
 
     def before_physics(self, rng: np.random.Generator) -> None:
@@ -88,13 +89,9 @@ class HoldPoseTask(Task):
         success = done and health.ok and rms <= self.success_error
         return StepResult(sum(terms.values()), done, self.info(m, health, success, terms))
 
-    def info(self, m: Measurement, health: Health, success: bool, terms: dict[str, float]) -> dict[str, Any]:
+    def task_info(self) -> dict[str, Any]:
         rms = math.sqrt(self.sq_sum / self.steps) if self.steps else self.error
-        task = {"is_success": success, "tool_error": self.error, "rms_tool_error": rms}
-        return {**task, "load_force": float(np.linalg.norm(self.load)), **robot_info(m, health, terms)}
-
-    def reset_info(self, m: Measurement, health: Health) -> dict[str, Any]:
-        return {**self.info(m, health, False, dict.fromkeys(REWARD_TERMS, 0.0)), "scenario": {"load": self.load}}
+        return {"tool_error": self.error, "rms_tool_error": rms, "load_force": float(np.linalg.norm(self.load))}
 
 
 class PPSHoldPoseEnv(PPSTaskEnv):
@@ -106,10 +103,8 @@ class PPSHoldPoseEnv(PPSTaskEnv):
     def __init__(self, load_force: float = 10.0, success_error: float = 5e-4, **shared: Any) -> None:
         self.load_force = check_range("load_force", load_force, 0.0, 50.0)
         self.success_error = check_range("success_error", success_error, 1e-5, 0.05)
-        self._build(locals(), shared)
-
-    def make_task(self, sim: CellSim) -> HoldPoseTask:
-        return HoldPoseTask(sim, self.load_force, self.success_error)
+        super().__init__({"load_force": load_force, "success_error": success_error}, **shared)
+        self.start(HoldPoseTask(self.robot.sim, self.load_force, self.success_error))
 
 
 pps_gym.register_task("PPS-HoldPose-v0", f"{__name__}:PPSHoldPoseEnv", max_episode_steps=HOLD_STEPS + 10)

@@ -18,8 +18,8 @@ from numpy.typing import NDArray
 
 import pps_gym
 from pps_gym.core.checks import check_range
-from pps_gym.envs import EpisodeMetric, Health, Measurement, ObsEntry, PPSRobot, PPSTaskEnv, StepResult, Task
-from pps_gym.envs.core import ROBOT_INFO_KEYS, reward_info_keys, robot_info
+from pps_gym.envs import EpisodeMetric, Measurement, ObsEntry, PPSRobot, PPSTaskEnv, StepResult, Task
+from pps_gym.envs.core import ROBOT_INFO_KEYS, reward_info_keys
 from pps_gym.envs.thresholds import CONTACT_FORCE, FREE_SPACE_HEIGHT
 from pps_gym.sim import CellSim, FixtureSpec
 
@@ -107,14 +107,10 @@ class PressTask(Task):
         }
         return StepResult(sum(terms.values()), success or failure, self.info(m, health, success, terms))
 
-    def info(self, m: Measurement, health: Health, success: bool, terms: dict[str, float]) -> dict[str, Any]:
+    def task_info(self) -> dict[str, Any]:
         rms = math.sqrt(self.sq_sum / self.contact_steps) if self.contact_steps else 0.0
-        task = {"is_success": success, "contact_force": self.force, "peak_contact_force": self.peak_force}
-        task |= {"normal_force": self.normal_force, "rms_force_error": rms, "held_steps": float(self.held_steps)}
-        return {**task, **robot_info(m, health, terms)}
-
-    def reset_info(self, m: Measurement, health: Health) -> dict[str, Any]:
-        return {**self.info(m, health, False, dict.fromkeys(REWARD_TERMS, 0.0)), "scenario": dict(self.scenario)}
+        task = {"contact_force": self.force, "peak_contact_force": self.peak_force, "normal_force": self.normal_force}
+        return task | {"rms_force_error": rms, "held_steps": float(self.held_steps)}
 
 
 class PPSPressEnv(PPSTaskEnv):
@@ -126,10 +122,8 @@ class PPSPressEnv(PPSTaskEnv):
     def __init__(self, target_force: float = 10.0, damage_force: float = 40.0, **shared: Any) -> None:
         self.target_force = check_range("target_force", target_force, 1.0, 30.0)
         self.damage_force = check_range("damage_force", damage_force, self.target_force, 1e4, low_open=True)
-        self._build(locals(), shared)
-
-    def make_task(self, sim: CellSim) -> PressTask:
-        return PressTask(sim, self.target_force, self.damage_force)
+        super().__init__({"target_force": target_force, "damage_force": damage_force}, **shared)
+        self.start(PressTask(self.robot.sim, self.target_force, self.damage_force))
 
 
 pps_gym.register_task("PPS-Press-v0", f"{__name__}:PPSPressEnv", max_episode_steps=100)

@@ -1,21 +1,24 @@
 """Gymnasium environments of the 3-PPS: a robot and a task on one shared cell (task logic separate from the robot)."""
 
+from typing import Any
+
 from .config_io import load_env_config
 from .core import EpisodeMetric, RobotTaskEnv, StepResult, Task
 from .layout import ObsEntry, ObsLayout
 from .pps_env import DEFAULT_DESIGN, PPSTaskEnv
 from .registry import env_class
 from .robot import Health, Measurement, PPSRobot
+from .tasks import insert as _insert
 from .tasks.flush import FLUSH_OBS_LAYOUT, FlushRandomisation, FlushRewardWeights, FlushTask, PPSFlushEnv
 from .tasks.insert import (
     CRITIC_OBS_LAYOUT,
     OBS_LAYOUT,
+    InsertRandomisation,
+    InsertRewardWeights,
     InsertRules,
+    InsertScenario,
     InsertTask,
     PPSInsertEnv,
-    Randomisation,
-    RewardWeights,
-    Scenario,
 )
 from .tasks.track import TRACK_OBS_LAYOUT, PPSTrackEnv, TrackRandomisation, TrackRewardWeights, TrackTask
 from .vector import make_vec
@@ -31,7 +34,10 @@ __all__ = [
     "FlushRewardWeights",
     "FlushTask",
     "Health",
+    "InsertRandomisation",
+    "InsertRewardWeights",
     "InsertRules",
+    "InsertScenario",
     "InsertTask",
     "Measurement",
     "ObsEntry",
@@ -41,10 +47,7 @@ __all__ = [
     "PPSRobot",
     "PPSTaskEnv",
     "PPSTrackEnv",
-    "Randomisation",
-    "RewardWeights",
     "RobotTaskEnv",
-    "Scenario",
     "StepResult",
     "Task",
     "TrackRandomisation",
@@ -54,3 +57,9 @@ __all__ = [
     "load_env_config",
     "make_vec",
 ]
+
+
+def __getattr__(name: str) -> Any:
+    if name in _insert.DEPRECATED_NAMES:  # Insert's settings by their names before the prefix, for one release
+        return getattr(_insert, name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

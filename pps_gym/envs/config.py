@@ -1,8 +1,9 @@
-"""The helpers every task's settings use: sections built from mappings, validated pairs and vectors."""
+"""The helpers every task's settings use: fields that carry their doc (:func:`setting`, from which the env
+docstrings' sections are made), sections built from mappings, validated pairs and vectors."""
 
 from __future__ import annotations
 
-from dataclasses import fields
+from dataclasses import MISSING, field, fields
 from typing import Any, TypeVar
 
 import numpy as np
@@ -10,9 +11,45 @@ from numpy.typing import NDArray
 
 from ..core.checks import check_range
 
-__all__ = ["from_mapping", "pair", "scenario_vector", "values_in_range"]
+__all__ = [
+    "check_weights",
+    "from_mapping",
+    "pair",
+    "rst_text",
+    "scenario_vector",
+    "setting",
+    "setting_lines",
+    "values_in_range",
+]
 
 T = TypeVar("T")
+
+
+def setting(default: Any, doc: str) -> Any:
+    """A task setting's dataclass field: its default and what it is, with its unit, written once (the env's
+    docstring lists it from here, :func:`setting_lines`)."""
+    return field(default=default, metadata={"doc": doc})
+
+
+def rst_text(text: str) -> str:
+    """``text`` as reStructuredText prose: a bar (``|x|``) is itself, not a substitution."""
+    return text.replace("|", "\\|")
+
+
+def setting_lines(cls: type) -> list[str]:
+    """A bullet per field of the settings dataclass ``cls``: its name, its default and its doc."""
+    lines = []
+    for f in fields(cls):
+        default = "" if f.default is MISSING else f" = {f.default!r}"
+        lines.append(f"- ``{f.name}``{default}: {rst_text(f.metadata.get('doc', ''))}")
+    return lines
+
+
+def check_weights(settings: Any, high: float = 1e6) -> None:
+    """Every field of the settings dataclass ``settings`` a number in [0, ``high``] (a reward's weights and
+    targets; an error names the field and the range)."""
+    for f in fields(settings):
+        check_range(f.name, getattr(settings, f.name), 0.0, high)
 
 
 def from_mapping(cls: type[T], value: T | dict[str, Any] | None, name: str) -> T:

@@ -96,8 +96,9 @@ class Task(ABC):
     - :meth:`before_physics` before each control step: apply the task's disturbances;
     - :meth:`after_physics` after it: read the simulator's truth (contacts, the tool's pose);
     - :meth:`observation` with the robot's measurement: the task's entries, named as in ``entries``;
-    - :meth:`evaluate`: the reward (the sum of ``reward_terms``), whether the episode ends, and the info;
-    - :meth:`reset_info`: the reset's info.
+    - :meth:`evaluate`: the reward (the sum of ``reward_terms``), whether the episode ends, and the info
+      (:meth:`info`: ``is_success``, the task's own entries from :meth:`task_info`, and the robot's);
+    - :meth:`reset_info`: the reset's info (the same keys at the start state, and ``scenario``).
 
     Class attributes: ``tool`` (what the robot carries under the MP), ``entries`` (the task's observation
     entries, between the robot's :data:`~pps_gym.envs.robot.HEAD_ENTRIES` and
@@ -114,6 +115,8 @@ class Task(ABC):
 
     def __init__(self, sim: CellSim) -> None:
         self.sim = sim
+        #: the episode's scenario (set by :meth:`reset`; the reset info's ``scenario``)
+        self.scenario: Any = None
 
     @classmethod
     def layout(cls) -> ObsLayout:
@@ -150,8 +153,19 @@ class Task(ABC):
         """Score the step from the robot (its health), its measurement ``m`` and the applied ``action``."""
 
     @abstractmethod
+    def task_info(self) -> dict[str, Any]:
+        """The task's own entries of the info (``info_keys`` after ``is_success`` and before the robot's), from
+        its state after the last step or the reset."""
+
+    def info(self, m: Measurement, health: Health, success: bool, terms: dict[str, float] | None) -> dict[str, Any]:
+        """A step's info (``info_keys``): ``is_success``, :meth:`task_info` and the robot's entries
+        (:func:`~pps_gym.envs.core.robot_info`); ``terms`` None (the reset): every reward term 0."""
+        terms = dict(terms) if terms is not None else dict.fromkeys(self.reward_terms, 0.0)
+        return {"is_success": bool(success), **self.task_info(), **robot_info(m, health, terms)}
+
     def reset_info(self, m: Measurement, health: Health) -> dict[str, Any]:
         """The reset's info: the step info's keys at the start state, and ``scenario``."""
+        return {**self.info(m, health, False, None), "scenario": self.scenario}
 
 
 @dataclass

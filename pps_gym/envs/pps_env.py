@@ -1,25 +1,36 @@
 """``PPSTaskEnv``: the arguments every 3-PPS task shares (design, control, shape, physics, rendering).
 
-It validates them, builds the :class:`~pps_gym.envs.robot.PPSRobot` (and so the simulation), asks the
-subclass for its task on the robot's simulation and hands both to :class:`~pps_gym.envs.core.RobotTaskEnv`.
-Each task's env (``PPSInsertEnv``, ``PPSTrackEnv``, ``PPSFlushEnv``) adds its own arguments.
+It validates them and builds the :class:`~pps_gym.envs.robot.PPSRobot` (and so the simulation); the
+subclass builds its task on the robot's simulation and :meth:`~pps_gym.envs.PPSTaskEnv.start` hands both to
+:class:`~pps_gym.envs.core.RobotTaskEnv`. Each task's env (``PPSInsertEnv``, ``PPSTrackEnv``, ``PPSFlushEnv``)
+adds its own arguments.
 """
 
 from __future__ import annotations
 
 import inspect
 import math
+import re
 from dataclasses import asdict, replace
 from typing import Any, ClassVar
 
+from gymnasium.utils import EzPickle
+
 from ..core import Design
 from ..core.checks import check_range
-from ..sim import Camera, CellSim, SimConfig, ToolSpec
-from .config import from_mapping, values_in_range
+from ..sim import Camera, SimConfig, ToolSpec
+from .config import from_mapping, rst_text, setting_lines, values_in_range
 from .core import RobotTaskEnv, Task
 from .robot import SHAPE_ACTIONS, SHAPE_RANGE, PPSRobot
 
-__all__ = ["DEFAULT_DESIGN", "MAX_START_SHAPES", "TOOL_LENGTH_RANGE", "PPSTaskEnv"]
+__all__ = [
+    "DEFAULT_DESIGN",
+    "GENERATED_SECTIONS",
+    "MAX_START_SHAPES",
+    "SHARED_ARGUMENTS",
+    "TOOL_LENGTH_RANGE",
+    "PPSTaskEnv",
+]
 
 
 #: a = b = 125 mm, star shape, gamma = 60 deg: G = sqrt(3)/4 a tan(gamma) = 93.75 mm below the MP
@@ -65,18 +76,86 @@ def _design(value: Design | dict[str, float] | None) -> Design:
     return from_mapping(Design, {**asdict(DEFAULT_DESIGN), **value}, "design")  # refuses unknown keys
 
 
-class PPSTaskEnv(RobotTaskEnv):
+#: what each argument every task env takes is (an env docstring's Arguments section lists them after its own)
+SHARED_ARGUMENTS: dict[str, str] = {
+    "design": "a :class:`~pps_gym.core.Design`, or a mapping of some of its fields (m, rad) over ``DEFAULT_DESIGN``'s",
+    "control_mode": '"actuator" (actions 0-2 move the actuator targets) or "pose" (they move the commanded (z, psi, '
+    "theta) through the core's inverse kinematics)",
+    "fixed_shape": "rad in [2, 90] deg, or None: the shape is held there and action 3 is ignored",
+    "render_mode": 'None, "rgb_array" (``render()`` returns the frame) or "human" (PyBullet\'s GUI, needs a display)',
+    "render_width": "pixels, 16-2048",
+    "render_height": "pixels, 16-2048",
+    "sim_config": "a :class:`~pps_gym.sim.SimConfig` or a mapping of its fields: the physics (default 2 ms steps; "
+    "``dt`` must divide the 40 ms control period)",
+    "render_target_position": "(x, y, z) m: where the camera looks (None: the whole robot)",
+    "render_distance": "m: the camera's distance",
+    "render_yaw": "deg: the camera's yaw",
+    "render_pitch": "deg: the camera's pitch",
+    "render_roll": "deg: the camera's roll",
+    "scenery": "draw the visual-only rails, sliders, shape motors, floor and pedestal (no effect on the dynamics)",
+    "shape_action": '"rate" (action 3 moves the shape target by up to 2 rad/s) or "target" (it names the shape to '
+    "reach: -1 -> 2 deg, +1 -> 90 deg)",
+    "start_shapes": "1 to 32 shapes, rad in [2, 90] deg, or None: the shapes an episode may start at (a training "
+    "device, left out of evaluations; needs fixed_shape None)",
+    "tool_length": "m in [0.03, 0.3], or None: the task's tool (e.g. the tip at another design's centre of compliance)",
+}
+
+
+def _bullets(items: dict[str, str], defaults: dict[str, Any]) -> list[str]:
+    return [f"- ``{name}`` = {defaults[name]!r}: {rst_text(doc)}" for name, doc in items.items()]
+
+
+def _rewards_section(cls: type[PPSTaskEnv]) -> list[str]:
+    weights = cls.REWARD_WEIGHTS
+    path = f"{weights.__module__}.{weights.__qualname__}"
+    intro = (inspect.getdoc(weights) or "").splitlines()
+    return [*intro, "", f"``reward_weights`` (:class:`~{path}`):", "", *setting_lines(weights)]
+
+
+def _info_section(cls: type[PPSTaskEnv]) -> list[str]:
+    intro = "Every step's info and the reset info hold these keys (the reset info adds ``scenario``):"
+    return [intro, "", *(f"- ``{key}``: {rst_text(doc)}" for key, doc in cls.task_class.info_keys.items())]
+
+
+def _arguments_section(cls: type[PPSTaskEnv]) -> list[str]:
+    defaults = cls.kwarg_defaults()
+    shared = _bullets(SHARED_ARGUMENTS, defaults)
+    return [*_bullets(cls.ARGUMENTS, defaults), "", "and the arguments every task shares:", "", *shared]
+
+
+def _with_heading(title: str, body: list[str]) -> list[str]:
+    return [title, "-" * len(title), *body]
+
+
+def _rewards(cls: type[PPSTaskEnv]) -> list[str]:
+    return _with_heading("Rewards", _rewards_section(cls))
+
+
+def _info_and_arguments(cls: type[PPSTaskEnv]) -> list[str]:
+    return [*_with_heading("Info", _info_section(cls)), "", *_with_heading("Arguments", _arguments_section(cls))]
+
+
+#: an env docstring's generated sections: the line that stands for them, and what writes them from the facts
+#: they list (the reward weights' fields, the task's info keys, the arguments' docs)
+GENERATED_SECTIONS = {"@rewards@": _rewards, "@info_and_arguments@": _info_and_arguments}
+
+
+class PPSTaskEnv(RobotTaskEnv, EzPickle):
     """A 3-PPS task env: the shared arguments, validated (errors name the argument and its range).
 
-    A subclass names its task class (``task_class``, a :class:`~pps_gym.envs.core.Task`, whose ``tool``
-    the robot carries), implements :meth:`make_task` (the task on the robot's simulation), takes its own
-    arguments and the shared ones as ``**shared`` (as Gymnasium's MuJoCo envs hand theirs to ``MujocoEnv``),
-    validates its own and then calls ``self._build(locals(), shared)``, which keeps all of them for
-    pickling and runs this constructor. The arguments an env takes are its constructor's and these
-    (:meth:`kwarg_names`); the class attributes below say what some of them are for.
+    A subclass names its task class (``task_class``, a :class:`~pps_gym.envs.core.Task`, whose ``tool`` the
+    robot carries) and builds itself explicitly, as Gymnasium's MuJoCo envs do: it validates its own
+    arguments, hands them (for pickling, Gymnasium's ``EzPickle``) and the shared ones (``**shared``) to this
+    constructor, which validates these and builds the robot (``self.robot``, and so the simulation), then
+    builds its task on ``self.robot.sim`` and calls :meth:`start` with it. The arguments an env takes are its
+    constructor's and these (:meth:`kwarg_names`); the class attributes below say what some of them are for.
     """
 
     task_class: ClassVar[type[Task]]
+    #: the class of the env's ``reward_weights`` (the docstring's Rewards section lists its fields)
+    REWARD_WEIGHTS: ClassVar[type]
+    #: what each of the env's own arguments is (the docstring's Arguments section lists them, then the shared ones)
+    ARGUMENTS: ClassVar[dict[str, str]] = {}
     #: the arguments that say what a trained policy's actions and observation mean: a trained policy is
     #: evaluated with its own (a subclass adds those of its task)
     POLICY_INTERFACE: ClassVar[tuple[str, ...]] = ("control_mode", "shape_action", "fixed_shape")
@@ -103,6 +182,7 @@ class PPSTaskEnv(RobotTaskEnv):
 
     def __init__(
         self,
+        own: dict[str, Any],
         design: Design | dict[str, float] | None = None,
         control_mode: str = "actuator",
         fixed_shape: float | None = None,
@@ -120,6 +200,28 @@ class PPSTaskEnv(RobotTaskEnv):
         start_shapes: tuple[float, ...] | None = None,
         tool_length: float | None = None,
     ) -> None:
+        """Validate the shared arguments and build the robot; ``own`` holds the subclass's arguments as given
+        (pickling rebuilds the env from them and these)."""
+        EzPickle.__init__(
+            self,
+            **own,
+            design=design,
+            control_mode=control_mode,
+            fixed_shape=fixed_shape,
+            render_mode=render_mode,
+            render_width=render_width,
+            render_height=render_height,
+            sim_config=sim_config,
+            render_target_position=render_target_position,
+            render_distance=render_distance,
+            render_yaw=render_yaw,
+            render_pitch=render_pitch,
+            render_roll=render_roll,
+            scenery=scenery,
+            shape_action=shape_action,
+            start_shapes=start_shapes,
+            tool_length=tool_length,
+        )
         self.design = _design(design)
         if control_mode not in ("actuator", "pose"):
             raise ValueError(f"control_mode must be 'actuator' or 'pose', got {control_mode!r}")
@@ -134,14 +236,15 @@ class PPSTaskEnv(RobotTaskEnv):
         for name, v in (("render_width", render_width), ("render_height", render_height)):
             if not isinstance(v, int) or not 16 <= v <= 2048:
                 raise ValueError(f"{name} must be an integer in [16, 2048] pixels, got {v!r}")
-        camera = _camera(render_target_position, render_distance, render_yaw, render_pitch, render_roll)
+        self._view = (render_mode, (render_width, render_height))
+        self._camera = _camera(render_target_position, render_distance, render_yaw, render_pitch, render_roll)
         if not isinstance(scenery, bool):
             raise ValueError(f"scenery must be True or False, got {scenery!r}")
         physics = from_mapping(SimConfig, sim_config, "sim_config")
         self.tool: ToolSpec = self.task_class.tool
         if tool_length is not None:  # the tool's tip elsewhere, e.g. at another design's centre of compliance
             self.tool = replace(self.tool, length=check_range("tool_length", tool_length, *TOOL_LENGTH_RANGE))
-        robot = PPSRobot(
+        self.robot = PPSRobot(
             self.design,
             control_mode,
             fixed_shape,
@@ -151,22 +254,31 @@ class PPSTaskEnv(RobotTaskEnv):
             tool=self.tool,
             shape_action=shape_action,
         )
-        task = self.make_task(robot.sim)
-        if self.start_shapes:  # after the task's scene: a saved state holds every body
-            robot.add_start_shapes(self.start_shapes)
-        super().__init__(robot, task, render_mode, (render_width, render_height), camera)
 
-    def _build(self, arguments: dict[str, Any], shared: dict[str, Any]) -> None:
-        """Record a subclass constructor's own ``arguments`` (its ``locals()``) and the ``shared`` ones
-        (pickling rebuilds the env from them) and run this constructor on the shared ones; an argument
-        no task takes raises ``TypeError`` naming it."""
-        own = {k: v for k, v in arguments.items() if k not in ("self", "__class__", "shared")}
-        self._kwargs = {**own, **shared}
-        PPSTaskEnv.__init__(self, **shared)
+    def __init_subclass__(cls, **kwargs: Any) -> None:
+        """Fill the docstring's generated sections (the lines ``@rewards@`` and ``@info_and_arguments@``) from
+        the facts they list, so that each is written once; an argument without a doc is an error here."""
+        super().__init_subclass__(**kwargs)
+        doc = cls.__doc__ or ""
+        if "@info_and_arguments@" in doc:
+            undocumented = sorted(set(cls.kwarg_names()) - set(cls.ARGUMENTS) - set(SHARED_ARGUMENTS))
+            if undocumented:
+                raise TypeError(f"{cls.__name__}.ARGUMENTS must say what {undocumented} are")
+        for marker, section in GENERATED_SECTIONS.items():
+            line = re.search(rf"^( *){marker}$", doc, re.MULTILINE)
+            if line is not None:
+                body = "\n".join(line[1] + text if text else "" for text in section(cls))
+                doc = doc.replace(line[0], body)
+        cls.__doc__ = doc
 
-    def make_task(self, sim: CellSim) -> Task:
-        """The task on ``sim`` (it adds its scene objects there)."""
-        raise NotImplementedError
+    def start(self, task: Task) -> None:
+        """Finish building the env with ``task``, built on ``self.robot.sim``: the start shapes are saved (after
+        the task's scene: a saved state holds every body) and the robot and the task go to
+        :class:`~pps_gym.envs.core.RobotTaskEnv`."""
+        if self.start_shapes:
+            self.robot.add_start_shapes(self.start_shapes)
+        render_mode, size = self._view
+        RobotTaskEnv.__init__(self, self.robot, task, render_mode, size, self._camera)
 
     @classmethod
     def kwarg_names(cls) -> tuple[str, ...]:
@@ -176,7 +288,7 @@ class PPSTaskEnv(RobotTaskEnv):
             for name, p in inspect.signature(cls.__init__).parameters.items()
             if name != "self" and p.kind is not p.VAR_KEYWORD
         ]
-        shared = [name for name in inspect.signature(PPSTaskEnv.__init__).parameters if name != "self"]
+        shared = [name for name in inspect.signature(PPSTaskEnv.__init__).parameters if name not in ("self", "own")]
         return tuple(dict.fromkeys([*own, *shared]))
 
     @classmethod
@@ -193,9 +305,3 @@ class PPSTaskEnv(RobotTaskEnv):
         interface_only = set(cls.POLICY_INTERFACE) - {"control_mode", "fixed_shape"}
         left_out = {*cls.PRESENTATION, *cls.EXPLORATION, *interface_only}
         return tuple(name for name in cls.kwarg_names() if name not in left_out)
-
-    def __getstate__(self) -> dict[str, Any]:
-        return {"kwargs": self._kwargs}
-
-    def __setstate__(self, state: dict[str, Any]) -> None:
-        self.__init__(**state["kwargs"])  # type: ignore[misc]

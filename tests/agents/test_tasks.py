@@ -94,9 +94,9 @@ def test_pps_eval_names_a_kwarg_the_task_does_not_take_and_lists_those_it_takes(
 
 def test_pps_eval_says_how_to_name_a_task_of_ones_own(capsys):
     with pytest.raises(SystemExit):
-        eval_main(["stiff", "--env-id", "PPS-Press-v0", "--episodes", "1"])
+        eval_main(["stiff", "--env-id", "PPS-Knead-v0", "--episodes", "1"])  # no module registered it here
     err = capsys.readouterr().err
-    assert "got 'PPS-Press-v0'" in err and "MODULE:ID" in err and "pps_agents.tasks.register" in err
+    assert "got 'PPS-Knead-v0'" in err and "MODULE:ID" in err and "pps_agents.tasks.register" in err
 
 
 class _TrackWithContactKeys(TrackTask):

@@ -174,3 +174,40 @@ def test_a_design_given_as_a_mapping_changes_those_fields_and_a_bad_one_is_refus
         gym.make(env_id, design={"gamma": 2.0})
     with pytest.raises(ValueError, match=r"pps_gym\.core\.Design or a mapping of its fields, got float"):
         gym.make(env_id, design=1.0)
+
+
+@pytest.mark.parametrize("env_id", ENV_IDS)
+def test_an_env_pickles_through_ezpickle_with_the_arguments_it_was_given(env_id):
+    from gymnasium.utils import EzPickle
+
+    env = gym.make(env_id, fixed_shape=0.5, render_width=64).unwrapped
+    assert isinstance(env, EzPickle) and env._ezpickle_kwargs["fixed_shape"] == 0.5
+    clone = pickle.loads(pickle.dumps(env))
+    assert clone.fixed_shape == 0.5 and clone.render_size == (64, 240) and clone.task is not env.task
+    env.close()
+    clone.close()
+
+
+def test_every_argument_of_every_task_env_is_documented_and_listed_in_its_docstring():
+    from pps_gym.envs import PPSTaskEnv, env_class
+    from pps_gym.envs.pps_env import SHARED_ARGUMENTS
+
+    for env_id in ENV_IDS:
+        cls = env_class(env_id)
+        assert set(cls.kwarg_names()) == set(cls.ARGUMENTS) | set(SHARED_ARGUMENTS)
+        for name in cls.kwarg_names():
+            assert f"- ``{name}`` = " in cls.__doc__, (env_id, name)
+        for key in cls.task_class.info_keys:
+            assert f"- ``{key}``: " in cls.__doc__, (env_id, key)
+        assert "@" not in cls.__doc__.replace("@dataclass", "")
+
+    with pytest.raises(TypeError, match=r"Undocumented.ARGUMENTS must say what \['depth'\] are"):
+
+        class Undocumented(PPSTaskEnv):
+            """A task env.
+
+            @info_and_arguments@
+            """
+
+            def __init__(self, depth: float = 1.0, **shared):
+                super().__init__({"depth": depth}, **shared)

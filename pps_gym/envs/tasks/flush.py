@@ -9,8 +9,8 @@ the agent only through a noisy estimate.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, fields
-from typing import Any
+from dataclasses import dataclass
+from typing import Any, ClassVar
 
 import numpy as np
 from numpy.typing import NDArray
@@ -18,11 +18,11 @@ from numpy.typing import NDArray
 from ...core.checks import check_range
 from ...core.rotations import euler_zyx
 from ...sim import CellSim, FixtureSpec, ToolSpec
-from ..config import from_mapping, pair, scenario_vector
-from ..core import ROBOT_INFO_KEYS, EpisodeMetric, StepResult, Task, reward_info_keys, robot_info
+from ..config import check_weights, from_mapping, pair, scenario_vector, setting
+from ..core import ROBOT_INFO_KEYS, EpisodeMetric, StepResult, Task, reward_info_keys
 from ..layout import ObsEntry
 from ..pps_env import PPSTaskEnv
-from ..robot import Health, Measurement, PPSRobot
+from ..robot import Measurement, PPSRobot
 from ..thresholds import CONTACT_FORCE
 
 __all__ = [
@@ -86,35 +86,30 @@ class FlushRandomisation:
 
 @dataclass(frozen=True)
 class FlushRewardWeights:
-    """Weights and targets of PPS-Flush-v0's reward (each term reported in ``info["reward_terms"]``).
+    """The reward's targets and weights; the reward is the sum of the weighted terms (each reported in
+    ``info["reward_terms"]``), approach, force and alignment being potential differences: hovering earns
+    nothing."""
 
-    target_force : the normal force to press with, N; force_band : how far below it a seated tool may
-    be, N (seated needs at least target_force - force_band; more is allowed up to the damage force,
-    but the force potential pays for the excess);
-    alignment_tolerance : largest angle between the tool axis and the plate normal that counts as flush,
-    rad; hold_steps : control steps seated (force in the band and flush) that make a success.
-    approach : the decrease of the gap (tip above the plate, capped at 20 mm) per 10 mm; force : the
-    decrease of ``|normal force - target| / target`` (capped at 1); alignment : the decrease of the
-    misalignment per degree (capped at 5 deg); all three are potential differences. seated : per step
-    seated. success : once; failure : once, subtracted on damage or a physics fault; action : minus
-    the squared norm of the action, per step.
-    """
-
-    target_force: float = 10.0
-    force_band: float = 3.0
-    alignment_tolerance: float = math.radians(0.3)
-    hold_steps: int = 10
-    approach: float = 1.0
-    force: float = 2.0
-    alignment: float = 0.5
-    seated: float = 0.5
-    success: float = 10.0
-    failure: float = 5.0
-    action: float = 0.01
+    target_force: float = setting(10.0, "N: the normal force to press with")
+    force_band: float = setting(
+        3.0,
+        "N: how far below target_force a seated tool may be (more is allowed up to the damage force, but the "
+        "force potential pays for the excess)",
+    )
+    alignment_tolerance: float = setting(
+        math.radians(0.3), "rad: the largest angle between the tool axis and the plate normal that counts as flush"
+    )
+    hold_steps: int = setting(10, "control steps seated (force in the band and flush) that make a success")
+    approach: float = setting(1.0, "the decrease of the gap (tip above the plate, capped at 20 mm) per 10 mm")
+    force: float = setting(2.0, "the decrease of |normal force - target| / target (capped at 1)")
+    alignment: float = setting(0.5, "the decrease of the misalignment per degree (capped at 5 deg)")
+    seated: float = setting(0.5, "per step seated")
+    success: float = setting(10.0, "once, on success")
+    failure: float = setting(5.0, "once, subtracted on damage or a physics fault")
+    action: float = setting(0.01, "per step, minus the squared norm of the action")
 
     def __post_init__(self) -> None:
-        for f in fields(self):
-            check_range(f.name, getattr(self, f.name), 0.0, 1e6)
+        check_weights(self)
         check_range("target_force", self.target_force, 1.0, 40.0)
         check_range("alignment_tolerance", self.alignment_tolerance, math.radians(0.05), math.radians(5))
         if not isinstance(self.hold_steps, int) or not 1 <= self.hold_steps <= 100:
@@ -198,6 +193,16 @@ class FlushTask(Task):
         self.w = weights
         self.damage_force = damage_force
         self.scenario: FlushScenario | None = None
+        # the episode's state, set again by reset and after every control step
+        self._plate_pos, self._normal = np.zeros(3), np.array([0.0, 0.0, 1.0])  # the true plate frame
+        self._tilt_estimate = np.zeros(2)  # rad
+        self.steps, self.seated_steps, self._contact_steps = 0, 0, 0
+        self.peak_force, self._sq_sum = 0.0, 0.0  # N, N^2
+        self._touched = False
+        self.force_vec = np.zeros(3)  # N, the plate's force on the tool
+        self.gap, self.alignment = 0.0, 0.0  # m, rad
+        self.force, self.normal_force, self.force_error = 0.0, 0.0, 0.0  # N
+        self._potentials = (0.0, 0.0, 0.0)
 
     @property
     def ft_noise(self) -> tuple[float, float]:
@@ -294,12 +299,9 @@ class FlushTask(Task):
         gap_est = float((m.tip_estimate - self._plate_pos) @ normal_est) + sc.gap_error
         return {"plate_tilt_estimate": self._tilt_estimate, "gap_estimate": np.array([gap_est])}
 
-    def info(self, m: Measurement, health: Health, success: bool, terms: dict[str, float] | None) -> dict[str, Any]:
-        """The step's info (the keys of ``info_keys``); ``terms`` None: every reward term 0 (the reset)."""
-        terms = dict(terms) if terms is not None else dict.fromkeys(FLUSH_REWARD_TERMS, 0.0)
+    def task_info(self) -> dict[str, Any]:
         rms = math.sqrt(self._sq_sum / self._contact_steps) if self._contact_steps else 0.0
         return {
-            "is_success": bool(success),
             "contact_force": self.force,
             "peak_contact_force": self.peak_force,
             "normal_force": self.normal_force,
@@ -308,11 +310,7 @@ class FlushTask(Task):
             "alignment_error": self.alignment,
             "gap": self.gap,
             "seated_steps": float(self.seated_steps),
-            **robot_info(m, health, terms),
         }
-
-    def reset_info(self, m: Measurement, health: Health) -> dict[str, Any]:
-        return {**self.info(m, health, False, None), "scenario": self.scenario}
 
 
 #: name -> entry; the observation is their concatenation, in this order
@@ -342,11 +340,7 @@ class PPSFlushEnv(PPSTaskEnv):
     ``Box(float32, (28,))`` with finite bounds; see ``FLUSH_OBS_LAYOUT``: the robot's entries of
     PPS-Insert-v0 and the task's: the plate tilt estimate and the estimated gap.
 
-    Rewards
-    -------
-    The sum of ``info["reward_terms"]`` (:class:`~pps_gym.envs.tasks.flush.FlushRewardWeights`):
-    approach, force and alignment (potential differences of the gap, the normal-force error and the
-    misalignment: hovering earns nothing), seated (per step seated), success, failure, action.
+    @rewards@
 
     Starting State
     --------------
@@ -360,22 +354,7 @@ class PPSFlushEnv(PPSTaskEnv):
     ``damage_force``, default 100 N) or on a physics fault. Truncated by the registered time limit
     (150 steps of 40 ms = 6 s).
 
-    Info
-    ----
-    Every step's info and the reset info hold the keys of ``FLUSH_INFO_KEYS`` (reset adds ``scenario``):
-    ``is_success``, ``contact_force``, ``peak_contact_force``, ``normal_force``, ``force_error``,
-    ``rms_force_error`` (N), ``alignment_error`` (rad), ``gap`` (m), ``seated_steps``, ``delta`` (rad),
-    ``stiffness`` (N m/rad), ``physics_ok``, ``physics_reason``, ``reward_terms`` and its parts flat as
-    ``reward_<term>``.
-
-    Arguments
-    ---------
-    randomisation (FlushRandomisation or mapping), reward_weights (FlushRewardWeights or mapping),
-    damage_force (N, > 0), and the arguments every task shares
-    (:class:`~pps_gym.envs.pps_env.PPSTaskEnv`): design, control_mode, shape_action, fixed_shape, start_shapes,
-    render_mode, render_width, render_height, sim_config, render_target_position, render_distance, render_yaw,
-    render_pitch, render_roll, scenery, tool_length (m in [0.03, 0.3], or None: the task's tool; e.g. the
-    end face at another design's centre of compliance).
+    @info_and_arguments@
 
     Version History
     ---------------
@@ -384,6 +363,13 @@ class PPSFlushEnv(PPSTaskEnv):
     """
 
     task_class = FlushTask
+    REWARD_WEIGHTS = FlushRewardWeights
+    ARGUMENTS: ClassVar[dict[str, str]] = {
+        "randomisation": "a FlushRandomisation, or a mapping of some of its fields: the plate's tilt, the gap, "
+        "friction, the estimates' errors",
+        "reward_weights": "a FlushRewardWeights, or a mapping of some of its fields: the targets and the weights",
+        "damage_force": "N, > 0: a contact force above it ends the episode as a failure",
+    }
     task: FlushTask
 
     def __init__(
@@ -396,7 +382,6 @@ class PPSFlushEnv(PPSTaskEnv):
         self.randomisation = from_mapping(FlushRandomisation, randomisation, "randomisation")
         self.reward_weights = from_mapping(FlushRewardWeights, reward_weights, "reward_weights")
         self.damage_force = check_range("damage_force", damage_force, 0.0, 1e4, low_open=True)
-        self._build(locals(), shared)
-
-    def make_task(self, sim: CellSim) -> FlushTask:
-        return FlushTask(sim, self.randomisation, self.reward_weights, self.damage_force)
+        own = {"randomisation": randomisation, "reward_weights": reward_weights, "damage_force": damage_force}
+        super().__init__(own, **shared)
+        self.start(FlushTask(self.robot.sim, self.randomisation, self.reward_weights, self.damage_force))

@@ -10,8 +10,8 @@ both the tool's position and its axis.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, fields
-from typing import Any
+from dataclasses import dataclass
+from typing import Any, ClassVar
 
 import numpy as np
 from numpy.typing import NDArray
@@ -20,11 +20,11 @@ from ...core import Design, complete_pose
 from ...core.checks import check_range
 from ...core.rotations import euler_zyx
 from ...sim import CellSim
-from ..config import from_mapping, pair, scenario_vector
-from ..core import ROBOT_INFO_KEYS, EpisodeMetric, StepResult, Task, reward_info_keys, robot_info
+from ..config import check_weights, from_mapping, pair, scenario_vector, setting
+from ..core import ROBOT_INFO_KEYS, EpisodeMetric, StepResult, Task, reward_info_keys
 from ..layout import ObsEntry
 from ..pps_env import PPSTaskEnv
-from ..robot import Health, Measurement, PPSRobot
+from ..robot import Measurement, PPSRobot
 
 __all__ = [
     "PATH_STEPS",
@@ -80,22 +80,18 @@ class TrackRandomisation:
 
 @dataclass(frozen=True)
 class TrackRewardWeights:
-    """Weights of PPS-Track-v0's reward terms (each reported in ``info["reward_terms"]``).
+    """The reward is the sum of these terms (each reported in ``info["reward_terms"]``)."""
 
-    tracking : per step, tracking * (1 - tanh(e / error_scale)) for the tool pose error e (m): 1 on
-        the path, falling off over a few ``error_scale``. failure : once, subtracted on a lost tool (error
-        above ``lost_error``) or a physics fault. action : per step, minus the squared norm of the action.
-    """
-
-    tracking: float = 1.0
-    error_scale: float = 1e-3
-    lost_error: float = 0.02
-    failure: float = 10.0
-    action: float = 0.01
+    tracking: float = setting(
+        1.0, "per step, tracking * (1 - tanh(e / error_scale)) for the tool pose error e: 1 on the path"
+    )
+    error_scale: float = setting(1e-3, "m: the error over which the tracking term falls off")
+    lost_error: float = setting(0.02, "m: a tool pose error above it is a lost tool, a failure that ends the episode")
+    failure: float = setting(10.0, "once, subtracted on a lost tool or a physics fault")
+    action: float = setting(0.01, "per step, minus the squared norm of the action")
 
     def __post_init__(self) -> None:
-        for f in fields(self):
-            check_range(f.name, getattr(self, f.name), 0.0, 1e6)
+        check_weights(self)
         check_range("error_scale", self.error_scale, 1e-5, 0.1)
         check_range("lost_error", self.lost_error, 1e-3, 0.1)
 
@@ -193,6 +189,13 @@ class TrackTask(Task):
         self.tool_offset = np.array([0.0, 0.0, -sim.tool_spec.length])  # the tip in the MP frame, m
         self.start = np.asarray(sim.home_pose[2:5], dtype=float)
         self.scenario: TrackScenario | None = None
+        # the episode's state, set again by reset and after every control step
+        self.path = TrackPath(self.start, np.zeros((WAYPOINTS, 3)), sim.control_dt)
+        self.steps, self._next_load = 0, 0  # control steps since the reset; the step of the next load draw
+        self._load = np.zeros(3)  # N
+        self._sq_sum, self.max_error = 0.0, 0.0  # m^2, m
+        self._tip, self._axis = np.zeros(3), np.array([0.0, 0.0, 1.0])
+        self.tip_error, self.error = 0.0, 0.0  # m
 
     @property
     def ft_noise(self) -> tuple[float, float]:
@@ -281,23 +284,15 @@ class TrackTask(Task):
         """Root mean square of the tool pose error over the episode's steps so far, m."""
         return math.sqrt(self._sq_sum / self.steps) if self.steps else self.error
 
-    def info(self, m: Measurement, health: Health, success: bool, terms: dict[str, float] | None) -> dict[str, Any]:
-        """The step's info (the keys of ``info_keys``); ``terms`` None: every reward term 0 (the reset)."""
-        terms = dict(terms) if terms is not None else dict.fromkeys(TRACK_REWARD_TERMS, 0.0)
-        rms = self.rms_error
+    def task_info(self) -> dict[str, Any]:
         return {
-            "is_success": bool(success),
             "tracking_error": self.error,
             "tip_error": self.tip_error,
-            "rms_tracking_error": rms,
+            "rms_tracking_error": self.rms_error,
             "max_tracking_error": self.max_error,
             "load_force": float(np.linalg.norm(self._load)),
             "path_phase": min(self.steps / PATH_STEPS, 1.0),
-            **robot_info(m, health, terms),
         }
-
-    def reset_info(self, m: Measurement, health: Health) -> dict[str, Any]:
-        return {**self.info(m, health, False, None), "scenario": self.scenario}
 
 
 #: name -> entry; the observation is their concatenation, in this order
@@ -329,10 +324,7 @@ class PPSTrackEnv(PPSTaskEnv):
     PPS-Insert-v0 (actuators, delta, F/T, estimated MP pose, compliance, previous action) and the task's:
     the target MP pose (z, psi, theta), its rate, the target minus the estimated pose, and the path phase.
 
-    Rewards
-    -------
-    The sum of ``info["reward_terms"]`` (:class:`~pps_gym.envs.tasks.track.TrackRewardWeights`):
-    tracking, 1 - tanh(e / 1 mm) per step for the tool pose error e; a failure penalty; an action cost.
+    @rewards@
 
     Starting State
     --------------
@@ -347,22 +339,7 @@ class PPSTrackEnv(PPSTaskEnv):
     ``lost_error`` (20 mm) or on a physics fault (failures). The registered time limit (160 steps) is a
     backstop.
 
-    Info
-    ----
-    Every step's info and the reset info hold the keys of ``TRACK_INFO_KEYS`` (reset adds ``scenario``):
-    ``is_success``, ``tracking_error``, ``tip_error``, ``rms_tracking_error``, ``max_tracking_error`` (m),
-    ``load_force`` (N), ``path_phase``, ``delta`` (rad), ``stiffness`` (N m/rad), ``physics_ok``,
-    ``physics_reason``, ``reward_terms`` and its parts flat as ``reward_tracking``, ``reward_failure``,
-    ``reward_action``.
-
-    Arguments
-    ---------
-    randomisation (TrackRandomisation or mapping), reward_weights (TrackRewardWeights or mapping),
-    success_error (m, [1e-4, 0.05]), and the arguments every task shares
-    (:class:`~pps_gym.envs.pps_env.PPSTaskEnv`): design, control_mode, shape_action, fixed_shape, start_shapes,
-    render_mode, render_width, render_height, sim_config, render_target_position, render_distance,
-    render_yaw, render_pitch, render_roll, scenery, tool_length (m in [0.03, 0.3], or None: the task's tool;
-    e.g. the tip at another design's centre of compliance).
+    @info_and_arguments@
 
     Version History
     ---------------
@@ -379,10 +356,17 @@ class PPSTrackEnv(PPSTaskEnv):
         self.randomisation = from_mapping(TrackRandomisation, randomisation, "randomisation")
         self.reward_weights = from_mapping(TrackRewardWeights, reward_weights, "reward_weights")
         self.success_error = check_range("success_error", success_error, 1e-4, 0.05)
-        self._build(locals(), shared)
+        own = {"randomisation": randomisation, "reward_weights": reward_weights, "success_error": success_error}
+        super().__init__(own, **shared)
+        weights = self.reward_weights
+        self.start(TrackTask(self.robot.sim, self.design, self.randomisation, weights, self.success_error))
 
     task_class = TrackTask
+    REWARD_WEIGHTS = TrackRewardWeights
+    ARGUMENTS: ClassVar[dict[str, str]] = {
+        "randomisation": "a TrackRandomisation, or a mapping of some of its fields: the path's waypoints and the side "
+        "loads",
+        "reward_weights": "a TrackRewardWeights, or a mapping of some of its fields",
+        "success_error": "m in [1e-4, 0.05]: the largest RMS tool pose error over the path that is a success",
+    }
     task: TrackTask
-
-    def make_task(self, sim: CellSim) -> TrackTask:
-        return TrackTask(sim, self.design, self.randomisation, self.reward_weights, self.success_error)

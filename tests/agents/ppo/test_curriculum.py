@@ -9,11 +9,11 @@ from pps_agents.ppo.config import TrainConfig, load_train_config
 from pps_agents.resources import package_path
 
 import pps_gym  # noqa: F401
-from pps_gym.envs import Randomisation
+from pps_gym.envs import InsertRandomisation
 
 
 def test_scaled_randomisation_scales_the_uncertainties_only():
-    full = Randomisation()
+    full = InsertRandomisation()
     half = full.scaled(0.5)
     for name in ("hole_offset_x", "hole_offset_y", "hole_tilt", "hole_noise_position", "hole_noise_angle"):
         assert getattr(half, name) == pytest.approx(0.5 * getattr(full, name))

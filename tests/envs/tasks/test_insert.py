@@ -236,13 +236,13 @@ def test_clearance_randomisation_draws_a_built_hole_per_episode():
         _, info = env.reset(seed=seed)
         clearance = info["scenario"].clearance
         drawn.add(clearance)
-        assert task.rules.clearance == clearance and task._hole == task.holes[clearance]
+        assert task.hole_spec.clearance == clearance and task._hole == task.holes[clearance]
         for c, name in task.holes.items():  # the episode's hole where the scenario puts it, the others parked
             z = sim.fixture_frame(name)[0][2]
             assert (z > 0.0) if c == clearance else (z == pytest.approx(-1.0))
     assert drawn == {2e-4, 3e-4}
     _, info = env.reset(seed=0, options={"scenario": {"clearance": 5e-4}})
-    assert task.rules.clearance == 5e-4 and task._hole == "hole"
+    assert task.hole_spec.clearance == 5e-4 and task._hole == "hole"
     with pytest.raises(ValueError, match=r"scenario clearance must be one this env built \(0.0005, 0.0002, 0.0003 m\)"):
         env.reset(options={"scenario": {"clearance": 4e-4}})
     with pytest.raises(ValueError, match="scenario clearance must be a number of metres, got 'tight'"):

@@ -3,13 +3,19 @@ import math
 import numpy as np
 import pytest
 
-from pps_gym.envs.tasks.insert import SUCCESS_DEPTH, InsertRules, Randomisation, RewardWeights, StepState
+from pps_gym.envs.tasks.insert import (
+    SUCCESS_DEPTH,
+    InsertRandomisation,
+    InsertRewardWeights,
+    InsertRules,
+    InsertStepState,
+)
 
 STIFF, COMPLIANT = math.radians(60.0), math.radians(3.0)
 
 
 def state(lateral, depth, delta=STIFF, force=0.0):
-    return StepState(lateral, depth, force, delta, np.zeros(4), True)
+    return InsertStepState(lateral, depth, force, delta, np.zeros(4), True)
 
 
 def run(task, states):
@@ -24,7 +30,7 @@ def run(task, states):
 
 @pytest.fixture
 def task():
-    return InsertRules(Randomisation(), RewardWeights(), 5e-4, 50.0)
+    return InsertRules(InsertRandomisation(), InsertRewardWeights(), 50.0)
 
 
 def test_hovering_earns_nothing(task, rng):
@@ -37,7 +43,7 @@ def test_hovering_earns_nothing(task, rng):
 
 
 def test_positioning_is_credited_while_stiff_only(task):
-    w = RewardWeights().positioning
+    w = InsertRewardWeights().positioning
     approach = [state(0.004 - 1e-3 * k, -0.01) for k in range(5)]
     assert run(task, approach)["positioning"] == pytest.approx(4 * w)
     assert run(task, [state(s.tip_lateral, s.depth, COMPLIANT) for s in approach])["positioning"] == 0.0
@@ -48,8 +54,8 @@ def test_positioning_is_credited_while_stiff_only(task):
 
 def test_free_shape_prices_each_free_step_away_from_the_star_shape_and_is_off_by_default(task):
     free = [state(0.002, -0.01, math.radians(d)) for d in (60.0, 60.0, 40.0, 20.0, 3.0)]
-    assert run(task, free)["free_shape"] == 0.0  # RewardWeights().free_shape is 0
-    rules = InsertRules(Randomisation(), RewardWeights(free_shape=0.4), 5e-4, 50.0)
+    assert run(task, free)["free_shape"] == 0.0  # InsertRewardWeights().free_shape is 0
+    rules = InsertRules(InsertRandomisation(), InsertRewardWeights(free_shape=0.4), 50.0)
     rules.start(-0.01, 0.002)
     parts = [rules.reward(s, False, False)[1]["free_shape"] for s in free[1:]]
     assert parts == pytest.approx([0.0, -0.2, -0.4, -0.4])  # star: free; 40 deg: half; 20 deg and below: all
@@ -62,7 +68,7 @@ def test_free_shape_prices_each_free_step_away_from_the_star_shape_and_is_off_by
 def test_insertion_is_a_depth_potential_to_the_success_depth(task):
     path = [state(0.0, d) for d in np.linspace(-0.05, SUCCESS_DEPTH + 0.005, 30)]
     assert run(task, path)["insertion"] == pytest.approx(
-        RewardWeights().insertion * (0.03 + SUCCESS_DEPTH) / SUCCESS_DEPTH
+        InsertRewardWeights().insertion * (0.03 + SUCCESS_DEPTH) / SUCCESS_DEPTH
     )
 
 
@@ -71,14 +77,14 @@ def test_force_penalty_above_the_free_force(task):
     _, terms = task.reward(state(0.0, 0.005, COMPLIANT, force=4.0), False, False)
     assert terms["force"] == 0.0
     _, terms = task.reward(state(0.0, 0.005, COMPLIANT, force=25.0), False, False)
-    assert terms["force"] == pytest.approx(-RewardWeights().force * 2.0)
+    assert terms["force"] == pytest.approx(-InsertRewardWeights().force * 2.0)
 
 
 def test_peak_term_sums_to_the_episode_peak_and_is_off_by_default(task):
     forces = [0.0, 3.0, 12.0, 8.0, 15.0, 15.0, 2.0, 9.0]
     path = [state(0.0, 0.005, COMPLIANT, force=f) for f in forces]
-    assert run(task, path)["peak"] == 0.0  # RewardWeights().peak is 0
-    rules = InsertRules(Randomisation(), RewardWeights(peak=2.0), 5e-4, 50.0)
+    assert run(task, path)["peak"] == 0.0  # InsertRewardWeights().peak is 0
+    rules = InsertRules(InsertRandomisation(), InsertRewardWeights(peak=2.0), 50.0)
     parts = []
     rules.start(0.005, 0.0)
     for s in path[1:]:
@@ -88,3 +94,23 @@ def test_peak_term_sums_to_the_episode_peak_and_is_off_by_default(task):
     assert parts[3] == pytest.approx(-2.0 * 0.3) and parts[4:] == [0.0, 0.0, 0.0]  # a new peak, then no more
     rules.start(0.005, 0.0)  # a new episode starts from no peak
     assert rules.reward(path[2], False, False)[1]["peak"] == pytest.approx(-2.0 * 0.7)
+
+
+def test_the_old_names_of_inserts_settings_still_work_for_a_release_and_warn():
+    import pps_gym.envs
+    from pps_gym.envs.tasks import insert
+
+    with pytest.warns(DeprecationWarning, match="Randomisation is now InsertRandomisation"):
+        assert insert.Randomisation is insert.InsertRandomisation
+    with pytest.warns(DeprecationWarning, match="RewardWeights is now InsertRewardWeights"):
+        assert pps_gym.envs.RewardWeights is insert.InsertRewardWeights
+
+
+def test_a_difficulty_gives_rules_of_their_own_that_keep_the_episodes_potentials(task):
+    task.start(-0.01, 0.002)
+    easier = task.at_difficulty(InsertRandomisation().scaled(0.0), 0.002)
+    assert easier is not task and easier.success_depth == 0.002 and task.success_depth == SUCCESS_DEPTH
+    s = state(0.001, -0.005)
+    assert easier.reward(s, False, False) == task.reward(s, False, False)  # the same potentials before the step
+    deep = state(0.0001, 0.003)
+    assert easier.is_success(deep) and not task.is_success(deep)
