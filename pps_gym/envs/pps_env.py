@@ -135,9 +135,42 @@ def _info_and_arguments(cls: type[PPSTaskEnv]) -> list[str]:
     return [*_with_heading("Info", _info_section(cls)), "", *_with_heading("Arguments", _arguments_section(cls))]
 
 
+#: the action space every task env shares (the robot's), in words
+ACTION_SPACE = (
+    '``Box(-1, 1, (4,), float32)``. ``control_mode="actuator"`` (default): actions 0-2 move the three actuator '
+    'targets by up to ``ACTUATOR_SPEED`` = 0.02 m/s; ``control_mode="pose"``: they move the commanded (z, psi, '
+    "theta) by up to 0.02 m/s, 0.1 rad/s, 0.1 rad/s through the core's inverse kinematics. Action 3 drives the "
+    'shape within [2, 90] deg at up to 2 rad/s (ignored with ``fixed_shape``): ``shape_action="rate"`` (default) '
+    'moves the shape target by up to 2 rad/s; ``shape_action="target"`` names the shape to reach (-1 -> 2 deg, '
+    "+1 -> 90 deg), as variable-impedance policies output their gains (VICES): a change of the policy's mean "
+    "shows in the shape within a few steps instead of being integrated. Values outside [-1, 1] are clipped; NaN, "
+    "inf or a wrong shape raise ValueError."
+)
+#: how every task env renders
+RENDERING = (
+    '``render_mode="rgb_array"``: ``render()`` returns the frame (headless, PyBullet\'s TinyRenderer). '
+    '``render_mode="human"``: PyBullet\'s GUI, paced to ``render_fps`` = 25 (one frame per 40 ms step, real '
+    "time); it needs a display (a ``RuntimeError`` names what is missing, before PyBullet is touched)."
+)
+
+
+def _action_space(cls: type[PPSTaskEnv]) -> list[str]:
+    return _with_heading("Action Space", [ACTION_SPACE])
+
+
+def _rendering(cls: type[PPSTaskEnv]) -> list[str]:
+    return _with_heading("Rendering", [RENDERING])
+
+
 #: an env docstring's generated sections: the line that stands for them, and what writes them from the facts
-#: they list (the reward weights' fields, the task's info keys, the arguments' docs)
-GENERATED_SECTIONS = {"@rewards@": _rewards, "@info_and_arguments@": _info_and_arguments}
+#: they list (the robot's action space and rendering, the reward weights' fields, the task's info keys, the
+#: arguments' docs)
+GENERATED_SECTIONS = {
+    "@action_space@": _action_space,
+    "@rewards@": _rewards,
+    "@info_and_arguments@": _info_and_arguments,
+    "@rendering@": _rendering,
+}
 
 
 class PPSTaskEnv(RobotTaskEnv, EzPickle):

@@ -330,10 +330,7 @@ class PPSFlushEnv(PPSTaskEnv):
     (about 49 N per degree of misfit at 60 deg, at the pad's 40 mm half width) before it turns; near the singular
     shape the pad turns about G under a small moment and lies flat under the target force.
 
-    Action Space
-    ------------
-    As PPS-Insert-v0: ``Box(-1, 1, (4,), float32)``, actuator rates (or pose rates with
-    ``control_mode="pose"``) and the shape rate (or target, ``shape_action="target"``).
+    @action_space@
 
     Observation Space
     -----------------
@@ -355,6 +352,8 @@ class PPSFlushEnv(PPSTaskEnv):
     (150 steps of 40 ms = 6 s).
 
     @info_and_arguments@
+
+    @rendering@
 
     Version History
     ---------------

@@ -332,17 +332,7 @@ class PPSInsertEnv(PPSTaskEnv):
     compliance G, placed at the peg tip by the choice gamma = 60 deg, so the peg can straighten in the
     hole with little force. A good policy positions stiffly and inserts compliantly.
 
-    Action Space
-    ------------
-    ``Box(-1, 1, (4,), float32)``. ``control_mode="actuator"`` (default): actions 0-2 move the three
-    actuator targets by up to ``ACTUATOR_SPEED`` = 0.02 m/s; ``control_mode="pose"``: they move the
-    commanded (z, psi, theta) by up to 0.02 m/s, 0.1 rad/s, 0.1 rad/s through the core's inverse
-    kinematics. Action 3 drives the shape within [2, 90] deg at up to 2 rad/s (ignored with
-    ``fixed_shape``): ``shape_action="rate"`` (default) moves the shape target by up to 2 rad/s;
-    ``shape_action="target"`` names the shape to reach (-1 -> 2 deg, +1 -> 90 deg), as variable-impedance
-    policies output their gains (VICES): a change of the policy's mean shows in the shape within a few
-    steps instead of being integrated. Values outside [-1, 1] are clipped; NaN, inf or a wrong shape raise
-    ValueError.
+    @action_space@
 
     Observation Space
     -----------------
@@ -376,11 +366,7 @@ class PPSInsertEnv(PPSTaskEnv):
 
     @info_and_arguments@
 
-    Rendering
-    ---------
-    ``render_mode="rgb_array"``: ``render()`` returns the frame (headless, PyBullet's TinyRenderer).
-    ``render_mode="human"``: PyBullet's GUI, paced to ``render_fps`` = 25 (one frame per 40 ms step, real
-    time); it needs a display (a ``RuntimeError`` names what is missing, before PyBullet is touched).
+    @rendering@
 
     Version History
     ---------------

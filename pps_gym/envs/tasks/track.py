@@ -313,10 +313,7 @@ class PPSTrackEnv(PPSTaskEnv):
     singular shape the same loads turn the tool about the remote centre of compliance, so its axis
     strays: the error counts the tool's tip and its base (the MP centre), so a tilted tool is an error.
 
-    Action Space
-    ------------
-    As PPS-Insert-v0: ``Box(-1, 1, (4,), float32)``, actuator rates (or pose rates with
-    ``control_mode="pose"``) and the shape rate (or target, ``shape_action="target"``).
+    @action_space@
 
     Observation Space
     -----------------
@@ -340,6 +337,8 @@ class PPSTrackEnv(PPSTaskEnv):
     backstop.
 
     @info_and_arguments@
+
+    @rendering@
 
     Version History
     ---------------
