@@ -154,6 +154,15 @@ RENDERING = (
 )
 
 
+def _observation_space(cls: type[PPSTaskEnv]) -> list[str]:
+    layout = cls.task_class.layout()
+    intro = (
+        f"``Box(float32, ({layout.size},))`` with finite bounds; entries are clipped to them. Its entries, in order:"
+    )
+    rows = [f"- ``{layout[name].name}`` ({layout[name].size}): {rst_text(layout[name].unit)}" for name in layout]
+    return _with_heading("Observation Space", [intro, "", *rows])
+
+
 def _action_space(cls: type[PPSTaskEnv]) -> list[str]:
     return _with_heading("Action Space", [ACTION_SPACE])
 
@@ -163,10 +172,11 @@ def _rendering(cls: type[PPSTaskEnv]) -> list[str]:
 
 
 #: an env docstring's generated sections: the line that stands for them, and what writes them from the facts
-#: they list (the robot's action space and rendering, the reward weights' fields, the task's info keys, the
-#: arguments' docs)
+#: they list (the robot's action space and rendering, the task's observation layout, the reward weights'
+#: fields, the task's info keys, the arguments' docs)
 GENERATED_SECTIONS = {
     "@action_space@": _action_space,
+    "@observation_space@": _observation_space,
     "@rewards@": _rewards,
     "@info_and_arguments@": _info_and_arguments,
     "@rendering@": _rendering,

@@ -23,7 +23,7 @@ ENV_IDS = sorted(pps_gym.ENVIRONMENTS)
 
 
 def test_every_registered_id_has_a_task_spec_and_a_training_config():
-    assert sorted(TASKS) == ENV_IDS
+    assert set(ENV_IDS) <= set(TASKS)  # the shipped ones (a test may have registered an example task too)
     for env_id in ENV_IDS:
         assert config_env_id(package_path("configs", task(env_id).default_config)) == env_id
     with pytest.raises(ValueError, match="env id must be one of"):

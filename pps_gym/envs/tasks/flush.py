@@ -332,10 +332,7 @@ class PPSFlushEnv(PPSTaskEnv):
 
     @action_space@
 
-    Observation Space
-    -----------------
-    ``Box(float32, (28,))`` with finite bounds; see ``FLUSH_OBS_LAYOUT``: the robot's entries of
-    PPS-Insert-v0 and the task's: the plate tilt estimate and the estimated gap.
+    @observation_space@
 
     @rewards@
 

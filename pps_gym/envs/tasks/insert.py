@@ -9,7 +9,6 @@ here).
 from __future__ import annotations
 
 import math
-import warnings
 from typing import Any, ClassVar
 
 import numpy as np
@@ -23,8 +22,9 @@ from ..layout import ObsEntry, ObsLayout
 from ..pps_env import PPSTaskEnv
 from ..robot import Measurement, PPSRobot
 from ..thresholds import CONTACT_FORCE, FREE_SPACE_HEIGHT
-from .insert_rules import (
+from .insert_rules import (  # noqa: F401  (__getattr__: Insert's old names, for one release)
     CLEARANCE_RANGE,
+    DEPRECATED_NAMES,
     EASY_SUCCESS_DEPTH,
     SUCCESS_DEPTH,
     InsertRandomisation,
@@ -32,6 +32,7 @@ from .insert_rules import (
     InsertRules,
     InsertScenario,
     InsertStepState,
+    __getattr__,
 )
 
 Array = NDArray[np.float64]
@@ -334,17 +335,11 @@ class PPSInsertEnv(PPSTaskEnv):
 
     @action_space@
 
-    Observation Space
-    -----------------
-    ``Box(float32, (33,))`` with finite bounds; entries are clipped to them. See ``OBS_LAYOUT``:
-    actuator positions and velocities, delta, tared and filtered F/T at the peg (MP frame), the MP pose
-    estimated by the core's forward kinematics from the measured inputs and delta, the hole pose as
-    estimated with noise (default 1 mm, 0.5 deg), the estimated tip-to-hole vector, log10 of the core's
-    compliance at the estimated tip (lateral x and rotation about y), and the previous action. With
-    ``critic_observation=True`` the observation is ``Box(float32, (50,))``: ``CRITIC_OBS_LAYOUT``, the 33
-    entries followed by ``CRITIC_ENTRIES``, simulator state for an asymmetric critic (true tip offset and
-    depth, the estimate's errors, friction, clearance, true and peak contact force, disturbance, time);
-    a policy must read the first 33 only (``pps_agents.ppo.asymmetric``).
+    @observation_space@
+
+    With ``critic_observation=True`` the observation is ``CRITIC_OBS_LAYOUT``: these entries followed by
+    ``CRITIC_ENTRIES``, simulator state for an asymmetric critic; a policy must read the first ones only
+    (``pps_agents.ppo.asymmetric``).
 
     @rewards@
 
@@ -428,20 +423,3 @@ class PPSInsertEnv(PPSTaskEnv):
     POLICY_INTERFACE = (*PPSTaskEnv.POLICY_INTERFACE, "critic_observation")
     PRIVILEGED = ("critic_observation",)
     task: InsertTask
-
-
-#: the names this module's classes had before they were prefixed like the other tasks', kept for one release
-DEPRECATED_NAMES = {
-    "Randomisation": "InsertRandomisation",
-    "RewardWeights": "InsertRewardWeights",
-    "Scenario": "InsertScenario",
-    "StepState": "InsertStepState",
-}
-
-
-def __getattr__(name: str) -> Any:
-    if name in DEPRECATED_NAMES:
-        new = DEPRECATED_NAMES[name]
-        warnings.warn(f"{name} is now {new}; the old name goes in the next release", DeprecationWarning, stacklevel=2)
-        return globals()[new]
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

@@ -9,7 +9,9 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import warnings
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -20,6 +22,7 @@ from ..thresholds import COMPLIANT_SHAPE_DEG, CONTACT_FORCE, STAR_SHAPE_DEG
 
 __all__ = [
     "APPROACH_DEPTH",
+    "DEPRECATED_NAMES",
     "CLEARANCE_RANGE",
     "EASY_SUCCESS_DEPTH",
     "LATERAL_CAP",
@@ -294,3 +297,20 @@ class InsertRules:
         self._prev_lateral = s.tip_lateral
         self._prev_peak = peak
         return float(sum(terms.values())), terms
+
+
+#: the names this module's classes had before they were prefixed like the other tasks', kept for one release
+DEPRECATED_NAMES = {
+    "Randomisation": "InsertRandomisation",
+    "RewardWeights": "InsertRewardWeights",
+    "Scenario": "InsertScenario",
+    "StepState": "InsertStepState",
+}
+
+
+def __getattr__(name: str) -> Any:
+    if name in DEPRECATED_NAMES:
+        new = DEPRECATED_NAMES[name]
+        warnings.warn(f"{name} is now {new}; the old name goes in the next release", DeprecationWarning, stacklevel=2)
+        return globals()[new]
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

@@ -315,11 +315,7 @@ class PPSTrackEnv(PPSTaskEnv):
 
     @action_space@
 
-    Observation Space
-    -----------------
-    ``Box(float32, (35,))`` with finite bounds; see ``TRACK_OBS_LAYOUT``: the robot's entries of
-    PPS-Insert-v0 (actuators, delta, F/T, estimated MP pose, compliance, previous action) and the task's:
-    the target MP pose (z, psi, theta), its rate, the target minus the estimated pose, and the path phase.
+    @observation_space@
 
     @rewards@
 
