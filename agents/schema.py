@@ -183,8 +183,10 @@ def _signature(function: Callable[..., Any]) -> inspect.Signature:
         return inspect.signature(function)
 
 
-def keyword_parameters(target: Callable[..., Any]) -> dict[str, inspect.Parameter]:
-    """The keyword parameters ``target`` takes, a class's ``**kwargs`` followed up its bases' ``__init__``."""
+@functools.cache
+def keyword_parameters(target: Callable[..., Any]) -> Mapping[str, inspect.Parameter]:
+    """The keyword parameters ``target`` takes, a class's ``**kwargs`` followed up its bases' ``__init__``
+    (read once per target: every config built checks its sections against them)."""
     owners = [c for c in target.__mro__ if "__init__" in vars(c)] if isinstance(target, type) else [target]
     out: dict[str, inspect.Parameter] = {}
     for owner in owners:
@@ -194,7 +196,7 @@ def keyword_parameters(target: Callable[..., Any]) -> dict[str, inspect.Paramete
                 out.setdefault(name, p)
         if not any(p.kind is p.VAR_KEYWORD for p in signature.parameters.values()):
             break
-    return out
+    return types.MappingProxyType(out)
 
 
 def _name(hint: Any) -> str:

@@ -6,12 +6,11 @@ from __future__ import annotations
 
 import importlib
 import inspect
-import sys
 from pathlib import Path
 from typing import Any
 
 import referencepage
-from sphinx.pycode import ModuleAnalyzer
+from referencepage import data_home
 
 #: section title -> the modules whose ``__all__`` it documents, in order; a name re-exported by a later
 #: module (``pps_gym.envs`` re-exports the task interface) is documented once, where it first appears
@@ -60,7 +59,7 @@ def _entries() -> list[tuple[str, list[tuple[str, str, Any]]]]:
                 obj = getattr(module, attr)
                 kind = _kind(obj)
                 # under the path the module reference documents it at, so that its cross-references resolve
-                home = (_data_home(attr, obj) or name) if kind == "data" else reference_homes.get(id(obj), name)
+                home = (data_home(attr, obj) or name) if kind == "data" else reference_homes.get(id(obj), name)
                 key = (home, attr) if kind == "data" else id(obj)  # small ints are one object
                 if key in seen:
                     continue
@@ -99,17 +98,6 @@ def write_page(folder: Path) -> Path:
     return path
 
 
-def _data_home(attr: str, obj: Any) -> str | None:
-    """The module of these packages whose ``#:`` doc comment documents the constant ``obj``, public as
-    ``attr``, where it is assigned; None where there is none."""
-    modules = [m for n, m in sorted(sys.modules.items()) if n.split(".")[0] in ("pps_gym", "pps_agents") and m]
-    for module in modules:
-        if getattr(module, attr, None) is obj and hasattr(module, "__file__"):
-            if ("", attr) in ModuleAnalyzer.for_module(module.__name__).find_attr_docs():
-                return module.__name__
-    return None
-
-
 def _public_members(cls: type) -> list[str]:
     """The public methods and properties ``cls`` itself defines."""
     return [
@@ -137,7 +125,7 @@ def undocumented() -> list[str]:
     for _, rows in _entries():
         for kind, dotted, obj in rows:
             if kind == "data":
-                if _data_home(dotted.rpartition(".")[2], obj) is None:
+                if data_home(dotted.rpartition(".")[2], obj) is None:
                     missing.append(dotted)
                 continue
             if not inspect.getdoc(obj):

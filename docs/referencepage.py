@@ -8,9 +8,12 @@ from __future__ import annotations
 import importlib
 import inspect
 import pkgutil
+import sys
 from pathlib import Path
 from types import ModuleType
 from typing import Any
+
+from sphinx.pycode import ModuleAnalyzer
 
 #: the packages documented
 PACKAGES = ("pps_gym", "pps_agents")
@@ -48,16 +51,21 @@ def _homes() -> dict[int, str]:
     return homes
 
 
-def _data_home(attr: str, obj: Any) -> str | None:
-    from apipage import _data_home as home
-
-    return home(attr, obj)
+def data_home(attr: str, obj: Any) -> str | None:
+    """The module of these packages whose ``#:`` doc comment documents the constant ``obj``, public as
+    ``attr``, where it is assigned; None where there is none."""
+    modules = [m for n, m in sorted(sys.modules.items()) if n.split(".")[0] in ("pps_gym", "pps_agents") and m]
+    for module in modules:
+        if getattr(module, attr, None) is obj and hasattr(module, "__file__"):
+            if ("", attr) in ModuleAnalyzer.for_module(module.__name__).find_attr_docs():
+                return module.__name__
+    return None
 
 
 def _documented_here(obj: Any, attr: str, module: ModuleType, homes: dict[int, str]) -> bool:
     """Whether ``module`` documents ``obj``: its home, or (a constant) the module of its ``#:`` doc comment."""
     if _is_data(obj):
-        return _data_home(attr, obj) == module.__name__
+        return data_home(attr, obj) == module.__name__
     return homes[id(obj)] == module.__name__
 
 
@@ -122,6 +130,6 @@ def undocumented() -> list[str]:
     for module in public_modules():
         for attr in module.__all__:
             obj = getattr(module, attr)
-            if (_is_data(obj) and _data_home(attr, obj) is None) or (not _is_data(obj) and not inspect.getdoc(obj)):
+            if (_is_data(obj) and data_home(attr, obj) is None) or (not _is_data(obj) and not inspect.getdoc(obj)):
                 missing.append(f"{module.__name__}.{attr}")
     return missing

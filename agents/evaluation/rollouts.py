@@ -183,7 +183,8 @@ def evaluate(
     bar with an ETA. Each policy is named once (a spec: a scripted policy's name, ``pretrained``, a run folder,
     ``RUN@STEPS``, with ``:stochastic``) and looked up once, here, before any worker starts."""
     seeds = list(range(seed, seed + episodes))
-    policies = [resolve_policy(spec, task(env_id).policies) for spec in specs]
+    scripted = task(env_id).policies
+    policies = [resolve_policy(spec, scripted) for spec in specs]
     jobs = _jobs(policies, seeds, dict(env_kwargs or {}), keep_traces, env_id)
     if workers > 1 and not can_start_workers("pps_agents.evaluate"):
         workers = 1

@@ -8,6 +8,7 @@ import json
 from pathlib import Path
 
 import pytest
+import yaml
 from pps_agents.ppo.config import TrainConfig
 from pps_agents.ppo.recipe import load_recipe
 from pps_agents.runs import read_run_config
@@ -17,7 +18,7 @@ EXPECTED = json.loads((Path(__file__).parent / "data" / "committed_configs.json"
 
 
 def _loaded(path: Path) -> dict:
-    if path.name == "config.yaml" and "seed" in path.read_text():  # a run's saved config
+    if "seed" in yaml.safe_load(path.read_text()):  # a run's saved config: its seed beside its env id
         env_id, section, _ = read_run_config(path)
         return {"staged": False, "stages": [{"name": "train", "config": TrainConfig.parse(section, env_id).as_dict()}]}
     recipe = load_recipe(path)
