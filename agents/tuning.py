@@ -17,11 +17,14 @@ __all__ = ["add_tune_arguments", "new_or_restored", "ray_session", "run_config"]
 
 @contextmanager
 def ray_session(address: str | None) -> Iterator[None]:
-    """Ray embedded on this machine, or connected to the cluster at ``address`` (default ``RAY_ADDRESS``)."""
+    """Ray embedded on this machine, or connected to the cluster at ``address`` (default ``RAY_ADDRESS``).
+
+    Embedded means a Ray instance of this run's own (``ray.init(address="local")``), even where a cluster
+    started with ``ray start`` runs on this machine: Ray's own default would join that cluster unasked."""
     ray = require("ray", "a Ray Tune run")
 
-    ray.init(address=address or os.environ.get("RAY_ADDRESS"), include_dashboard=False, log_to_driver=False,
-             ignore_reinit_error=True)  # fmt: skip
+    ray.init(address=address or os.environ.get("RAY_ADDRESS") or "local", include_dashboard=False,
+             log_to_driver=False, ignore_reinit_error=True)  # fmt: skip
     try:
         yield
     finally:

@@ -31,6 +31,7 @@ from typing import Any
 import numpy as np
 
 from pps_gym.envs.thresholds import CONTACT_FORCE, FREE_SPACE_HEIGHT
+from pps_gym.sim import HoleSpec
 
 __all__ = ["FuzzReport", "fuzz", "main"]
 
@@ -123,10 +124,7 @@ def independent_fault(env: Any, previous_position: np.ndarray | None) -> str:
     # In free space only: in or near the hole at delta = 2 deg a 6-10 N contact moved the tip 4-10 mm
     # from the rigid estimate (nonlinearly: the linear compliance predicted 4-8 mm), and the peg stays
     # deflected between contacts
-    free = (
-        depth < -FREE_SPACE_HEIGHT
-        and float(np.linalg.norm(sim.contact_wrench(unwrapped.task.hole_fixture))) < CONTACT_FORCE
-    )
+    free = depth < -FREE_SPACE_HEIGHT and float(np.linalg.norm(sim.contact_wrench(unwrapped.task.hole))) < CONTACT_FORCE
     if free:
         mismatch = float(np.linalg.norm(unwrapped.robot.tracker.tool_point() - tip))
         if mismatch > TIP_MISMATCH:
@@ -135,7 +133,7 @@ def independent_fault(env: Any, previous_position: np.ndarray | None) -> str:
         speed = float(np.linalg.norm(pose[:3] - previous_position)) / unwrapped.dt
         if speed > MAX_MP_SPEED:
             return f"MP speed {speed:.2f} m/s"
-    spec = unwrapped.task.hole_spec
+    spec = HoleSpec(clearance=unwrapped.task.hole_clearance)  # the episode's hole, as the task built it
     if depth > spec.depth + WALL_MARGIN:
         return f"peg tip {depth * 1e3:.1f} mm below the hole top: through the floor"
     bore = (unwrapped.robot.tool.width + spec.clearance) / 2 * np.sqrt(2.0)  # half-diagonal of the bore

@@ -15,6 +15,8 @@ gives it a short budget through the same command::
     setup: "commands"                       # run first, for what another page made
     teardown: "commands"                    # run after the block, whether it passed or not
     run-by: tests/x.py::test_y              # a test of its own runs the block (a cluster, with its checks)
+    lines-run-by: {pps-sweep configs/sweeps/tiny.yaml: docs/sweeps.md}   # lines that another page's blocks
+                                            # run as written, or a test of its own (path::name), run once there
     -->
 
 The budgets of a page's markers apply to all of its blocks (a wrapped command is wrapped for the page).
@@ -48,7 +50,7 @@ BUDGETS = {
     "$DEMONSTRATIONS": "--set pretrain.episodes=2 --set pretrain.epochs=1",
     "$EVALUATION": "--episodes 2 --workers 1 --no-progress",
 }
-MARKER_KEYS = {"append", "replace", "skip-lines", "env", "setup", "teardown", "run-by"}
+MARKER_KEYS = {"append", "replace", "skip-lines", "env", "setup", "teardown", "run-by", "lines-run-by"}
 #: the only lines no test runs, and why: every other line of every block runs
 SKIPPED = {"make test": "the test command itself, which runs this test"}
 TIMEOUT = 900  # s per block: a block with a budget takes well under a minute
@@ -110,11 +112,31 @@ def _run(code: str, lang: str, cwd: Path, env: dict[str, str], index: int) -> No
     assert done.returncode == 0, f"block {index}:\n{code}\n{done.stdout[-2000:]}\n{done.stderr[-4000:]}"
 
 
-def _lines_run(code: str, skip: dict[str, str]) -> str:
-    """``code`` without the lines that start with a key of ``skip``; each key must be a known skip."""
+def _lines_run(code: str, skip: dict[str, str], run_by: dict[str, str]) -> str:
+    """``code`` without the lines that start with a key of ``skip`` (each a known skip) or of ``run_by``
+    (each run where its value says: :func:`_run_there`)."""
     assert set(skip) <= set(SKIPPED), f"lines skipped without a reason the test knows: {set(skip) - set(SKIPPED)}"
-    kept = [line for line in code.splitlines() if not any(line.startswith(k) for k in skip)]
+    for line, where in run_by.items():
+        assert any(k.startswith(line) for k in code.splitlines()), f"no line {line!r} in the block"
+        _run_there(line, where)
+    kept = [line for line in code.splitlines() if not any(line.startswith(k) for k in (*skip, *run_by))]
     return "\n".join(kept) + "\n"
+
+
+def _run_there(line: str, where: str) -> None:
+    """That the command ``line`` runs elsewhere: as written in a block of the page ``where`` (through the venv's
+    ``.venv/bin/`` or the PATH alike), which that page's test runs, or in the test ``where`` (path::name)."""
+    if "::" in where:
+        path, _, name = where.partition("::")
+        assert f"def {name}(" in (REPO / path).read_text(), f"no test {where}"
+        return
+    ran = [
+        text.removeprefix(".venv/bin/")
+        for _, code, marker in blocks(where)
+        if not marker.get("run-by") and not marker.get("replace")
+        for text in code.splitlines()
+    ]
+    assert any(text.startswith(line) for text in ran), f"{where} runs no line {line!r} as written"
 
 
 @pytest.mark.parametrize("page", PAGES_WITH_BLOCKS)
@@ -133,7 +155,7 @@ def test_every_block_of_the_page_runs_as_written(page, tmp_path):
         for old, new in (marker.get("replace") or {}).items():
             assert old in code, f"{page} block {index}: the marker replaces {old!r}, which the block lacks"
             code = code.replace(old, str(new))
-        code = _lines_run(code, marker.get("skip-lines") or {})
+        code = _lines_run(code, marker.get("skip-lines") or {}, marker.get("lines-run-by") or {})
         block_env = env | {k: str(v) for k, v in (marker.get("env") or {}).items()}
         if marker.get("setup"):
             _run(marker["setup"], "bash", root, block_env, index)

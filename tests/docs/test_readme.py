@@ -1,32 +1,17 @@
-"""The README as a newcomer reads it: short, its quickstart runs as written, its links lead to files, and it
-holds no dated entries and no word of the project's issue tracker."""
+"""The README as a newcomer reads it: short, its links lead to files, and it holds no dated entries and no word
+of the project's issue tracker (its blocks run in test_code_blocks.py)."""
 
 import re
-import subprocess
-import sys
 from pathlib import Path
 
 REPO = Path(__file__).resolve().parents[2]
 README = (REPO / "README.md").read_text()
 
 
-def _section(title: str) -> str:
-    start = README.index(f"\n## {title}\n")
-    end = README.find("\n## ", start + 1)
-    return README[start : end if end != -1 else None]
-
-
 def test_the_readme_is_short_and_starts_with_the_two_setup_commands():
     assert len(README.splitlines()) <= 250
     first_block = README.split("```bash\n", 1)[1].split("```", 1)[0].splitlines()
     assert [line.split()[:2] for line in first_block] == [["make", "demo"], ["make", "test"]]
-
-
-def test_the_quickstart_runs_as_written(tmp_path):
-    code = _section("Quickstart").split("```python\n", 1)[1].split("```", 1)[0]
-    done = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, capture_output=True, text=True, timeout=600)
-    assert done.returncode == 0, done.stderr[-3000:]
-    assert "| pretrained | 4 |" in done.stdout and "| switch | 4 |" in done.stdout
 
 
 def test_every_link_of_the_readme_leads_to_a_file():

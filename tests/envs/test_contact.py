@@ -119,7 +119,7 @@ def _wedge_case(threshold: float) -> tuple[bool, float]:
         start_episode(policy, obs, 3300)
         while True:
             obs, _, terminated, truncated, info = env.step(policy(obs))
-            for c in unwrapped.robot.sim.contacts(unwrapped.task.hole_fixture):
+            for c in unwrapped.robot.sim.contacts(unwrapped.task.hole):
                 if c.normal_force > 0.0:
                     apart = c.peg_position - c.position
                     drift = max(drift, float(np.linalg.norm(apart - (apart @ c.normal) * c.normal)))

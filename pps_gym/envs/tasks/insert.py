@@ -126,14 +126,15 @@ class InsertTask(Task):
             if c not in self.holes:
                 self.holes[c] = "hole" if not self.holes else f"hole_{len(self.holes)}"
                 sim.add_fixture(self.holes[c], FixtureSpec.of_hole(sim.tool_spec.width, HoleSpec(clearance=c)))
-        self._hole = "hole"  # this episode's
-        self._clearance = clearance  # this episode's, m
+        self.hole = "hole"  # this episode's fixture (one per clearance the env built)
+        self.hole_clearance = clearance  # m
         self.rand = self.full_rand = rand
         self.difficulty = 1.0
         self.rules = InsertRules(rand, weights, damage_force)
         self.scenario: InsertScenario | None = None
         # the episode's state, set again by reset and after every control step
-        self._hole_pos, self._hole_axis = np.zeros(3), np.array([0.0, 0.0, 1.0])  # the true hole frame
+        self._hole_pos = np.zeros(3)  # the true hole top, world frame, m
+        self.hole_axis = np.array([0.0, 0.0, 1.0])  # the true hole axis, world frame, pointing out of the hole
         self._hole_est_pos, self._hole_est_tilt = np.zeros(3), np.zeros(2)  # its estimate
         self._disturbance, self._next_disturbance = np.zeros(3), 0  # N, and the step of the next draw
         self._tip, self._peg_axis = np.zeros(3), np.array([0.0, 0.0, 1.0])
@@ -173,13 +174,14 @@ class InsertTask(Task):
             scenario = self.rules.sample(rng)
         self.scenario = scenario
         self._use_hole(self.clearance if scenario.clearance is None else scenario.clearance)
-        sim, hole = self.sim, self._hole
+        sim, hole = self.sim, self.hole
         top = sim.tool_tip()[0] + np.array([scenario.hole_offset[0], scenario.hole_offset[1], -scenario.start_height])
         sim.place_fixture(hole, top, (float(scenario.hole_tilt[0]), float(scenario.hole_tilt[1])))
         sim.set_friction(scenario.friction, hole)
         sim.refresh_contacts()
         self._hole_pos, hole_rot = sim.fixture_frame(hole)  # the fixture does not move during an episode
-        self._hole_axis = hole_rot[:, 2]
+        self.hole_axis = hole_rot[:, 2].copy()
+        self.hole_axis.flags.writeable = False  # read-only: the task's, not a caller's to change
         self._hole_est_pos = top + scenario.position_error
         self._hole_est_tilt = scenario.hole_tilt + scenario.angle_error
         self._disturbance = np.zeros(3)
@@ -198,30 +200,15 @@ class InsertTask(Task):
         if clearance not in self.holes:
             built = ", ".join(f"{c:g}" for c in self.holes)
             raise ValueError(f"scenario clearance must be one this env built ({built} m), got {clearance:g}")
-        self._hole = self.holes[clearance]
-        self._clearance = clearance
-
-    @property
-    def hole_spec(self) -> HoleSpec:
-        """The geometry of this episode's hole."""
-        return HoleSpec(clearance=self._clearance)
-
-    @property
-    def hole_fixture(self) -> str:
-        """The sim fixture name of this episode's hole (one per clearance the env built)."""
-        return self._hole
-
-    @property
-    def hole_axis(self) -> Array:
-        """The true hole axis (3,), a unit vector in the world frame pointing out of the hole (up)."""
-        return self._hole_axis.copy()
+        self.hole = self.holes[clearance]
+        self.hole_clearance = clearance
 
     def axis_offset(self, tip: Array) -> tuple[Array, float]:
         """True (offset (3,) of ``tip`` from the hole axis, perpendicular to it; depth below the hole top
         along the axis), m, in the world frame."""
         v = tip - self._hole_pos
-        along = float(v @ self._hole_axis)
-        return v - along * self._hole_axis, -along
+        along = float(v @ self.hole_axis)
+        return v - along * self.hole_axis, -along
 
     def hole_state(self, tip: Array) -> tuple[float, float]:
         """True (tip lateral distance to the hole axis, depth below the hole top along the axis), m."""
@@ -249,7 +236,7 @@ class InsertTask(Task):
     def after_physics(self) -> None:
         """Read the true contact force and tip after the control step."""
         self.steps += 1
-        self.force = float(np.linalg.norm(self.sim.contact_wrench(self._hole)))
+        self.force = float(np.linalg.norm(self.sim.contact_wrench(self.hole)))
         self.peak_force = max(self.peak_force, self.force)
         self._tip, self._peg_axis = self.sim.tool_tip()
         self.lateral, self.depth = self.hole_state(self._tip)
@@ -264,7 +251,7 @@ class InsertTask(Task):
             self.positioning_error = max(
                 math.dist(self._tip.tolist(), tip_cmd.tolist()), math.dist(top.tolist(), top_cmd.tolist())
             )
-        state = InsertStepState(self.lateral, self.depth, self.force, m.delta, action, health.ok, self._clearance)
+        state = InsertStepState(self.lateral, self.depth, self.force, m.delta, action, health.ok, self.hole_clearance)
         success = self.rules.is_success(state)
         failure = self.rules.is_failure(state)
         reward, terms = self.rules.reward(state, success, failure)
@@ -283,10 +270,8 @@ class InsertTask(Task):
         return {**entries, **self.critic_entries()} if self.critic_observation else entries
 
     def critic_entries(self) -> dict[str, Array]:
-        """The simulator's state that the policy cannot observe, for an asymmetric critic (Factory, IndustReal):
-        the true tip offset from the hole axis and depth (m), the hole estimate's errors (m, rad), friction,
-        the episode's clearance (m), the true and peak contact force (N; the peak prices the reward's
-        ``peak`` term), the free-space disturbance (N) and the time since the reset (s)."""
+        """``CRITIC_ENTRIES``: the simulator's state that the policy cannot observe, for an asymmetric critic
+        (Factory, IndustReal); the peak contact force prices the reward's ``peak`` term."""
         scenario = self.scenario
         assert scenario is not None, "critic_entries needs a scenario: call reset() first"
         offset, depth = self.axis_offset(self._tip)
@@ -296,7 +281,7 @@ class InsertTask(Task):
             "critic_hole_position_error": scenario.position_error,
             "critic_hole_tilt_error": scenario.angle_error,
             "critic_friction": np.array([scenario.friction]),
-            "critic_clearance": np.array([self._clearance]),
+            "critic_clearance": np.array([self.hole_clearance]),
             "critic_contact_force": np.array([self.force]),
             "critic_peak_contact_force": np.array([self.peak_force]),
             "critic_disturbance": self._disturbance if self.in_free_space else np.zeros(3),
@@ -384,24 +369,14 @@ class PPSInsertEnv(PPSTaskEnv):
         if not isinstance(critic_observation, bool):
             raise ValueError(f"critic_observation must be True or False, got {critic_observation!r}")
         self.critic_observation = critic_observation
-        own = {"clearance": clearance, "randomisation": randomisation, "reward_weights": reward_weights}
-        super().__init__({**own, "damage_force": damage_force, "critic_observation": critic_observation}, **shared)
-        self.start(
-            InsertTask(
-                self.robot.sim,
-                self.randomisation,
-                self.reward_weights,
-                self.clearance,
-                self.damage_force,
-                self.critic_observation,
-            )
-        )
+        own = dict(clearance=clearance, randomisation=randomisation, reward_weights=reward_weights)
+        super().__init__(own | dict(damage_force=damage_force, critic_observation=critic_observation), **shared)
+        settings = (self.randomisation, self.reward_weights, self.clearance, self.damage_force, critic_observation)
+        self.start(InsertTask(self.robot.sim, *settings))
 
     def set_difficulty(self, difficulty: float) -> None:
-        """A curriculum's stage, in [0, 1]: the hole offsets, tilt, estimate noise and disturbances of
-        the following episodes are ``difficulty`` times the ``randomisation``'s, and the success depth
-        goes from 2 mm (at 0) to 15 mm (1, the default, is the task itself). Training uses it through
-        ``VecEnv.env_method``; evaluations keep 1."""
+        """A curriculum's stage, in [0, 1], from the next reset on (:meth:`InsertTask.set_difficulty`; 1, the
+        default, is the task itself). Training sets it through ``VecEnv.env_method``; evaluations keep 1."""
         self.task.set_difficulty(difficulty)
 
     @property

@@ -8,7 +8,6 @@ import math
 import os
 import secrets
 import shutil
-import signal
 import subprocess
 import sys
 import time
@@ -24,8 +23,7 @@ from pps_agents.design.study import DesignPoint, load_study
 
 from pps_gym.core import Design
 from pps_gym.sim import SimConfig
-
-from ..sweep.test_sweep import _free_port, _ray_already_running
+from tests.ray_cluster import cmdline, descendants, free_port, kill, raylets, stop_cluster
 
 REPO = Path(__file__).resolve().parents[3]
 TINY = REPO / "configs" / "design" / "tiny.yaml"
@@ -119,7 +117,7 @@ def test_pareto_front_hypervolume_and_rank_correlation():
 @pytest.fixture(scope="module")
 def tiny_study(tmp_path_factory):
     """The tiny study run as the design-study page runs a study, ``make design-study`` (the grid on embedded
-    Ray, then its search), into a folder of its own."""
+    Ray, the README's ``pps-design configs/design/tiny.yaml``, then its search), into a folder of its own."""
     out = tmp_path_factory.mktemp("design") / "out"
     done = subprocess.run(
         ["make", "-s", "design-study", f"STUDY={TINY}", f"DESIGN_OUT={out}"],
@@ -147,34 +145,9 @@ def test_make_design_study_runs_the_grid_then_the_search(tiny_study):
     assert "3 trials (tpe, seed 0)" in report
 
 
-def _raylets() -> set[int]:
-    return {int(p.parent.name) for p in Path("/proc").glob("[0-9]*/cmdline") if b"raylet" in _read(p).split(b"\0")[0]}
-
-
-def _read(path: Path) -> bytes:
-    try:
-        return path.read_bytes()
-    except OSError:
-        return b""
-
-
-def _descendants(pid: int) -> list[int]:
-    children: dict[int, list[int]] = {}
-    for stat in Path("/proc").glob("[0-9]*/stat"):
-        fields = _read(stat).rsplit(b")", 1)[-1].split()
-        if len(fields) > 2:
-            children.setdefault(int(fields[1]), []).append(int(stat.parent.name))
-    out, todo = [], [pid]
-    while todo:
-        p = todo.pop()
-        out.append(p)
-        todo += children.get(p, [])
-    return out
-
-
 def _running_trial(raylet: int) -> bool:
     """Whether a Tune trial (an ``ImplicitFunc`` actor) runs under the node of ``raylet``."""
-    return any(_read(Path(f"/proc/{pid}/cmdline")).startswith(b"ray::ImplicitFunc") for pid in _descendants(raylet))
+    return any(cmdline(pid).startswith(b"ray::ImplicitFunc") for pid in descendants(raylet))
 
 
 def _two_design_study(tmp_path: Path) -> Path:
@@ -187,12 +160,11 @@ def _two_design_study(tmp_path: Path) -> Path:
 
 
 def test_a_study_that_loses_a_node_finishes_on_the_head_with_every_design_once(tmp_path):
-    if _ray_already_running():  # `ray stop` ends every Ray process on the machine
-        pytest.skip("another Ray instance runs on this machine; this test's `ray stop` would end it")
     study_file = _two_design_study(tmp_path)
     study = load_study(study_file)
     ray = shutil.which("ray", path=str(Path(sys.executable).parent))
-    address = f"127.0.0.1:{_free_port()}"
+    port = free_port()
+    address = f"127.0.0.1:{port}"
     common = ["--num-cpus", "1", "--disable-usage-stats"]
     env = {**os.environ, "RAY_ADDRESS": "", "RAY_AUTH_TOKEN": secrets.token_hex(32)}
     env.pop("RAY_AUTH_TOKEN_PATH", None)
@@ -203,12 +175,12 @@ def test_a_study_that_loses_a_node_finishes_on_the_head_with_every_design_once(t
              "--include-dashboard", "false", *common],
             check=True, capture_output=True, env=env, timeout=120,
         )  # fmt: skip
-        head = _raylets()
+        head = raylets(port)
         subprocess.run(
             [ray, "start", "--address", address, "--node-ip-address", "127.0.0.1", *common],
             check=True, capture_output=True, env=env, timeout=120,
         )  # fmt: skip
-        (second,) = _raylets() - head
+        (second,) = raylets(port) - head
         study_run = subprocess.Popen(
             [str(Path(sys.executable).parent / "pps-design"), str(study_file), "--out", str(out), "--address", address],
             stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=env,
@@ -218,15 +190,11 @@ def test_a_study_that_loses_a_node_finishes_on_the_head_with_every_design_once(t
             time.sleep(0.1)
         assert _running_trial(second), "no trial reached the second node"
         kept = {p: p.stat().st_mtime_ns for p in (out / "designs").rglob("*.json")}  # rows written before the loss
-        for pid in reversed(_descendants(second)):  # the second machine is lost: its raylet and its workers
-            try:
-                os.kill(pid, signal.SIGKILL)
-            except ProcessLookupError:
-                pass
+        kill(list(reversed(descendants(second))))  # the second machine is lost: its raylet and its workers
         output, _ = study_run.communicate(timeout=600)
         assert study_run.returncode == 0, output[-3000:]
     finally:
-        subprocess.run([ray, "stop", "--force"], capture_output=True, env=env, timeout=120)
+        stop_cluster(port)
     rows = read_rows(out)
     assert len(rows) == study.n_designs  # no design lost, none twice (a design's row is its one file)
     for part in study.parts:

@@ -27,7 +27,7 @@ def test_the_insert_protocol_is_its_file():
         ({"max_delta_contact": "15"}, r"max_delta_contact must be a number in \[0, 90\], got '15'"),
         ({"max_env_steps": 0.5}, r"max_env_steps must be an integer >= 1"),
         ({"reference": "gentle"}, r"reference must be one of PPS-Insert-v0's scripted policies .*'gentle'"),
-        ({"env_id": "PPS-Track-v0", "reference": "stiff"}, r"reports the contact phase .*\['PPS-Insert-v0'\]"),
+        ({"env_id": "PPS-Track-v0", "reference": "stiff"}, r"reports the contact phase .*\['PPS-Insert-v0'[,\]]"),
         ({"extra": 1}, r"must have the keys \['env_id', 'reference'"),
     ],
 )

@@ -6,10 +6,8 @@ from __future__ import annotations
 import json
 import os
 import shutil
-import socket
 import subprocess
 import sys
-import time
 from dataclasses import replace
 from pathlib import Path
 
@@ -31,6 +29,7 @@ from pps_agents.sweep.report import collect, write_summary
 from pps_agents.tasks import task
 
 from tests.docs.test_code_blocks import blocks
+from tests.ray_cluster import free_port, stop_cluster
 
 REPO = Path(__file__).resolve().parents[3]
 TINY = REPO / "configs" / "sweeps" / "tiny.yaml"
@@ -81,11 +80,11 @@ def test_a_sweeps_robot_is_the_design_its_variants_train_on(tmp_path):
     assert trained_robot(trial_config(load_sweep(TINY), {}, {})) == {}  # the default robot
 
 
-def _test_sweep(tmp_path: Path) -> Path:
-    """configs/sweeps/tiny.yaml cut for the tests: 2048 steps a trial (evaluations at 1024 and 2048) and
-    final evaluations of 2 episodes."""
+def _test_sweep(tmp_path: Path, n_timesteps: int = 2048) -> Path:
+    """configs/sweeps/tiny.yaml cut for the tests: ``n_timesteps`` a trial (evaluations every 1024) and final
+    evaluations of 2 episodes."""
     data = yaml.safe_load(TINY.read_text())
-    data["n_timesteps"] = 2048
+    data["n_timesteps"] = n_timesteps
     data["evaluation"] = {"episodes": 2, "seed": 3_000_000}
     tmp_path.mkdir(parents=True, exist_ok=True)
     path = tmp_path / "sweep.yaml"
@@ -145,67 +144,35 @@ def test_embedded_sweep_retries_a_failed_trial_reports_resumes_and_summarises(tm
     assert kept_success == sorted(r.metrics["final_success"] for r in results)
 
 
-def always_fails(config, spec, out):
-    """A trial that crashes on every attempt."""
-    raise RuntimeError("injected failure")
-
-
-def stops_before_final(config, spec, out):
-    """A trial that ends after a training report without its final one, as an interrupted trial does."""
+def fails_or_stops_before_final(config, spec, out):
+    """Seed 0's trial crashes on every attempt; seed 1's ends after a training report without its final one,
+    as an interrupted trial does."""
     from ray import tune
 
+    if config["seed"] == 0:
+        raise RuntimeError("injected failure")
     tune.report({"phase": "training", "timesteps": 0})
 
 
-@pytest.mark.parametrize("trainable", [always_fails, stops_before_final])
-def test_a_sweep_with_unfinished_trials_does_not_evaluate_the_scripted_policies(tmp_path, trainable):
+def test_a_sweep_with_unfinished_trials_does_not_evaluate_the_scripted_policies(tmp_path):
     spec = replace(load_sweep(_test_sweep(tmp_path / "in")), max_failures=0)
     out = tmp_path / "out"
-    results = run_sweep(spec, out, trainable=trainable)
-    assert len(unfinished_trials(results)) == 2
+    results = run_sweep(spec, out, trainable=fails_or_stops_before_final)
+    assert len(unfinished_trials(results)) == 2  # the failed and the unfinished one
     assert not (out / "scripted_eval.csv").exists()
-
-
-def _free_port() -> int:
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
-
-
-def _ray_processes() -> bool:
-    for cmdline in Path("/proc").glob("[0-9]*/cmdline"):
-        try:
-            cmd = cmdline.read_bytes()
-        except OSError:
-            continue
-        if b"raylet" in cmd or b"gcs_server" in cmd:
-            return True
-    return False
-
-
-def _ray_already_running(wait: float = 20.0) -> bool:
-    """Whether a Ray instance (a raylet or GCS server) runs on this machine, so that ``ray stop`` would
-    kill it; waits up to ``wait`` s for the processes of an earlier test's ``ray.shutdown`` to exit."""
-    deadline = time.monotonic() + wait
-    while _ray_processes():
-        if time.monotonic() > deadline:
-            return True
-        time.sleep(0.5)
-    return False
 
 
 def test_sweep_on_a_two_node_cluster_on_loopback(tmp_path):
     """The docs' cluster block (docs/sweeps.md) as written, on loopback: a token, a head and a second node of one
     CPU each, and a 2-trial sweep with ``--address``, whose trials report from different nodes."""
-    if _ray_already_running():  # `ray stop` ends every Ray process on the machine, a user's sweep too
-        pytest.skip("another Ray instance runs on this machine; this test's `ray stop` would end it")
     (block,) = [code for _, code, _ in blocks("docs/sweeps.md") if "ray start --head" in code]
-    address = f"127.0.0.1:{_free_port()}"
+    port = free_port()
+    address = f"127.0.0.1:{port}"
     one_cpu = "--node-ip-address 127.0.0.1 --num-cpus 1 --disable-usage-stats"
     for old, new in (
         ("ray start --head --port 6379", f"ray start --head --port {address.split(':')[1]} --include-dashboard false"),
         ("HEAD_IP:6379", address),
-        ("configs/sweeps/seeds.yaml", str(_test_sweep(tmp_path))),
+        ("configs/sweeps/seeds.yaml", str(_test_sweep(tmp_path, n_timesteps=1024))),  # one evaluation a trial
         ("/shared/sweep_seeds", str(tmp_path / "out")),
     ):
         assert old in block
@@ -229,7 +196,7 @@ def test_sweep_on_a_two_node_cluster_on_loopback(tmp_path):
         assert len({f["node"] for f in finals}) == 2  # one CPU per node: the trials ran on both nodes
         assert (tmp_path / "out" / "summary.md").exists()
     finally:
-        subprocess.run(["ray", "stop", "--force"], capture_output=True, env=env, timeout=120)
+        stop_cluster(port)  # `ray stop` would end every Ray instance on the machine, another test's too
 
 
 @pytest.mark.parametrize(

@@ -236,13 +236,13 @@ def test_clearance_randomisation_draws_a_built_hole_per_episode():
         _, info = env.reset(seed=seed)
         clearance = info["scenario"].clearance
         drawn.add(clearance)
-        assert task.hole_spec.clearance == clearance and task._hole == task.holes[clearance]
+        assert task.hole_clearance == clearance and task.hole == task.holes[clearance]
         for c, name in task.holes.items():  # the episode's hole where the scenario puts it, the others parked
             z = sim.fixture_frame(name)[0][2]
             assert (z > 0.0) if c == clearance else (z == pytest.approx(-1.0))
     assert drawn == {2e-4, 3e-4}
     _, info = env.reset(seed=0, options={"scenario": {"clearance": 5e-4}})
-    assert task.hole_spec.clearance == 5e-4 and task._hole == "hole"
+    assert task.hole_clearance == 5e-4 and task.hole == "hole"
     with pytest.raises(ValueError, match=r"scenario clearance must be one this env built \(0.0005, 0.0002, 0.0003 m\)"):
         env.reset(options={"scenario": {"clearance": 4e-4}})
     with pytest.raises(ValueError, match="scenario clearance must be a number of metres, got 'tight'"):
@@ -271,17 +271,18 @@ def test_axis_offset_is_the_tips_perpendicular_offset_behind_the_info(env):
     unwrapped = env.unwrapped
     tip, _ = unwrapped.robot.sim.tool_tip()
     offset, depth = unwrapped.task.axis_offset(tip)
-    _, hole_rot = unwrapped.robot.sim.fixture_frame(unwrapped.task.hole_fixture)
+    _, hole_rot = unwrapped.robot.sim.fixture_frame(unwrapped.task.hole)
     assert abs(offset @ hole_rot[:, 2]) < 1e-12  # perpendicular to the hole axis
     assert np.linalg.norm(offset) == info["tip_lateral_error"] and depth == info["depth"]
 
 
-def test_hole_axis_is_the_fixtures_axis_out_of_the_hole_and_a_copy(env):
+def test_hole_axis_is_the_fixtures_axis_out_of_the_hole_and_read_only(env):
     env.reset(seed=31, options={"scenario": {"hole_tilt": [0.01, -0.02]}})
     task = env.unwrapped.task
-    _, hole_rot = env.unwrapped.robot.sim.fixture_frame(task.hole_fixture)
+    _, hole_rot = env.unwrapped.robot.sim.fixture_frame(task.hole)
     axis = task.hole_axis
     np.testing.assert_allclose(axis, hole_rot[:, 2], atol=1e-12)
     assert axis[2] > 0.99 and abs(axis[0]) > 1e-3  # up, and tilted as the scenario says
-    axis[:] = 0.0
+    with pytest.raises(ValueError, match="read-only"):
+        axis[:] = 0.0
     np.testing.assert_allclose(task.hole_axis, hole_rot[:, 2], atol=1e-12)
