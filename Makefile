@@ -12,7 +12,7 @@ $(STAMP): pyproject.toml
 	command -v Xvfb >/dev/null || (apt-get update -qq && apt-get install -y -qq xvfb >/dev/null)
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install --quiet torch==2.13.0
-	$(PY) -m pip install --quiet -e ".[sim,train,dev,zoo,sweep,data,docs,bench]"
+	$(PY) -m pip install --quiet -e ".[sim,mujoco,train,dev,zoo,sweep,data,docs,bench]"
 	touch $(STAMP)
 
 install: $(STAMP)

@@ -42,7 +42,7 @@ nitpick_ignore_regex = [
     (
         r"py:.*",
         r"(numpy|np|NDArray|ArrayLike|numpy\.typing|gymnasium|gym|spaces|torch|th|nn|stable_baselines3|"
-        r"sb3_contrib|rl_zoo3|ray|optuna|minari|pybullet|matplotlib|scipy|yaml|pandas|imageio)(\..*)?",
+        r"sb3_contrib|rl_zoo3|ray|optuna|minari|pybullet|mujoco|matplotlib|scipy|yaml|pandas|imageio)(\..*)?",
     ),
     (r"py:.*", r"(pathlib|collections\.abc|types|typing|argparse|concurrent\.futures|csv|io|os)\..*"),  # the stdlib's
     (r"py:class", r".*\.T"),  # a TypeVar

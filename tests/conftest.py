@@ -40,8 +40,14 @@ def _group(item: pytest.Item) -> str | None:
 
 def pytest_collection_modifyitems(config, items):
     """The longest tests first; the Ray tests in one pytest-xdist worker, and the tests that share a
-    module-scoped fixture in one (``--dist loadgroup``)."""
-    items.sort(key=_rank)  # stable: the others keep their order
+    module-scoped fixture in one (``--dist loadgroup``). A group keeps its collection order and moves as one,
+    at the rank of its longest test: a module-scoped fixture is torn down as soon as another module's test
+    runs, so its tests stay together."""
+    groups = {id(item): _group(item) or item.nodeid for item in items}
+    rank: dict[str, int] = {}
+    for item in items:
+        rank[groups[id(item)]] = min(rank.get(groups[id(item)], len(LONGEST_FIRST)), _rank(item))
+    items.sort(key=lambda item: rank[groups[id(item)]])  # stable: within a rank, the collection order
     for item in items:
         group = _group(item)
         if group:

@@ -19,7 +19,7 @@ from pps_gym.core.checks import check_range
 from pps_gym.core.rotations import euler_zyx
 from pps_gym.envs import EpisodeMetric, Measurement, ObsEntry, PPSRobot, PPSTaskEnv, StepResult, Task
 from pps_gym.envs.core import ROBOT_INFO_KEYS, reward_info_keys
-from pps_gym.sim import CellSim
+from pps_gym.sim import WorkCell
 
 Array = NDArray[np.float64]
 HOLD_STEPS = 50  # control steps of an episode (2 s)
@@ -45,7 +45,7 @@ class HoldPoseTask(Task):
     info_keys = INFO_KEYS
     episode_metrics = (EpisodeMetric("rms_tool_error", "RMS tool error (mm)", 1e3),)
 
-    def __init__(self, sim: CellSim, load_force: float, success_error: float) -> None:
+    def __init__(self, sim: WorkCell, load_force: float, success_error: float) -> None:
         super().__init__(sim)  # nothing to add to the cell: the load is the task's only scene
         self.load_force, self.success_error = load_force, success_error
         pose = np.asarray(complete_pose(sim.design, *sim.home_pose[2:5]))  # where the rigid model holds the MP

@@ -1,8 +1,8 @@
 """PPS-Press-v0, an example of a contact task of one's own: press the tool's tip onto a pad and hold a force.
 
 A contact task is a :class:`~pps_gym.envs.Task` with a fixture (:class:`~pps_gym.sim.FixtureSpec`, added with
-:meth:`~pps_gym.sim.CellSim.add_fixture`, placed per episode with :meth:`~pps_gym.sim.CellSim.place_fixture`),
-which reads the pad's force on the tool (:meth:`~pps_gym.sim.CellSim.contact_wrench`) after every control
+:meth:`~pps_gym.sim.WorkCell.add_fixture`, placed per episode with :meth:`~pps_gym.sim.WorkCell.place_fixture`),
+which reads the pad's force on the tool (:meth:`~pps_gym.sim.WorkCell.contact_wrench`) after every control
 step. Its env takes ``damage_force`` and its info carries ``contact_force`` and ``peak_contact_force``: what
 pps-eval's contact report reads (:class:`pps_agents.tasks.ContactReport`). ``press_policies.py`` beside it
 adds the scripted policies.
@@ -21,7 +21,7 @@ from pps_gym.core.checks import check_range
 from pps_gym.envs import EpisodeMetric, Measurement, ObsEntry, PPSRobot, PPSTaskEnv, StepResult, Task
 from pps_gym.envs.core import ROBOT_INFO_KEYS, reward_info_keys
 from pps_gym.envs.thresholds import CONTACT_FORCE, FREE_SPACE_HEIGHT
-from pps_gym.sim import CellSim, FixtureSpec
+from pps_gym.sim import FixtureSpec, WorkCell
 
 Array = NDArray[np.float64]
 #: the pad: 60 mm square and 10 mm thick, its top face at z = 0 of its frame, on a pedestal
@@ -55,7 +55,7 @@ class PressTask(Task):
         EpisodeMetric("rms_force_error", "RMS force error (N)"),
     )
 
-    def __init__(self, sim: CellSim, target_force: float, damage_force: float) -> None:
+    def __init__(self, sim: WorkCell, target_force: float, damage_force: float) -> None:
         super().__init__(sim)
         sim.add_fixture("pad", PAD)
         self.target_force, self.damage_force = target_force, damage_force

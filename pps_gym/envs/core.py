@@ -3,7 +3,7 @@ delegating (panda-gym's ``RobotTaskEnv``; dm_control's narrow ``Task`` with the 
 
 The robot (actuation and sensing, :class:`~pps_gym.envs.robot.PPSRobot`) and the task (:class:`Task`: its
 fixtures, scenarios, disturbances, reward, ends and info) share the robot's
-:class:`~pps_gym.sim.CellSim`. The observation is the concatenation, in the order of the task's
+:class:`~pps_gym.sim.WorkCell`. The observation is the concatenation, in the order of the task's
 :class:`~pps_gym.envs.layout.ObsLayout`, of named entries that the robot and the task provide.
 """
 
@@ -21,7 +21,7 @@ import numpy as np
 from gymnasium import spaces
 from numpy.typing import ArrayLike, NDArray
 
-from ..sim import Camera, CellSim, ToolSpec
+from ..sim import Camera, ToolSpec, WorkCell
 from .layout import ObsEntry, ObsLayout
 from .robot import CONTROL_PERIOD, HEAD_ENTRIES, TAIL_ENTRIES, Health, Measurement, PPSRobot
 
@@ -87,10 +87,10 @@ def robot_info(m: Measurement, health: Health, terms: dict[str, float]) -> dict[
 
 
 class Task(ABC):
-    """A task on the shared :class:`~pps_gym.sim.CellSim`: what it adds to the cell, its episodes and how
+    """A task on the shared :class:`~pps_gym.sim.WorkCell`: what it adds to the cell, its episodes and how
     it scores them. The env calls, per episode and per step:
 
-    - ``__init__(sim, ...)`` once: the task adds its fixtures to ``sim`` (:meth:`~pps_gym.sim.CellSim.add_fixture`);
+    - ``__init__(sim, ...)`` once: the task adds its fixtures to ``sim`` (:meth:`~pps_gym.sim.WorkCell.add_fixture`);
     - :meth:`reset` after the robot went home: draw (or take from ``options["scenario"]``) the episode's
       scenario from the env's ``rng`` and place the fixtures;
     - :meth:`before_physics` before each control step: apply the task's disturbances;
@@ -113,7 +113,7 @@ class Task(ABC):
     info_keys: ClassVar[Mapping[str, str]]
     episode_metrics: ClassVar[tuple[EpisodeMetric, ...]] = ()
 
-    def __init__(self, sim: CellSim) -> None:
+    def __init__(self, sim: WorkCell) -> None:
         self.sim = sim
         #: the episode's scenario (set by :meth:`reset`; the reset info's ``scenario``)
         self.scenario: Any = None

@@ -18,7 +18,7 @@ from gymnasium.utils import EzPickle
 
 from ..core import Design
 from ..core.checks import check_range
-from ..sim import Camera, SimConfig, ToolSpec
+from ..sim import ENGINES, Camera, SimConfig, ToolSpec
 from .config import from_mapping, rst_text, setting_lines, values_in_range
 from .core import RobotTaskEnv, Task
 from .robot import SHAPE_ACTIONS, SHAPE_RANGE, PPSRobot
@@ -98,6 +98,7 @@ SHARED_ARGUMENTS: dict[str, str] = {
     "start_shapes": "1 to 32 shapes, rad in [2, 90] deg, or None: the shapes an episode may start at (a training "
     "device, left out of evaluations; needs fixed_shape None)",
     "tool_length": "m in [0.03, 0.3], or None: the task's tool (e.g. the tip at another design's centre of compliance)",
+    "engine": '"pybullet" (the default) or "mujoco": the physics engine the cell is simulated in',
 }
 
 
@@ -242,6 +243,7 @@ class PPSTaskEnv(RobotTaskEnv, EzPickle):
         shape_action: str = "rate",
         start_shapes: tuple[float, ...] | None = None,
         tool_length: float | None = None,
+        engine: str = "pybullet",
     ) -> None:
         """Validate the shared arguments and build the robot; ``own`` holds the subclass's arguments as given
         (pickling rebuilds the env from them and these)."""
@@ -264,8 +266,12 @@ class PPSTaskEnv(RobotTaskEnv, EzPickle):
             shape_action=shape_action,
             start_shapes=start_shapes,
             tool_length=tool_length,
+            engine=engine,
         )
         self.design = _design(design)
+        if engine not in ENGINES:
+            raise ValueError(f"engine must be one of {sorted(ENGINES)}, got {engine!r}")
+        self.engine = engine
         if control_mode not in ("actuator", "pose"):
             raise ValueError(f"control_mode must be 'actuator' or 'pose', got {control_mode!r}")
         if shape_action not in SHAPE_ACTIONS:
@@ -296,6 +302,7 @@ class PPSTaskEnv(RobotTaskEnv, EzPickle):
             scenery=scenery,
             tool=self.tool,
             shape_action=shape_action,
+            engine=engine,
         )
 
     def __init_subclass__(cls, **kwargs: Any) -> None:

@@ -16,7 +16,7 @@ from numpy.typing import NDArray
 
 from ..core import Design, InfeasiblePoseError, inverse_position, sensed_shape
 from ..core.tracking import PoseTracker
-from ..sim import CellSim, SimConfig, StartState, ToolSpec
+from ..sim import SimConfig, StartState, ToolSpec, make_cell
 from .layout import ObsEntry
 
 __all__ = [
@@ -133,6 +133,7 @@ class PPSRobot:
         scenery: bool = True,
         tool: ToolSpec | None = None,
         shape_action: str = "rate",
+        engine: str = "pybullet",
     ) -> None:
         self.design = design
         self.control_mode = control_mode
@@ -141,7 +142,7 @@ class PPSRobot:
         self.tool = tool or ToolSpec()  # the tool under the MP, on the F/T sensor
         start = design if fixed_shape is None else design.with_shape(delta=fixed_shape)
         self.config = control_config(physics)
-        self.sim = CellSim(start, self.config, gui, tool=self.tool, scenery=scenery)
+        self.sim = make_cell(engine, start, self.config, gui, tool=self.tool, scenery=scenery)
         self.tool_offset = np.array([0.0, 0.0, -self.tool.length])  # the tip in the MP frame, m
         self.dt = self.sim.control_dt
         # The saved state is the settled home state, whose sensor reading is the bias; read it now:

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 
 import numpy as np
 import pybullet
@@ -14,7 +13,9 @@ from ..core.checks import check_finite, check_range
 from ..core.rotations import euler_from_matrix
 from .client import PyBullet
 from .config import SimConfig, ToolSpec
+from .engine import PhysicsHealth, StartState, guard
 from .mechanism import Joints, Mechanism, build_mechanism
+from .servo import Servo
 
 __all__ = ["PPSSim", "PhysicsHealth", "StartState"]
 
@@ -22,70 +23,6 @@ _POINT_UPDATE = 10  # physics steps between updates of an external force's world
 _UNCAPPED = 1e7  # N: the force cap of the constraint springs, far above any force they reach
 
 Array = NDArray[np.float64]
-
-
-@dataclass(frozen=True)
-class StartState:
-    """A saved start state of :class:`PPSSim` other than home: the home (z, psi, theta) at shape ``delta``
-    (rad), settled like home at the actuator inputs ``inputs`` (m, (3,)); ``index`` is its number for
-    :meth:`PPSSim.reset`."""
-
-    index: int
-    delta: float
-    inputs: Array
-
-
-@dataclass(frozen=True)
-class PhysicsHealth:
-    """The guard's verdict on the latest physics step (:meth:`PPSSim.health`).
-
-    ``ok`` is False at the first fault found, which ``reason`` names ('' when ok). The measured values:
-    ``finite`` (every joint state and the MP centre finite), ``closure_error`` (m, the largest gap of the
-    loop closures), ``max_constraint_force`` (N, the loop-closure constraints), ``max_spring_force`` (N, the
-    actuator and constraint springs), ``max_joint_speed`` (m/s or rad/s), ``at_limit`` (a joint within
-    ``SimConfig.limit_margin`` of a hard stop) and ``tilt`` (rad, the MP's tilt, against the spherical
-    joints' range).
-    """
-
-    ok: bool
-    reason: str
-    finite: bool
-    closure_error: float
-    max_constraint_force: float
-    max_spring_force: float
-    max_joint_speed: float
-    at_limit: bool
-    tilt: float
-
-
-class _Servo:
-    """The three actuators' position servos: each moves towards its target at no more than ``speed_limit``
-    (m/s) and lands on it exactly. Their positions and speeds are the anchors of the actuator springs."""
-
-    def __init__(self, speed_limit: float, dt: float) -> None:
-        self.step_limit = speed_limit * dt  # m per physics step
-        self.dt = dt
-        self.reset(np.zeros(3))
-
-    def reset(self, positions: Array) -> None:
-        """Stand still at ``positions`` (m), which are also the targets."""
-        self.positions = [float(v) for v in positions]
-        self.targets = list(self.positions)
-        self.speeds = [0.0, 0.0, 0.0]
-        self.moving = False
-
-    def set_targets(self, targets: list[float]) -> None:
-        self.targets = list(targets)
-        self.moving = self.targets != self.positions or any(self.speeds)
-
-    def advance(self) -> None:
-        """One physics step of motion; a servo that has arrived reports speed 0 (one step later)."""
-        limit = self.step_limit
-        for i, (q, target) in enumerate(zip(self.positions, self.targets, strict=True)):
-            move = min(max(target - q, -limit), limit)
-            self.positions[i] = target if abs(target - q) <= limit else q + move
-            self.speeds[i] = move / self.dt
-        self.moving = self.targets != self.positions or any(self.speeds)
 
 
 class PPSSim:
@@ -148,7 +85,7 @@ class PPSSim:
             self.home_pose = np.asarray(pose_delta0(design, *home), dtype=float)
         else:
             self.home_pose = np.asarray(complete_pose(design, *home), dtype=float)
-        self._servo = _Servo(self.config.actuator_speed_limit, self.config.dt)
+        self._servo = Servo(self.config.actuator_speed_limit, self.config.dt)
         #: what has been read of the current physics state (joint states, the MP frame), cleared whenever
         #: the state changes: the env's sensing, guard and task read the same state several times a step
         self._readings: dict[str, object] = {}
@@ -465,51 +402,7 @@ class PPSSim:
         loop_force = max(
             math.sqrt(sum(v * v for v in c.getConstraintState(cid))) for cid in m.loop_constraints.values()
         )
-        servo = self._servo.positions
-        spring_a = [a - b for a, b in zip(servo, q[:3], strict=True)]
-        spring_c = q[3:6]
-        spring = max(max(map(abs, spring_a)) * cfg.k_actuator, max(map(abs, spring_c)) * cfg.k_constraint)
-        lo, hi = cfg.actuator_range
-        margin = cfg.limit_margin
-        at_limit = any(v <= lo + margin or v >= hi - margin for v in servo)
-        if math.isfinite(self.design.passive_stroke):
-            at_limit |= any(abs(v) >= self.design.passive_stroke - margin for v in q[6:9])
-        tilt = math.acos(min(1.0, max(-1.0, rot[8])))
-        finite = all(map(math.isfinite, q)) and all(map(math.isfinite, qd)) and all(map(math.isfinite, centre))
-        speed = max(map(abs, qd)) if finite else math.inf
-        checks = [  # (fault, its message), the message formatted only for the fault reported
-            (not finite, lambda: "non-finite state"),
-            (
-                closure > cfg.max_closure_error,
-                lambda: f"loop-closure error {closure:.3g} m > {cfg.max_closure_error:g} m",
-            ),
-            (
-                loop_force > cfg.max_constraint_force,
-                lambda: f"loop constraint force {loop_force:.3g} N > {cfg.max_constraint_force:g} N",
-            ),
-            (spring > cfg.max_spring_force, lambda: f"spring force {spring:.3g} N > {cfg.max_spring_force:g} N"),
-            (speed > cfg.max_joint_speed, lambda: f"joint speed {speed:.3g} > {cfg.max_joint_speed:g}"),
-            (at_limit, lambda: f"a joint is within {margin:g} m of a hard stop (jammed)"),
-            (
-                tilt > cfg.spherical_range,
-                lambda: (
-                    f"MP tilt {math.degrees(tilt):.1f} deg beyond the spherical joint range "
-                    f"{math.degrees(cfg.spherical_range):.1f} deg (jammed)"
-                ),
-            ),
-        ]
-        reason = next((message() for bad, message in checks if bad), "")
-        return PhysicsHealth(
-            ok=reason == "",
-            reason=reason,
-            finite=finite,
-            closure_error=closure,
-            max_constraint_force=loop_force,
-            max_spring_force=spring,
-            max_joint_speed=speed,
-            at_limit=at_limit,
-            tilt=tilt,
-        )
+        return guard(cfg, self.design, self._servo.positions, q, qd, centre, rot, closure, loop_force)
 
     def close(self) -> None:
         """Disconnect the client; idempotent."""

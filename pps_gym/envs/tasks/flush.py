@@ -17,7 +17,7 @@ from numpy.typing import NDArray
 
 from ...core.checks import check_range
 from ...core.rotations import euler_zyx
-from ...sim import CellSim, FixtureSpec, ToolSpec
+from ...sim import FixtureSpec, ToolSpec, WorkCell
 from ..config import check_weights, from_mapping, pair, scenario_vector, setting
 from ..core import ROBOT_INFO_KEYS, EpisodeMetric, StepResult, Task, reward_info_keys
 from ..layout import ObsEntry
@@ -169,7 +169,7 @@ FLUSH_TOOL = ToolSpec(length=0.094, width=0.080, mass=0.08)
 
 
 class FlushTask(Task):
-    """Flush pressing onto a plate of uncertain tilt on the :class:`~pps_gym.sim.CellSim` shared with the robot."""
+    """Flush pressing onto a plate of uncertain tilt on the :class:`~pps_gym.sim.WorkCell` shared with the robot."""
 
     tool = FLUSH_TOOL
     entries = (
@@ -185,7 +185,7 @@ class FlushTask(Task):
     )
 
     def __init__(
-        self, sim: CellSim, rand: FlushRandomisation, weights: FlushRewardWeights, damage_force: float
+        self, sim: WorkCell, rand: FlushRandomisation, weights: FlushRewardWeights, damage_force: float
     ) -> None:
         super().__init__(sim)
         sim.add_fixture("plate", PLATE)

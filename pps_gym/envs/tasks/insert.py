@@ -15,7 +15,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ...core.checks import check_range
-from ...sim import CellSim, FixtureSpec, HoleSpec
+from ...sim import FixtureSpec, HoleSpec, WorkCell
 from ..config import from_mapping
 from ..core import ROBOT_INFO_KEYS, EpisodeMetric, StepResult, Task, reward_info_keys
 from ..layout import ObsEntry, ObsLayout
@@ -94,7 +94,7 @@ CRITIC_ENTRIES = (
 
 
 class InsertTask(Task):
-    """The peg-in-hole task on the :class:`~pps_gym.sim.CellSim` shared with the robot.
+    """The peg-in-hole task on the :class:`~pps_gym.sim.WorkCell` shared with the robot.
 
     ``reset`` draws (or takes) the scenario and places the fixture; ``before_physics`` applies the
     free-space disturbance; ``after_physics`` reads the true tip and contact force; ``evaluate`` scores
@@ -111,7 +111,7 @@ class InsertTask(Task):
 
     def __init__(
         self,
-        sim: CellSim,
+        sim: WorkCell,
         rand: InsertRandomisation,
         weights: InsertRewardWeights,
         clearance: float,

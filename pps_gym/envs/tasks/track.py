@@ -19,7 +19,7 @@ from numpy.typing import NDArray
 from ...core import Design, complete_pose
 from ...core.checks import check_range
 from ...core.rotations import euler_zyx
-from ...sim import CellSim
+from ...sim import WorkCell
 from ..config import check_weights, from_mapping, pair, scenario_vector, setting
 from ..core import ROBOT_INFO_KEYS, EpisodeMetric, StepResult, Task, reward_info_keys
 from ..layout import ObsEntry
@@ -158,7 +158,7 @@ TRACK_INFO_KEYS: dict[str, str] = {
 
 
 class TrackTask(Task):
-    """Pose tracking under side loads on the :class:`~pps_gym.sim.CellSim` shared with the robot."""
+    """Pose tracking under side loads on the :class:`~pps_gym.sim.WorkCell` shared with the robot."""
 
     entries = (
         ObsEntry("target_pose", 3, -1.0, 1.0, "m, rad: the path's MP pose now (z, psi, theta)"),
@@ -175,7 +175,7 @@ class TrackTask(Task):
 
     def __init__(
         self,
-        sim: CellSim,
+        sim: WorkCell,
         design: Design,
         rand: TrackRandomisation,
         weights: TrackRewardWeights,
