@@ -50,9 +50,11 @@ bench: $(STAMP)
 profile-train: $(STAMP)
 	$(PY) -m benchmarks.profile_train --out docs/benchmarks/profile_train.txt
 
-## validate: the PyBullet model against the analytic core, into docs/validation (about 1 min)
+## validate: the engine's model (ENGINE=pybullet, the default, or mujoco) against the analytic core, into
+## docs/validation (docs/validation/mujoco for MuJoCo; about 1 min)
+ENGINE ?= pybullet
 validate: $(STAMP)
-	$(PY) -m pps_gym.sim.validate --out docs/validation
+	$(PY) -m pps_gym.sim.validate --engine $(ENGINE) --out docs/validation$(if $(filter mujoco,$(ENGINE)),/mujoco)
 
 ## reproduce: the paper's figures and tables, into docs/reproduction.md, docs/figures and docs/data
 reproduce: $(STAMP)

@@ -14,7 +14,7 @@ from __future__ import annotations
 import math
 from abc import ABC, abstractmethod
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, TypeVar
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -29,6 +29,7 @@ if TYPE_CHECKING:
 __all__ = ["ENGINES", "WorkCell", "PhysicsHealth", "StartState", "guard", "make_cell"]
 
 Array = NDArray[np.float64]
+_Cell = TypeVar("_Cell", bound="WorkCell")
 
 #: engine name -> the module and class of its :class:`WorkCell`, imported when the engine is first used
 ENGINES: dict[str, str] = {"pybullet": "pps_gym.sim.cell:CellSim", "mujoco": "pps_gym.sim.mujoco.cell:MuJoCoCell"}
@@ -263,6 +264,12 @@ class WorkCell(ABC):
     @abstractmethod
     def close(self) -> None:
         """Release the engine; idempotent."""
+
+    def __enter__(self: _Cell) -> _Cell:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
 
 
 def make_cell(

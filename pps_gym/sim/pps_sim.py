@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from typing import TypeVar
 
 import numpy as np
 import pybullet
@@ -23,6 +24,7 @@ _POINT_UPDATE = 10  # physics steps between updates of an external force's world
 _UNCAPPED = 1e7  # N: the force cap of the constraint springs, far above any force they reach
 
 Array = NDArray[np.float64]
+_Sim = TypeVar("_Sim", bound="PPSSim")
 
 
 class PPSSim:
@@ -408,7 +410,7 @@ class PPSSim:
         """Disconnect the client; idempotent."""
         self._pb.close()
 
-    def __enter__(self) -> PPSSim:
+    def __enter__(self: _Sim) -> _Sim:
         return self
 
     def __exit__(self, *exc: object) -> None:

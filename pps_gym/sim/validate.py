@@ -1,4 +1,4 @@
-"""Validation of the PyBullet model against the analytic core; ``python -m pps_gym.sim.validate``.
+"""Validation of an engine's model against the analytic core; ``python -m pps_gym.sim.validate [--engine E]``.
 
 Each ``check_*`` function runs one experiment of the validation (pose, compliance, shape sweep, guard,
 determinism) and returns its raw
@@ -29,10 +29,15 @@ from ..core import (
 )
 from ..core.rotations import euler_zyx, small_rotation
 from .config import SimConfig
+from .engine import ENGINES
 from .pps_sim import PPSSim
 
 Array = np.ndarray
 SETTLE_STEPS = 1500
+ENGINE_NAMES = {"pybullet": "PyBullet", "mujoco": "MuJoCo"}
+#: the largest relative error of a compared compliance term each engine's model is held to: PyBullet's loops
+#: close by its solver's iterations (3.0 % off near the singular shapes), MuJoCo's by stiff equality constraints
+COMPLIANCE_TARGET = {"pybullet": 0.05, "mujoco": 0.01}
 
 
 def displacement(pose: Array, ref: Array, offset: Array | None = None) -> Array:
@@ -64,18 +69,31 @@ def gravity_wrench(design: Design, pose: Array, config: SimConfig) -> tuple[Arra
     return force, moment
 
 
-def _settle(sim: PPSSim, steps: int = SETTLE_STEPS) -> Array:
+def mechanism(
+    engine: str, design: Design, config: SimConfig | None = None, home: tuple[float, float, float] = (0.3, 0.0, 0.0)
+) -> Any:
+    """The bare mechanism of ``design`` (no tool, no settling) in ``engine``: what every experiment drives."""
+    if engine == "pybullet":
+        return PPSSim(design, config, home=home)
+    if engine == "mujoco":
+        from .mujoco.cell import MuJoCoCell
+
+        return MuJoCoCell(design, config, home=home, settle_steps=0, with_tool=False)
+    raise ValueError(f"engine must be one of {sorted(ENGINES)}, got {engine!r}")
+
+
+def _settle(sim: Any, steps: int = SETTLE_STEPS) -> Array:
     sim.step(steps)
     return sim.platform_pose()
 
 
-def check_pose(n: int = 50, seed: int = 0, gamma: float = math.pi / 2) -> dict[str, Any]:
+def check_pose(n: int = 50, seed: int = 0, gamma: float = math.pi / 2, engine: str = "pybullet") -> dict[str, Any]:
     """Experiment 1: settled pose vs ``forward_position`` without gravity, and vs model pose plus
     compliance times the weight with gravity, for ``n`` random inputs and shapes."""
     rng = np.random.default_rng(seed)
     base = Design(0.125, 0.125, math.pi / 3, gamma)
     out: dict[str, Any] = {"pos_err": [], "ang_err": [], "grav_err": [], "grav_disp": [], "deltas": []}
-    sims = {gz: PPSSim(base, SimConfig(gravity=gz)) for gz in (0.0, -9.81)}
+    sims = {gz: mechanism(engine, base, SimConfig(gravity=gz)) for gz in (0.0, -9.81)}
     try:
         for _ in range(n):
             delta = rng.uniform(math.radians(5), math.radians(90))
@@ -112,15 +130,19 @@ def check_compliance(
     gammas_deg: Sequence[float] = (90, 60),
     deltas_deg: Sequence[float] = (60, 30, 10, 5),
     below: float = 0.1,
-    target_disp: float = 2e-4,
+    target_disp: float = 2e-5,
+    engine: str = "pybullet",
 ) -> list[dict[str, Any]]:
     """Experiment 2: diagonal compliance from settled displacements under small forces and moments at
-    the MP centre and at a point ``below`` m under it, against ``cartesian_compliance``."""
+    the MP centre and at a point ``below`` m under it, against ``cartesian_compliance``. Each load is sized to
+    displace about ``target_disp`` (m or rad): the 6x6 model is linear, and near the singular shapes a larger
+    load moves the geometry it acts through (at gamma 60, delta 5 deg, the z term below the MP came out 3.3 %
+    above the model at 0.2 mm in both engines, 0.8 % at 0.05 mm and 0.2 % at 0.01 mm in MuJoCo's)."""
     rows = []
     for g in gammas_deg:
         for dd in deltas_deg:
             design = Design.from_degrees(0.125, 0.125, dd, g)
-            with PPSSim(design, SimConfig(gravity=0.0)) as sim:
+            with mechanism(engine, design, SimConfig(gravity=0.0)) as sim:
                 ref = _settle(sim, 10)
                 for label, offset in (("centre", np.zeros(3)), ("below", np.array([0.0, 0.0, -below]))):
                     point = ref[:3] + euler_zyx(*ref[3:]) @ offset
@@ -149,12 +171,14 @@ def compared_terms(row: dict[str, Any]) -> Array:
     return mask
 
 
-def check_shape_sweep(low_deg: float = 2.0, gamma: float = math.pi / 2, sample_every: int = 20) -> dict[str, Any]:
+def check_shape_sweep(
+    low_deg: float = 2.0, gamma: float = math.pi / 2, sample_every: int = 20, engine: str = "pybullet"
+) -> dict[str, Any]:
     """Experiment 3: sweep delta 60 -> low -> 60 deg at the R speed limit while the actuators hold."""
     design = Design(0.125, 0.125, math.pi / 3, gamma)
     home = (0.3, math.radians(1.0), math.radians(-1.0))
     out: dict[str, Any] = {"t": [], "delta": [], "closure": [], "pose_err": [], "finite": True}
-    with PPSSim(design, SimConfig(gravity=0.0), home=home) as sim:
+    with mechanism(engine, design, SimConfig(gravity=0.0), home=home) as sim:
         l = sim.home_inputs
         guess = sim.home_pose
         step = 0
@@ -178,7 +202,7 @@ def check_shape_sweep(low_deg: float = 2.0, gamma: float = math.pi / 2, sample_e
     return out
 
 
-def _until_flagged(sim: PPSSim, command: Any, onset: Any, max_steps: int, grace: int = 3) -> dict[str, Any]:
+def _until_flagged(sim: Any, command: Any, onset: Any, max_steps: int, grace: int = 3) -> dict[str, Any]:
     """Step until the guard fails, then reset; ``command(k)`` runs before physics step k and
     ``onset()`` says whether the independent criterion sees the jam yet. When the guard flags first,
     up to ``grace`` more steps look for the criterion's onset (so that a guard a step ahead of the
@@ -207,13 +231,13 @@ def _until_flagged(sim: PPSSim, command: Any, onset: Any, max_steps: int, grace:
     }
 
 
-def check_guard() -> dict[str, Any]:
+def check_guard(engine: str = "pybullet") -> dict[str, Any]:
     """Experiment 4: jams are flagged within a step or two, the state stays finite, reset recovers."""
     out: dict[str, Any] = {}
     design = Design.from_degrees(0.125, 0.125, 60, 90)
     # (a) conflicting targets: the servos drive (at their speed limit) towards inputs that need a tilt
     # beyond the spherical joints' range; the model says when that happens
-    with PPSSim(design) as sim:
+    with mechanism(engine, design) as sim:
         sim.set_actuator_targets([0.20, 0.40, 0.40])
         guess = [sim.home_pose]
 
@@ -228,7 +252,7 @@ def check_guard() -> dict[str, Any]:
     out["conflict"] = {"model_step": run.pop("onset"), **run}
     out["conflict_recovered"] = run["recovered"]
     # (b) an actuator ramped (1 mm per step) into its hard limit
-    with PPSSim(design) as sim:
+    with mechanism(engine, design) as sim:
         hi = sim.config.actuator_range[1]
         target = [sim.home_inputs.copy()]
 
@@ -243,7 +267,7 @@ def check_guard() -> dict[str, Any]:
     out["limit_recovered"] = run["recovered"]
     # (c) delta -> 0 with a != b: the passive joints run into their stroke
     jam = Design(0.12, 0.125, math.pi / 3, math.pi / 2, passive_stroke=0.02)
-    with PPSSim(jam) as sim:
+    with mechanism(engine, jam) as sim:
         sim.set_shape(0.0)
 
         def no_assembly() -> bool:
@@ -262,7 +286,7 @@ def check_guard() -> dict[str, Any]:
     return out
 
 
-def _trajectory(sim: PPSSim, rng: np.random.Generator, n: int = 300) -> Array:
+def _trajectory(sim: Any, rng: np.random.Generator, n: int = 300) -> Array:
     rows = []
     l0 = sim.home_inputs
     for k in range(n):
@@ -278,10 +302,10 @@ def _trajectory(sim: PPSSim, rng: np.random.Generator, n: int = 300) -> Array:
     return np.array(rows)
 
 
-def check_determinism(seed: int = 3) -> dict[str, bool]:
+def check_determinism(seed: int = 3, engine: str = "pybullet") -> dict[str, bool]:
     """Experiment 5: same commands give bit-identical runs, across instances and after reset."""
     design = Design.from_degrees(0.125, 0.125, 60, 90)
-    with PPSSim(design) as a, PPSSim(design) as b:
+    with mechanism(engine, design) as a, mechanism(engine, design) as b:
         ta = _trajectory(a, np.random.default_rng(seed))
         tb = _trajectory(b, np.random.default_rng(seed))
         a.reset()
@@ -371,6 +395,7 @@ class Validation:
     guard: dict[str, Any]
     determinism: dict[str, bool]
     seconds: float
+    engine: str = "pybullet"
 
     @property
     def worst_compliance_error(self) -> float:
@@ -379,23 +404,23 @@ class Validation:
         return max(float(np.max(np.abs(r["sim"][compared_terms(r)] / r["model"][compared_terms(r)] - 1))) for r in rows)
 
 
-def run_experiments(cases: int = 50) -> Validation:
+def run_experiments(cases: int = 50, engine: str = "pybullet") -> Validation:
     """Every experiment (pose with ``cases`` random inputs per gamma, compliance, sweep, guard, determinism)."""
     t0 = time.perf_counter()
-    poses = {g: check_pose(cases, gamma=math.radians(g)) for g in (90, 60)}
-    comp = check_compliance()
-    sweep = check_shape_sweep()
-    guard = check_guard()
-    det = check_determinism()
-    return Validation(cases, poses, comp, sweep, guard, det, time.perf_counter() - t0)
+    poses = {g: check_pose(cases, gamma=math.radians(g), engine=engine) for g in (90, 60)}
+    comp = check_compliance(engine=engine)
+    sweep = check_shape_sweep(engine=engine)
+    guard = check_guard(engine)
+    det = check_determinism(engine=engine)
+    return Validation(cases, poses, comp, sweep, guard, det, time.perf_counter() - t0, engine)
 
 
 def _pose_and_compliance_sections(v: Validation, out: Path) -> list[str]:
     worst = v.worst_compliance_error
     lines = [
-        "# PyBullet model versus the analytic core",
+        f"# The {ENGINE_NAMES[v.engine]} model versus the analytic core",
         "",
-        f"`python -m pps_gym.sim.validate --out {out}` ({v.seconds:.0f} s). Default SimConfig:",
+        f"`python -m pps_gym.sim.validate --engine {v.engine} --out {out}` ({v.seconds:.0f} s). Default SimConfig:",
         f"{SimConfig()}.",
         "",
         "## 1. Pose",
@@ -414,8 +439,11 @@ def _pose_and_compliance_sections(v: Validation, out: Path) -> list[str]:
         "Targets: 0.1 mm and 0.01 deg without gravity, 0.2 mm with gravity (w: the MP and limb-link weights).",
         "",
         "## 2. Compliance (diagonal terms, sim / model)",
-        f"Worst relative error over the compared terms: {worst * 100:.2f} % (target 5 %). Terms compared: those above",
-        "1 % of the largest of their block (translation m/N, rotation rad/(N m)).",
+        f"Worst relative error over the compared terms: {worst * 100:.2f} % (target"
+        f" {COMPLIANCE_TARGET[v.engine] * 100:g} %). Terms compared: those above",
+        "1 % of the largest of their block (translation m/N, rotation rad/(N m)); each load displaces about",
+        "0.02 mm or 0.02 mrad (the model is linear: near the singular shapes a larger load moves the geometry it",
+        "acts through).",
         "",
         "| gamma | delta | point | sim / model (x, y, z, rx, ry, rz; - = not compared) |",
         "|---|---|---|---|",
@@ -466,11 +494,12 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="python -m pps_gym.sim.validate", description=__doc__.splitlines()[0])
     parser.add_argument("--out", type=Path, default=Path("out/validation"), help="output folder")
     parser.add_argument("--cases", type=int, default=50, help="random cases of the pose experiment")
+    parser.add_argument("--engine", choices=sorted(ENGINES), default="pybullet", help="the engine of the model checked")
     args = parser.parse_args(argv)
     if args.cases < 1:
         parser.error(f"--cases must be >= 1, got {args.cases}")
     args.out.mkdir(parents=True, exist_ok=True)
-    v = run_experiments(args.cases)
+    v = run_experiments(args.cases, args.engine)
     _plot_compliance(args.out / "compliance.png", v.compliance)
     _plot_sweep(args.out / "shape_sweep.png", v.sweep)
     (args.out / "validation.md").write_text(report_text(v, args.out))

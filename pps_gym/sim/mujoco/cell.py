@@ -33,7 +33,8 @@ class MuJoCoCell(WorkCell):
     """The 3-PPS work cell in MuJoCo (:mod:`pps_gym.sim.mujoco.model`): the same servos, springs, shape actuator,
     tool, F/T sensor and fixtures as :class:`~pps_gym.sim.CellSim`, in the same units and frames.
 
-    Parameters are :class:`~pps_gym.sim.CellSim`'s; ``gui`` opens MuJoCo's passive viewer (needs a display).
+    Parameters are :class:`~pps_gym.sim.CellSim`'s; ``gui`` opens MuJoCo's passive viewer (needs a display);
+    ``with_tool=False`` builds the bare mechanism, as :class:`~pps_gym.sim.PPSSim` is (the validation's).
     """
 
     def __init__(
@@ -45,6 +46,7 @@ class MuJoCoCell(WorkCell):
         tool: ToolSpec | None = None,
         settle_steps: int = 1000,
         scenery: bool = True,
+        with_tool: bool = True,
     ) -> None:
         self.design = design
         self.config = cfg = config or SimConfig()
@@ -53,7 +55,8 @@ class MuJoCoCell(WorkCell):
         self.fixtures: dict[str, list[int]] = {}  # name -> its geoms' ids, in the order added
         self._fixture_friction: dict[str, float] = {}
         self._tool_friction = self.tool.friction
-        self._spec = mechanism(design, cfg, self.tool)
+        self._spec = mechanism(design, cfg, self.tool if with_tool else None)
+        self._with_tool = with_tool
         self.model = self._spec.compile()
         self.data = mujoco.MjData(self.model)
         self._index()
@@ -81,12 +84,13 @@ class MuJoCoCell(WorkCell):
         self._qadr = [int(m.joint(j).qposadr[0]) for j in joints]
         self._dadr = [int(m.joint(j).dofadr[0]) for j in joints]
         self._mp_qadr = int(m.joint("mp").qposadr[0])
-        self._tool_body = m.body("tool").id
-        self._tool_geom = m.geom("tool").id
+        self._centre = m.site("centre").id
+        self._pushed = m.body("tool" if self._with_tool else "platform").id  # where an external wrench acts
+        self._tool_geom = m.geom("tool").id if self._with_tool else -1
         self._holds = [m.equality(e).id for e in _NAMES.shape_holds]
         self._loops = [m.equality(e).id for e in _NAMES.loops]
         self._loop_sites = [(m.site(f"slider_{k}").id, m.site(f"platform_a_{k}").id) for k in (2, 3)]
-        self._ft = (m.sensor("ft_force").adr[0], m.sensor("ft_torque").adr[0])
+        self._ft = (m.sensor("ft_force").adr[0], m.sensor("ft_torque").adr[0]) if self._with_tool else (0, 0)
         self._actuators = [m.actuator(f"spring_{k}").id for k in (1, 2, 3)]
         self._mocap = {name: int(m.body_mocapid[m.body(name).id]) for name in self.fixtures}
 
@@ -193,7 +197,7 @@ class MuJoCoCell(WorkCell):
 
     def clear_external_wrench(self) -> None:
         self._wrench = None
-        self.data.xfrc_applied[self._tool_body] = 0.0
+        self.data.xfrc_applied[self._pushed] = 0.0
 
     # ------------------------------------------------------------- stepping
     def step(self, n: int = 1) -> None:
@@ -221,9 +225,9 @@ class MuJoCoCell(WorkCell):
         """The held external wrench on the tool, about its centre of mass, with the point where it is now."""
         force, torque, local = self._wrench  # type: ignore[misc]
         centre, rot = self._platform_frame()
-        com = self._fresh().xipos[self._tool_body]
+        com = self._fresh().xipos[self._pushed]
         arm = centre + rot @ local - com
-        self.data.xfrc_applied[self._tool_body] = np.concatenate([force, torque + np.cross(arm, force)])
+        self.data.xfrc_applied[self._pushed] = np.concatenate([force, torque + np.cross(arm, force)])
 
     @property
     def control_dt(self) -> float:
@@ -235,7 +239,7 @@ class MuJoCoCell(WorkCell):
     # ------------------------------------------------------------- sensing
     def _platform_frame(self) -> tuple[Array, Array]:
         d = self._fresh()
-        return d.xpos[self._tool_body].copy(), d.xmat[self._tool_body].reshape(3, 3).copy()
+        return d.site_xpos[self._centre].copy(), d.site_xmat[self._centre].reshape(3, 3).copy()
 
     def platform_pose(self) -> Array:
         centre, rot = self._platform_frame()
@@ -260,8 +264,8 @@ class MuJoCoCell(WorkCell):
         rows = d.efc_type[: d.nefc] == mujoco.mjtConstraint.mjCNSTR_EQUALITY
         ids, forces = d.efc_id[: d.nefc][rows], d.efc_force[: d.nefc][rows]
         loop_force = max(float(np.linalg.norm(forces[ids == e])) for e in self._loops)
-        centre = tuple(d.xpos[self._tool_body].tolist())
-        rot = tuple(d.xmat[self._tool_body].tolist())
+        centre = tuple(d.site_xpos[self._centre].tolist())
+        rot = tuple(d.site_xmat[self._centre].tolist())
         return guard(self.config, self.design, self._servo.positions, q, qd, centre, rot, closure, loop_force)
 
     # ------------------------------------------------------------- the cell

@@ -110,9 +110,9 @@ def _limb(
     return slider, joint
 
 
-def mechanism(design: Design, cfg: SimConfig, tool: ToolSpec) -> mujoco.MjSpec:
-    """The spec of the mechanism of ``design`` with ``tool`` under the MP (every joint at 0: the caller
-    writes the pose)."""
+def mechanism(design: Design, cfg: SimConfig, tool: ToolSpec | None) -> mujoco.MjSpec:
+    """The spec of the mechanism of ``design``, with ``tool`` under the MP on the F/T sensor (None: the bare
+    mechanism, as the validation drives it), every joint at 0 (the caller writes the pose)."""
     spec = mujoco.MjSpec()
     spec.modelname = "pps"
     opt = spec.option
@@ -138,27 +138,9 @@ def mechanism(design: Design, cfg: SimConfig, tool: ToolSpec) -> mujoco.MjSpec:
     platform.add_joint(name="mp", type=mujoco.mjtJoint.mjJNT_BALL)
     for k in (2, 3):
         platform.add_site(name=f"platform_a_{k}", pos=a_pts[k - 1] - a_pts[0])
-    tool_body = platform.add_body(
-        name="tool",
-        pos=centre,
-        mass=tool.mass,
-        ipos=[0.0, 0.0, -tool.length / 2],
-        inertia=_box_inertia(tool.mass, (tool.width / 2, tool.width / 2, tool.length / 2)),
-    )
-    tool_body.add_site(name="ft")  # the F/T sensor: the MP centre, MP axes
-    tool_body.add_geom(
-        name="tool",
-        type=mujoco.mjtGeom.mjGEOM_BOX,
-        size=[tool.width / 2, tool.width / 2, tool.length / 2],
-        pos=[0.0, 0.0, -tool.length / 2],
-        friction=[tool.friction, 0.005, 0.0001],
-        condim=3,
-        solref=CONTACT_SOLREF,
-        solimp=CONTACT_SOLIMP,
-        contype=1,
-        conaffinity=1,
-        rgba=[0.8, 0.6, 0.2, 1],
-    )
+    platform.add_site(name="centre", pos=centre)  # the MP frame: its centre, its axes
+    if tool is not None:
+        _tool(spec, platform, centre, tool)
     sliders = {1: (slider_1, d_1)}
     for k in (2, 3):
         arm = world.add_body(
@@ -194,11 +176,37 @@ def mechanism(design: Design, cfg: SimConfig, tool: ToolSpec) -> mujoco.MjSpec:
             forcelimited=mujoco.mjtLimited.mjLIMITED_TRUE,
             forcerange=[-cfg.actuator_max_force, cfg.actuator_max_force],
         )
+    return spec
+
+
+def _tool(spec: mujoco.MjSpec, platform: mujoco.MjsBody, centre: np.ndarray, tool: ToolSpec) -> None:
+    """The tool under the MP (frame at its centre, MP axes), its box the cell's only collider, and the F/T
+    sensor at its joint (a force and a torque sensor at the site ``ft``, MP frame)."""
+    tool_body = platform.add_body(
+        name="tool",
+        pos=centre,
+        mass=tool.mass,
+        ipos=[0.0, 0.0, -tool.length / 2],
+        inertia=_box_inertia(tool.mass, (tool.width / 2, tool.width / 2, tool.length / 2)),
+    )
+    tool_body.add_site(name="ft")  # the F/T sensor: the MP centre, MP axes
+    tool_body.add_geom(
+        name="tool",
+        type=mujoco.mjtGeom.mjGEOM_BOX,
+        size=[tool.width / 2, tool.width / 2, tool.length / 2],
+        pos=[0.0, 0.0, -tool.length / 2],
+        friction=[tool.friction, 0.005, 0.0001],
+        condim=3,
+        solref=CONTACT_SOLREF,
+        solimp=CONTACT_SOLIMP,
+        contype=1,
+        conaffinity=1,
+        rgba=[0.8, 0.6, 0.2, 1],
+    )
     spec.add_sensor(name="ft_force", type=mujoco.mjtSensor.mjSENS_FORCE, objtype=mujoco.mjtObj.mjOBJ_SITE, objname="ft")
     spec.add_sensor(
         name="ft_torque", type=mujoco.mjtSensor.mjSENS_TORQUE, objtype=mujoco.mjtObj.mjOBJ_SITE, objname="ft"
     )
-    return spec
 
 
 def fixture_body(
