@@ -1,5 +1,6 @@
-"""The same 3-PPS in MuJoCo, as a measurement to decide on, not a second backend
-(``python -m benchmarks.mujoco_probe``; needs the ``mujoco`` package, in the ``bench`` extra).
+"""The same 3-PPS in MuJoCo, written as MJCF text: the measurement the engine was decided on
+(``python -m benchmarks.mujoco_probe``; needs the ``mujoco`` package, in the ``bench`` extra). The engine itself
+is :mod:`pps_gym.sim.mujoco` (``engine="mujoco"``), validated by ``make validate ENGINE=mujoco``.
 
 The model mirrors :mod:`pps_gym.sim.mechanism`: a closed chain of three limbs, each a carriage on its rail
 (the actuator input l_i), a body for the constraint compliance along n_i and the passive slider along g_i;

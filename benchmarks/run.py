@@ -19,6 +19,7 @@ import pybullet
 
 from benchmarks import (
     bench_core,
+    bench_engines,
     bench_env,
     bench_physics,
     bench_sim,
@@ -65,7 +66,8 @@ def main(argv: list[str] | None = None) -> None:
     t0 = time.perf_counter()
     with args.out.open("w") as report, contextlib.redirect_stdout(_Tee(sys.stdout, report)):
         print(_header(), end="")
-        benches = (bench_core, bench_sim, bench_physics, mujoco_probe, bench_env, profile_env, bench_train, bench_sweep)
+        engines = (bench_physics, mujoco_probe, bench_engines)
+        benches = (bench_core, bench_sim, *engines, bench_env, profile_env, bench_train, bench_sweep)
         for bench in benches:
             bench.run()
             print()

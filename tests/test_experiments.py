@@ -285,3 +285,12 @@ def test_the_admittance_tuning_reproduces_a_committed_row(capsys):
     committed = (EXPERIMENTS / "contact_model" / "results" / "tune_admittance.txt").read_text().splitlines()
     assert committed[0] == "development seeds 2400-2439, 40 episodes per row"
     assert len(committed) == 1 + len(tune.POLICIES) * len(tune.GAINS)
+
+
+def test_the_engines_comparison_regenerates_its_committed_table(tmp_path):
+    compare = _load_script(EXPERIMENTS / "engines" / "compare.py")
+    results = EXPERIMENTS / "engines" / "results"
+    lines = compare.compare(results)
+    assert "\n".join(lines) == (results / "agreement.md").read_text()
+    assert "| PPS-Insert-v0 | stiff | 7700000-7700199 | 76.5 / 88.0 |" in lines[6]
+    assert lines[-2] == "Every policy agrees: no."

@@ -41,6 +41,10 @@ class CellSim(PPSSim, WorkCell):
         self.fixtures: dict[str, int] = {}  # name -> body id, in the order added
         super().__init__(design, config, gui, home, tool or ToolSpec(), settle_steps, scenery)
 
+    @classmethod
+    def bare(cls, design: Design, config: SimConfig | None, home: tuple[float, float, float]) -> PPSSim:
+        return PPSSim(design, config, home=home)
+
     @property
     def tool_spec(self) -> ToolSpec:
         """The tool under the MP (a cell always has one)."""

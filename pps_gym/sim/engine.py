@@ -26,7 +26,7 @@ if TYPE_CHECKING:
     from .config import Camera, SimConfig, ToolSpec
     from .fixtures import Contact, FixtureSpec
 
-__all__ = ["ENGINES", "WorkCell", "PhysicsHealth", "StartState", "guard", "make_cell"]
+__all__ = ["ENGINES", "WorkCell", "PhysicsHealth", "StartState", "cell_class", "guard", "make_cell"]
 
 Array = NDArray[np.float64]
 _Cell = TypeVar("_Cell", bound="WorkCell")
@@ -265,6 +265,12 @@ class WorkCell(ABC):
     def close(self) -> None:
         """Release the engine; idempotent."""
 
+    @classmethod
+    @abstractmethod
+    def bare(cls, design: Design, config: SimConfig | None, home: tuple[float, float, float]) -> Any:
+        """The bare mechanism of ``design`` in this engine: no tool, no fixtures, not settled (the validation's),
+        with this interface's mechanism part."""
+
     def __enter__(self: _Cell) -> _Cell:
         return self
 
@@ -281,9 +287,15 @@ def make_cell(
     scenery: bool = True,
 ) -> WorkCell:
     """The :class:`WorkCell` of ``design`` in ``engine`` (a key of :data:`~pps_gym.sim.engine.ENGINES`)."""
+    build: Any = cell_class(engine)  # every engine's cell takes CellSim's arguments
+    cell: WorkCell = build(design, config, gui, tool=tool, scenery=scenery)
+    return cell
+
+
+def cell_class(engine: str) -> type[WorkCell]:
+    """The :class:`WorkCell` class of ``engine``, its module imported now (a missing engine names its extra)."""
     if engine not in ENGINES:
         raise ValueError(f"engine must be one of {sorted(ENGINES)}, got {engine!r}")
     module, _, name = ENGINES[engine].partition(":")
-    cls = getattr(require(module, f'engine="{engine}"'), name)
-    cell: WorkCell = cls(design, config, gui, tool=tool, scenery=scenery)
-    return cell
+    cls: type[WorkCell] = getattr(require(module, f'engine="{engine}"'), name)
+    return cls

@@ -29,8 +29,7 @@ from ..core import (
 )
 from ..core.rotations import euler_zyx, small_rotation
 from .config import SimConfig
-from .engine import ENGINES
-from .pps_sim import PPSSim
+from .engine import ENGINES, cell_class
 
 Array = np.ndarray
 SETTLE_STEPS = 1500
@@ -73,13 +72,7 @@ def mechanism(
     engine: str, design: Design, config: SimConfig | None = None, home: tuple[float, float, float] = (0.3, 0.0, 0.0)
 ) -> Any:
     """The bare mechanism of ``design`` (no tool, no settling) in ``engine``: what every experiment drives."""
-    if engine == "pybullet":
-        return PPSSim(design, config, home=home)
-    if engine == "mujoco":
-        from .mujoco.cell import MuJoCoCell
-
-        return MuJoCoCell(design, config, home=home, settle_steps=0, with_tool=False)
-    raise ValueError(f"engine must be one of {sorted(ENGINES)}, got {engine!r}")
+    return cell_class(engine).bare(design, config, home)
 
 
 def _settle(sim: Any, steps: int = SETTLE_STEPS) -> Array:

@@ -85,3 +85,18 @@ def test_the_same_commands_give_the_same_rollout_bit_for_bit_and_pybullets_motio
     assert np.degrees(np.abs(first[:, -1] - theirs[:, -1])).max() < 0.6  # deg
     assert np.abs(first[:, :2] - theirs[:, :2]).max() < 1e-4  # m: the MP moved alike sideways (0.1 mm)
     assert np.abs(first[:, 2] - theirs[:, 2]).max() < 1e-3  # and within 1 mm of its 2 mm strokes up and down
+
+
+def test_the_guards_loop_force_is_the_connect_constraints_force():
+    import mujoco
+
+    cell = MuJoCoCell(Design.from_degrees(0.125, 0.125, 20.0, 60.0))
+    cell.apply_external_wrench([30.0, -20.0, 10.0], point=cell.tool_tip()[0])
+    for _ in range(5):
+        cell.control_step()
+    health, d, m = cell.health(), cell.data, cell.model
+    rows = d.efc_type[: d.nefc] == mujoco.mjtConstraint.mjCNSTR_EQUALITY
+    ids, forces = d.efc_id[: d.nefc][rows], d.efc_force[: d.nefc][rows]
+    loops = [m.equality(name).id for name in ("loop_2", "loop_3")]
+    expected = max(float(np.linalg.norm(forces[ids == e])) for e in loops)
+    assert health.max_constraint_force == pytest.approx(expected, rel=1e-12) and expected > 1.0

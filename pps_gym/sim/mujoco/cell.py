@@ -68,6 +68,7 @@ class MuJoCoCell(WorkCell):
         self._wrench: tuple[Array, Array, Array] | None = None
         self._viewer: Any = None
         self._stale = True  # the derived quantities (positions, contacts, sensors) lag the state
+        self._stepped = False  # the positions are those of the state or of the step before it
         self.home_inputs = self._write_joint_state(self.home_pose, design.delta)
         self._settle_steps = settle_steps
         self._settle_at(self.home_inputs, design.delta)
@@ -76,6 +77,10 @@ class MuJoCoCell(WorkCell):
         if gui:
             self._viewer = mujoco.viewer.launch_passive(self.model, self.data)
         self.reset()
+
+    @classmethod
+    def bare(cls, design: Design, config: SimConfig | None, home: tuple[float, float, float]) -> MuJoCoCell:
+        return cls(design, config, home=home, settle_steps=0, with_tool=False)
 
     # ------------------------------------------------------------- the model's handles
     def _index(self) -> None:
@@ -89,6 +94,9 @@ class MuJoCoCell(WorkCell):
         self._tool_geom = m.geom("tool").id if self._with_tool else -1
         self._holds = [m.equality(e).id for e in _NAMES.shape_holds]
         self._loops = [m.equality(e).id for e in _NAMES.loops]
+        rows = [3 if m.eq_type[e] == mujoco.mjtEq.mjEQ_CONNECT else 1 for e in range(m.neq)]  # connect: 3, joint: 1
+        self._loop_rows = [sum(rows[:e]) for e in self._loops]  # each loop's first row among the constraints
+        self._equality_rows = sum(rows)
         self._loop_sites = [(m.site(f"slider_{k}").id, m.site(f"platform_a_{k}").id) for k in (2, 3)]
         self._ft = (m.sensor("ft_force").adr[0], m.sensor("ft_torque").adr[0]) if self._with_tool else (0, 0)
         self._actuators = [m.actuator(f"spring_{k}").id for k in (1, 2, 3)]
@@ -101,13 +109,14 @@ class MuJoCoCell(WorkCell):
 
     def _restore(self, state: Array) -> None:
         mujoco.mj_setState(self.model, self.data, state, _STATE)
-        self._stale = True
+        self._stale, self._stepped = True, False
 
     def _fresh(self) -> mujoco.MjData:
         """The data with its positions, contacts, constraint forces and sensors of the current state."""
         if self._stale:
             mujoco.mj_forward(self.model, self.data)
             self._stale = False
+            self._stepped = True  # the positions are the state's
         return self.data
 
     # ------------------------------------------------------------- set-up and commands
@@ -125,7 +134,7 @@ class MuJoCoCell(WorkCell):
         self._servo.reset(l)
         self._shape_cmd = delta
         self._send()
-        self._stale = True
+        self._stale, self._stepped = True, False
         return np.asarray(l, dtype=float)
 
     def _send(self) -> None:
@@ -214,7 +223,7 @@ class MuJoCoCell(WorkCell):
                 self._shape_cmd = self._delta_target if abs(gap) <= shape_step else self._shape_cmd + step
                 self._send()
             mujoco.mj_step(m, d)
-            self._stale = True
+            self._stale = self._stepped = True
             if servo.moving:
                 servo.advance()
                 self._send()
@@ -222,12 +231,16 @@ class MuJoCoCell(WorkCell):
             self._viewer.sync()
 
     def _push(self) -> None:
-        """The held external wrench on the tool, about its centre of mass, with the point where it is now."""
+        """The held external wrench on the tool, about its centre of mass, with the point where it is now: from
+        the positions of the step before (micrometres away), or of the state itself right after it was set."""
         force, torque, local = self._wrench  # type: ignore[misc]
-        centre, rot = self._platform_frame()
-        com = self._fresh().xipos[self._pushed]
-        arm = centre + rot @ local - com
-        self.data.xfrc_applied[self._pushed] = np.concatenate([force, torque + np.cross(arm, force)])
+        d = self.data if self._stepped else self._fresh()
+        centre, rot, com = d.site_xpos[self._centre], d.site_xmat[self._centre].reshape(3, 3), d.xipos[self._pushed]
+        ax, ay, az = (centre + rot @ local - com).tolist()
+        fx, fy, fz = force.tolist()
+        moment = [ay * fz - az * fy, az * fx - ax * fz, ax * fy - ay * fx]  # arm x force, without np.cross's cost
+        d.xfrc_applied[self._pushed, :3] = force
+        d.xfrc_applied[self._pushed, 3:] = torque + moment
 
     @property
     def control_dt(self) -> float:
@@ -260,10 +273,9 @@ class MuJoCoCell(WorkCell):
         d = self._fresh()
         q = d.qpos[self._qadr].tolist()
         qd = d.qvel[self._dadr].tolist()
-        closure = max(float(np.linalg.norm(d.site_xpos[a] - d.site_xpos[b])) for a, b in self._loop_sites)
-        rows = d.efc_type[: d.nefc] == mujoco.mjtConstraint.mjCNSTR_EQUALITY
-        ids, forces = d.efc_id[: d.nefc][rows], d.efc_force[: d.nefc][rows]
-        loop_force = max(float(np.linalg.norm(forces[ids == e])) for e in self._loops)
+        closure = max(math.dist(d.site_xpos[a].tolist(), d.site_xpos[b].tolist()) for a, b in self._loop_sites)
+        forces = d.efc_force[: self._equality_rows].tolist()  # MuJoCo lists the equality rows first, by id
+        loop_force = max(math.sqrt(sum(v * v for v in forces[r : r + 3])) for r in self._loop_rows)
         centre = tuple(d.site_xpos[self._centre].tolist())
         rot = tuple(d.site_xmat[self._centre].tolist())
         return guard(self.config, self.design, self._servo.positions, q, qd, centre, rot, closure, loop_force)
@@ -286,7 +298,7 @@ class MuJoCoCell(WorkCell):
         self._index()
         self._mix_friction()
         self._send()
-        self._stale = True
+        self._stale, self._stepped = True, False
         self._home = self._save()
         return int(self.model.body(name).id)
 
