@@ -293,4 +293,4 @@ def test_the_engines_comparison_regenerates_its_committed_table(tmp_path):
     lines = compare.compare(results)
     assert "\n".join(lines) == (results / "agreement.md").read_text()
     assert "| PPS-Insert-v0 | stiff | 7700000-7700199 | 76.5 / 88.0 |" in lines[6]
-    assert lines[-2] == "Every policy agrees: no."
+    assert "Every policy agrees: no." in lines and "| mujoco | pretrained | 7600000-7600199 | 99.5 | 8.11 |" in lines

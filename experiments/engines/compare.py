@@ -63,8 +63,23 @@ def compare(results: Path) -> list[str]:
                 f"| {env_id} | {policy} | {seeds_b[0]}-{seeds_b[-1]} | {s_b:.1f} / {s_m:.1f} | {label} | {m_b:.3g} |"
                 f" {m_m:.3g} | {ratio:.2f} | {'yes' if ok else 'no'} |"
             )
-    lines += ["", f"Every policy agrees: {'yes' if agree_all else 'no'}.", ""]
+    lines += ["", f"Every policy agrees: {'yes' if agree_all else 'no'}.", "", *_shipped(results)]
     return lines
+
+
+def _shipped(results: Path) -> list[str]:
+    """The shipped policy (trained on PyBullet) beside ``stiff`` in each engine, on the same episodes."""
+    lines = [
+        "## The shipped policy, trained on PyBullet, in each engine",
+        "",
+        "| engine | policy | seeds | success (%) | mean peak contact force (N) |",
+        "|---|---|---|---|---|",
+    ]
+    for engine in ("pybullet", "mujoco"):
+        for policy, rows in _policies(results / engine / "shipped" / "episodes.csv").items():
+            success, force, seeds = _summary(rows, "peak_force", 1.0)
+            lines.append(f"| {engine} | {policy} | {seeds[0]}-{seeds[-1]} | {success:.1f} | {force:.3g} |")
+    return [*lines, ""]
 
 
 if __name__ == "__main__":
