@@ -29,7 +29,8 @@ from ..core import (
 )
 from ..core.rotations import euler_zyx, small_rotation
 from .config import SimConfig
-from .engine import ENGINES, cell_class
+from .engine import ENGINES, cell_class, make_cell
+from .fixtures import FixtureSpec, HoleSpec
 
 Array = np.ndarray
 SETTLE_STEPS = 1500
@@ -295,6 +296,30 @@ def _trajectory(sim: Any, rng: np.random.Generator, n: int = 300) -> Array:
     return np.array(rows)
 
 
+def check_penetration(engine: str = "pybullet", side: float = 8.0, down: float = 20.0) -> dict[str, float]:
+    """Experiment 6: the tool 5 mm into the task's hole (0.5 mm diametral clearance), its side at the wall, pushed
+    at its tip by ``side`` N into the wall and ``down`` N down for 1 s: how deep it sinks into the wall (mm), the
+    deepest contact point over the last 0.2 s (steady) and over the whole push (peak), and the wall's force (N)."""
+    cell = make_cell(engine, Design.from_degrees(0.125, 0.125, 60, 60), scenery=False)
+    try:
+        cell.add_fixture("hole", FixtureSpec.of_hole(cell.tool_spec.width, HoleSpec(clearance=5e-4)))
+        cell.reset()
+        tip, _ = cell.tool_tip()
+        gap = 0.5 * 5e-4  # the peg's +x face at the hole's +x wall: the push holds it there
+        cell.place_fixture("hole", tip + np.array([-gap, 0.0, 0.005]))
+        cell.refresh_contacts()
+        cell.apply_external_wrench([side, 0.0, -down], point=tip)
+        depths = []
+        for _ in range(500):  # 1 s of 2 ms steps
+            cell.step(1)
+            depths.append(max([-c.distance for c in cell.contacts("hole")] + [0.0]))
+        wall = float(-cell.contact_wrench("hole")[0])  # N: the wall's push back along -x
+    finally:
+        cell.close()
+    steady, peak = 1e3 * max(depths[-100:]), 1e3 * max(depths)
+    return {"steady_mm": steady, "peak_mm": peak, "side_n": side, "down_n": down, "wall_n": wall}
+
+
 def check_determinism(seed: int = 3, engine: str = "pybullet") -> dict[str, bool]:
     """Experiment 5: same commands give bit-identical runs, across instances and after reset."""
     design = Design.from_degrees(0.125, 0.125, 60, 90)
@@ -389,6 +414,7 @@ class Validation:
     determinism: dict[str, bool]
     seconds: float
     engine: str = "pybullet"
+    penetration: dict[str, float] | None = None
 
     @property
     def worst_compliance_error(self) -> float:
@@ -405,7 +431,8 @@ def run_experiments(cases: int = 50, engine: str = "pybullet") -> Validation:
     sweep = check_shape_sweep(engine=engine)
     guard = check_guard(engine)
     det = check_determinism(engine=engine)
-    return Validation(cases, poses, comp, sweep, guard, det, time.perf_counter() - t0, engine)
+    contact = check_penetration(engine)
+    return Validation(cases, poses, comp, sweep, guard, det, time.perf_counter() - t0, engine, contact)
 
 
 def _pose_and_compliance_sections(v: Validation, out: Path) -> list[str]:
@@ -473,6 +500,20 @@ def _sweep_guard_determinism_sections(v: Validation) -> list[str]:
         "",
         "## 5. Determinism",
         *[f"- {k.replace('_', ' ')}: {v}" for k, v in det.items()],
+        "",
+        *_penetration_section(v.penetration),
+    ]
+
+
+def _penetration_section(pen: dict[str, float] | None) -> list[str]:
+    if pen is None:
+        return []
+    return [
+        "## 6. Contact penetration",
+        f"The tool 5 mm into the hole (0.5 mm diametral clearance), pushed at its tip by {pen['side_n']:g} N sideways"
+        f" and {pen['down_n']:g} N down for 1 s, its side against the wall (which pushes back {pen['wall_n']:.1f} N):"
+        f" deepest contact {pen['steady_mm']:.3f} mm over the last 0.2 s (target 0.05 mm), {pen['peak_mm']:.3f} mm"
+        " at any time.",
         "",
     ]
 

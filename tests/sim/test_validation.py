@@ -92,6 +92,13 @@ def test_validation_report(tmp_path, monkeypatch, compliance_rows):
     monkeypatch.setattr(validate, "check_compliance", lambda engine: compliance_rows)
     assert validate.main(["--out", str(tmp_path), "--cases", "3"]) == 0
     text = (tmp_path / "validation.md").read_text()
-    assert "## 2. Compliance" in text and "interleaved identical: True" in text
+    assert "## 2. Compliance" in text and "interleaved identical: True" in text and "## 6. Contact penetration" in text
     assert (tmp_path / "compliance.png").stat().st_size > 10_000
     assert (tmp_path / "shape_sweep.png").stat().st_size > 10_000
+
+
+@ENGINES
+def test_a_peg_pushed_into_the_holes_wall_sinks_less_than_0_05_mm(engine):
+    out = validate.check_penetration(engine)
+    assert out["wall_n"] == pytest.approx(8.0, rel=0.1)  # the side is at the wall: the wall takes the push
+    assert 0.0 < out["steady_mm"] < 0.05 and out["peak_mm"] >= out["steady_mm"]
