@@ -19,6 +19,7 @@ from typing import TYPE_CHECKING, Any, TypeVar
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ..core.checks import check_finite
 from ..extras import require
 
 if TYPE_CHECKING:
@@ -26,7 +27,17 @@ if TYPE_CHECKING:
     from .config import Camera, SimConfig, ToolSpec
     from .fixtures import Contact, FixtureSpec
 
-__all__ = ["ENGINES", "WorkCell", "PhysicsHealth", "StartState", "cell_class", "guard", "make_cell"]
+__all__ = [
+    "ENGINES",
+    "WorkCell",
+    "PhysicsHealth",
+    "StartState",
+    "cell_class",
+    "checked_targets",
+    "guard",
+    "held_wrench",
+    "make_cell",
+]
 
 Array = NDArray[np.float64]
 _Cell = TypeVar("_Cell", bound="WorkCell")
@@ -129,6 +140,40 @@ def guard(
         at_limit=at_limit,
         tilt=tilt,
     )
+
+
+def checked_targets(l: ArrayLike, actuator_range: tuple[float, float]) -> Array:
+    """The actuators' targets ``l`` (3,), m, a new array, checked against ``actuator_range``; a wrong shape, a
+    value outside the range or a non-finite one raises ``ValueError`` naming ``l`` and the range."""
+    target = np.array(l, dtype=float)
+    if target.shape != (3,):
+        raise ValueError(f"l must have shape (3,) (metres, one per actuator), got shape {target.shape}")
+    lo, hi = actuator_range
+    if not all(lo <= v <= hi for v in target.tolist()):  # NaN fails the comparison too
+        check_finite("l", target)
+        raise ValueError(f"l must be within actuator_range [{lo:g}, {hi:g}] m, got {target}")
+    return target
+
+
+def held_wrench(
+    force: ArrayLike, torque: ArrayLike, point: ArrayLike | None, centre: Array, rot: Array
+) -> tuple[Array, Array, Array]:
+    """An external wrench checked and held as (force N, torque N m, its point in the MP frame m): ``point``
+    (world, m; None: the MP centre) taken into the frame of the MP at ``centre`` (3,) and ``rot`` (3, 3), so that
+    it moves with the MP. A wrong shape or a non-finite value raises ``ValueError`` naming the argument."""
+    f, t = np.asarray(force, dtype=float), np.asarray(torque, dtype=float)
+    for name, v in (("force", f), ("torque", t)):
+        if v.shape != (3,):
+            raise ValueError(f"{name} must have shape (3,), got {v.shape}")
+        check_finite(name, v)
+    local = np.zeros(3)
+    if point is not None:
+        p = np.asarray(point, dtype=float)
+        if p.shape != (3,):
+            raise ValueError(f"point must have shape (3,) (world frame, m), got {p.shape}")
+        check_finite("point", p)
+        local = rot.T @ (p - centre)
+    return f, t, local
 
 
 class WorkCell(ABC):

@@ -10,11 +10,11 @@ import pybullet
 from numpy.typing import ArrayLike, NDArray
 
 from ..core import Design, complete_pose, joint_coordinates, pose_delta0
-from ..core.checks import check_finite, check_range
+from ..core.checks import check_range
 from ..core.rotations import euler_from_matrix
 from .client import PyBullet
 from .config import SimConfig, ToolSpec
-from .engine import PhysicsHealth, StartState, guard
+from .engine import PhysicsHealth, StartState, checked_targets, guard, held_wrench
 from .mechanism import Joints, Mechanism, build_mechanism
 from .servo import Servo
 
@@ -239,16 +239,8 @@ class PPSSim:
 
     def set_actuator_targets(self, l: ArrayLike) -> None:
         """Targets of the three actuators in metres, along f_i from B_i (the core's ``inverse_position``)."""
-        target = np.asarray(l, dtype=float)
-        if target.shape != (3,):
-            raise ValueError(f"l must have shape (3,) (metres, one per actuator), got shape {target.shape}")
-        values = target.tolist()
-        lo, hi = self.config.actuator_range
-        if not all(lo <= v <= hi for v in values):  # NaN fails the comparison too
-            check_finite("l", target)
-            raise ValueError(f"l must be within actuator_range [{lo:g}, {hi:g}] m, got {target}")
-        self._l_target = target.copy()
-        self._servo.set_targets(values)
+        self._l_target = checked_targets(l, self.config.actuator_range)
+        self._servo.set_targets(self._l_target.tolist())
 
     def set_shape(self, delta: float) -> None:
         """Target of the shape actuator R: limbs 2 and 3 turn to -delta and +delta (radians, [0, pi/2])."""
@@ -261,20 +253,7 @@ class PPSSim:
         """Hold a world-frame force (N) at ``point`` (world, m; default the MP centre) and a torque (N m)
         until :meth:`clear_external_wrench`. The point is fixed to the MP. The wrench acts on the peg
         link when there is a peg (so that the F/T sensor feels it), else on the MP."""
-        f, t = np.asarray(force, dtype=float), np.asarray(torque, dtype=float)
-        for name, v in (("force", f), ("torque", t)):
-            if v.shape != (3,):
-                raise ValueError(f"{name} must have shape (3,), got {v.shape}")
-            check_finite(name, v)
-        centre, rot = self._platform_frame()
-        local = np.zeros(3)
-        if point is not None:
-            p = np.asarray(point, dtype=float)
-            if p.shape != (3,):
-                raise ValueError(f"point must have shape (3,) (world frame, m), got {p.shape}")
-            check_finite("point", p)
-            local = rot.T @ (p - centre)
-        self._wrench = (f, t, local)
+        self._wrench = held_wrench(force, torque, point, *self._platform_frame())
 
     def clear_external_wrench(self) -> None:
         """Stop applying the external wrench."""

@@ -11,10 +11,10 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ...core import Design, complete_pose, joint_coordinates, pose_delta0
-from ...core.checks import check_finite, check_range
+from ...core.checks import check_range
 from ...core.rotations import euler_from_matrix, euler_zyx
 from ..config import Camera, SimConfig, ToolSpec
-from ..engine import PhysicsHealth, StartState, WorkCell, guard
+from ..engine import PhysicsHealth, StartState, WorkCell, checked_targets, guard, held_wrench
 from ..fixtures import Contact, FixtureSpec
 from ..servo import Servo
 from .model import ModelIndex, fixture_body, mechanism
@@ -173,15 +173,8 @@ class MuJoCoCell(WorkCell):
         self._send()
 
     def set_actuator_targets(self, l: ArrayLike) -> None:
-        target = np.asarray(l, dtype=float)
-        if target.shape != (3,):
-            raise ValueError(f"l must have shape (3,) (metres, one per actuator), got shape {target.shape}")
-        lo, hi = self.config.actuator_range
-        if not all(lo <= v <= hi for v in target.tolist()):
-            check_finite("l", target)
-            raise ValueError(f"l must be within actuator_range [{lo:g}, {hi:g}] m, got {target}")
-        self._l_target = target.copy()
-        self._servo.set_targets(target.tolist())
+        self._l_target = checked_targets(l, self.config.actuator_range)
+        self._servo.set_targets(self._l_target.tolist())
 
     def set_shape(self, delta: float) -> None:
         self._delta_target = check_range("delta", delta, 0.0, math.pi / 2)
@@ -189,20 +182,7 @@ class MuJoCoCell(WorkCell):
     def apply_external_wrench(
         self, force: ArrayLike, torque: ArrayLike = (0.0, 0.0, 0.0), point: ArrayLike | None = None
     ) -> None:
-        f, t = np.asarray(force, dtype=float), np.asarray(torque, dtype=float)
-        for name, v in (("force", f), ("torque", t)):
-            if v.shape != (3,):
-                raise ValueError(f"{name} must have shape (3,), got {v.shape}")
-            check_finite(name, v)
-        centre, rot = self._platform_frame()
-        local = np.zeros(3)
-        if point is not None:
-            p = np.asarray(point, dtype=float)
-            if p.shape != (3,):
-                raise ValueError(f"point must have shape (3,) (world frame, m), got {p.shape}")
-            check_finite("point", p)
-            local = rot.T @ (p - centre)
-        self._wrench = (f, t, local)
+        self._wrench = held_wrench(force, torque, point, *self._platform_frame())
 
     def clear_external_wrench(self) -> None:
         self._wrench = None
